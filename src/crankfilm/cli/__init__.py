@@ -1,0 +1,29 @@
+"""The ``crankfilm`` command line: one typer app, one module per command group."""
+
+from __future__ import annotations
+
+import sys
+
+import typer
+
+from crankfilm.errors import CrankfilmError
+
+app = typer.Typer(
+    name="crankfilm",
+    help="Lubricated piston and crankshaft of small reciprocating compressors.",
+    no_args_is_help=True,
+    pretty_exceptions_enable=False,
+    add_completion=False,
+)
+
+# Command modules register themselves on ``app`` when imported.
+from crankfilm.cli import bearing as _bearing  # noqa: E402,F401
+
+
+def main() -> None:
+    """Console entry point: user errors become one line on stderr and a non-zero exit."""
+    try:
+        app()
+    except CrankfilmError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        sys.exit(2)

@@ -1,0 +1,50 @@
+"""Exceptions that carry enough context to print one clear line to a user."""
+
+from __future__ import annotations
+
+
+class CrankfilmError(Exception):
+    """Base class of every error crankfilm raises on purpose."""
+
+
+class InputError(CrankfilmError, ValueError):
+    """A user-supplied value is missing, malformed, of the wrong dimension or out of range.
+
+    Parameters
+    ----------
+    field
+        Name of the option or case field (``--eccentricity``, ``piston.clearance``).
+    value
+        The offending value as the user wrote it.
+    why
+        What is allowed, e.g. ``"must be in [0, 1)"``.
+    """
+
+    def __init__(self, field: str, value: object, why: str) -> None:
+        self.field = field
+        self.value = value
+        self.why = why
+        super().__init__(f"{field} = {value}: {why}")
+
+
+class SolverError(CrankfilmError, RuntimeError):
+    """A numerical model failed (film collapse, no convergence) at a known place."""
+
+
+class CaseError(CrankfilmError, ValueError):
+    """A case file has one or more problems; all of them are listed, one per line.
+
+    Parameters
+    ----------
+    problems
+        Every problem found, each an :class:`InputError` naming ``section.field``.
+    name
+        Name of the case (file stem, or ``baseline``).
+    """
+
+    def __init__(self, problems: list[InputError], name: str = "case") -> None:
+        self.problems = list(problems)
+        self.name = name
+        n = len(self.problems)
+        head = f"case {name!r} has {n} problem{'s' if n != 1 else ''}:"
+        super().__init__("\n".join([head, *(f"  {p}" for p in self.problems)]))

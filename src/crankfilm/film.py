@@ -1,0 +1,242 @@
+"""Film geometry of a journal bearing with a tilted journal (DESIGN.md §5).
+
+Frames: θ is measured from +X in the direction of rotation; ζ is the axial coordinate
+from the bearing centre, ζ ∈ [-L/2, L/2]. The journal centre at ζ is
+``(X + ζ β, Y - ζ α)`` and the film thickness is
+
+    h(θ, ζ) = C - (X + ζ β) cos θ - (Y - ζ α) sin θ.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+
+from crankfilm.errors import InputError
+from crankfilm.reynolds import FilmProblem
+
+#: Names of the journal velocity components, in the order of the unit-velocity fields.
+VELOCITIES = ("dx", "dy", "dalpha", "dbeta")
+
+
+@dataclass(frozen=True)
+class JournalBearing:
+    """Geometry of one plain journal bearing.
+
+    Attributes
+    ----------
+    radius : float
+        Journal radius R [m].
+    length : float
+        Bearing length L [m].
+    clearance : float
+        Radial clearance C [m].
+    """
+
+    radius: float
+    length: float
+    clearance: float
+
+    def __post_init__(self) -> None:
+        for name in ("radius", "length", "clearance"):
+            v = getattr(self, name)
+            if not np.isfinite(v) or v <= 0.0:
+                raise InputError(name, v, "must be a positive length")
+        if self.clearance >= 0.1 * self.radius:
+            raise InputError("clearance", self.clearance,
+                             f"must be small against the radius (< {0.1 * self.radius:g} m)")
+
+
+@dataclass(frozen=True)
+class Grid:
+    """Nodes of a film grid: ``n_theta`` around (periodic), ``n_axial`` axial intervals.
+
+    Attributes
+    ----------
+    n_theta : int
+        Circumferential nodes (even, ≥ 8).
+    n_axial : int
+        Axial intervals (≥ 2); nodes ``j = 0 .. n_axial``, the two edges prescribed.
+    """
+
+    n_theta: int = 72
+    n_axial: int = 24
+
+    def __post_init__(self) -> None:
+        if self.n_theta < 8 or self.n_theta % 2:
+            raise InputError("grid", f"{self.n_theta}x{self.n_axial}",
+                             "needs an even number of circumferential nodes, at least 8")
+        if self.n_axial < 2:
+            raise InputError("grid", f"{self.n_theta}x{self.n_axial}",
+                             "needs at least 2 axial intervals")
+
+    @classmethod
+    def parse(cls, text: str, field: str = "grid") -> Grid:
+        """Grid from text ``"72x24"`` (circumferential x axial)."""
+        try:
+            a, b = str(text).lower().split("x")
+            return cls(int(a), int(b))
+        except ValueError:
+            raise InputError(field, text, "must read NTHETAxNAXIAL, e.g. 72x24") from None
+
+    @cached_property
+    def dtheta(self) -> float:
+        """Circumferential spacing [rad]."""
+        return 2.0 * np.pi / self.n_theta
+
+    @cached_property
+    def theta(self) -> np.ndarray:
+        """Circumferential nodes [rad], shape (n_theta,)."""
+        return np.arange(self.n_theta) * self.dtheta
+
+    @cached_property
+    def theta_face(self) -> np.ndarray:
+        """Circumferential faces i + 1/2 [rad], shape (n_theta,)."""
+        return self.theta + 0.5 * self.dtheta
+
+    @cached_property
+    def s(self) -> np.ndarray:
+        """Axial nodes on the unit interval [-], shape (n_axial + 1,)."""
+        return np.linspace(0.0, 1.0, self.n_axial + 1)
+
+    @cached_property
+    def s_face(self) -> np.ndarray:
+        """Axial faces j + 1/2 on the unit interval [-], shape (n_axial,)."""
+        return 0.5 * (self.s[1:] + self.s[:-1])
+
+    def __hash__(self) -> int:
+        return hash((self.n_theta, self.n_axial))
+
+    def __eq__(self, other: object) -> bool:
+        return (isinstance(other, Grid) and self.n_theta == other.n_theta
+                and self.n_axial == other.n_axial)
+
+
+@dataclass(frozen=True)
+class JournalState:
+    """Position and velocity of the journal at the bearing centre (one step).
+
+    Attributes
+    ----------
+    x, y : float
+        Journal-centre offset at the bearing centre [m].
+    alpha, beta : float
+        Tilt about X and Y [rad].
+    dx, dy : float
+        Rates of x, y [m/s].
+    dalpha, dbeta : float
+        Rates of alpha, beta [rad/s].
+    """
+
+    x: float = 0.0
+    y: float = 0.0
+    alpha: float = 0.0
+    beta: float = 0.0
+    dx: float = 0.0
+    dy: float = 0.0
+    dalpha: float = 0.0
+    dbeta: float = 0.0
+
+    @property
+    def aligned(self) -> bool:
+        """True when the journal is parallel to the bearing and not tilting."""
+        return self.alpha == 0.0 and self.beta == 0.0
+
+    def velocities(self) -> np.ndarray:
+        """Velocity vector (dx, dy, dalpha, dbeta)."""
+        return np.array([self.dx, self.dy, self.dalpha, self.dbeta])
+
+
+def film_thickness(bearing: JournalBearing, state: JournalState, theta: np.ndarray,
+                   zeta: np.ndarray) -> np.ndarray:
+    """Film thickness h(θ, ζ) [m] on the outer product of ``theta`` [rad] and ``zeta`` [m]."""
+    c, s = np.cos(theta)[:, None], np.sin(theta)[:, None]
+    z = np.asarray(zeta)[None, :]
+    return (bearing.clearance - (state.x + z * state.beta) * c
+            - (state.y - z * state.alpha) * s)
+
+
+def squeeze_unit_fields(theta: np.ndarray, zeta: np.ndarray) -> np.ndarray:
+    """∂h/∂t per unit of each velocity in :data:`VELOCITIES`, shape (4, n_θ, n_ζ) [m/unit]."""
+    c, s = np.cos(theta)[:, None], np.sin(theta)[:, None]
+    z = np.asarray(zeta)[None, :]
+    one = np.ones_like(z)
+    return np.stack([-c * one, -s * one, z * s, -z * c])
+
+
+def min_film_thickness(bearing: JournalBearing, state: JournalState) -> float:
+    """Smallest film thickness in the bearing [m] (exact: h is linear in ζ, so at an edge)."""
+    h = bearing.clearance
+    for z in (-0.5 * bearing.length, 0.5 * bearing.length):
+        h = min(h, bearing.clearance - np.hypot(state.x + z * state.beta, state.y - z * state.alpha))
+    return float(h)
+
+
+def zeta_nodes(bearing: JournalBearing, grid: Grid) -> np.ndarray:
+    """Axial node positions ζ [m], shape (n_axial + 1,)."""
+    return (grid.s - 0.5) * bearing.length
+
+
+def feed_line_mask(grid: Grid, state: JournalState) -> np.ndarray:
+    """Interior nodes on the line of maximum film thickness (Raimondi & Boyd's oil feed).
+
+    The feed line is the circumferential node nearest to the direction opposite to the
+    journal offset at the bearing centre.
+    """
+    angle = np.arctan2(-state.y, -state.x) if (state.x or state.y) else np.pi
+    i = int(np.rint((angle % (2 * np.pi)) / grid.dtheta)) % grid.n_theta
+    held = np.zeros((grid.n_theta, grid.n_axial - 1), dtype=bool)
+    held[i, :] = True
+    return held
+
+
+def journal_problem(bearing: JournalBearing, grid: Grid, state: JournalState, omega: float,
+                    viscosity: float, feed: str = "none") -> tuple[FilmProblem, np.ndarray]:
+    """Discrete Reynolds problem of a journal bearing (bearing fixed, journal spinning).
+
+    Parameters
+    ----------
+    bearing, grid, state
+        Geometry, grid and journal state.
+    omega : float
+        Journal speed [rad/s].
+    viscosity : float
+        Dynamic viscosity μ [Pa s].
+    feed : {"none", "hmax"}
+        ``"hmax"`` holds p = 0 along the line of maximum film thickness.
+
+    Returns
+    -------
+    problem : FilmProblem
+        Field 0 at the actual state, fields 1-4 per unit of (dx, dy, dalpha, dbeta).
+    h : ndarray, shape (n_theta, n_axial + 1)
+        Film thickness at the nodes [m].
+    """
+    if feed not in ("none", "hmax"):
+        raise InputError("feed", feed, "must be one of none, hmax")
+    R, L = bearing.radius, bearing.length
+    dth = grid.dtheta
+    dz = L / grid.n_axial
+    z = zeta_nodes(bearing, grid)
+    zf = (grid.s_face - 0.5) * L
+    h = film_thickness(bearing, state, grid.theta, z)
+    if np.any(h <= 0.0):
+        raise InputError("journal position", f"h_min = {h.min():.3g} m",
+                         "the journal touches the bearing (eccentricity must stay below 1)")
+    h_tf = film_thickness(bearing, state, grid.theta_face, z)
+    h_af = film_thickness(bearing, state, grid.theta, zf)
+    # Conductances of the equation scaled by the cell area (Δθ Δζ cancels against R).
+    gt = h_tf**3 / (R * dth) ** 2
+    ga = h_af**3 / dz**2
+    n_t, n_n = h.shape
+    f = np.empty((5, n_t, n_n))
+    dh_dtheta = (h_tf - np.roll(h_tf, 1, axis=0)) / dth
+    unit = squeeze_unit_fields(grid.theta, z)
+    f[1:] = 12.0 * viscosity * unit
+    v = state.velocities()
+    f[0] = 6.0 * viscosity * omega * dh_dtheta + np.tensordot(v, f[1:], axes=1)
+    held = feed_line_mask(grid, state) if feed == "hmax" else np.zeros((n_t, n_n - 2), bool)
+    zero = np.zeros(n_t)
+    return FilmProblem(gt=gt, ga=ga, f=f, p_lo=zero, p_hi=zero, held=held), h

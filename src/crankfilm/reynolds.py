@@ -1,0 +1,292 @@
+"""The finite (2-D) Reynolds solver, shared by the journal bearings and the piston skirt.
+
+The discrete problem on a grid periodic in the circumferential direction and bounded
+axially (edge pressures prescribed) is, at every free interior node,
+
+    sum over the four faces of g (p_neighbour - p) = f,
+
+a finite-volume form of ``div(h^3 grad p) = 6 mu U dh/dx + 12 mu dh/dt`` scaled by the
+cell area. The caller (``crankfilm.film`` for bearings, the piston model for the skirt)
+supplies the face conductances ``g`` and one or more source fields ``f``: field 0 is
+the film at its actual state, the others the responses to unit velocities, which are
+solved on field 0's final cavitation set with the same factorisation (DESIGN.md §8).
+
+Cavitation (DESIGN.md §6): ``"reynolds"`` solves the linear complementarity problem
+``p >= 0, A p - b >= 0, p (A p - b) = 0`` exactly by a primal-dual active-set method on
+a banded Cholesky factorisation; ``"gumbel"`` solves without constraint and clips
+``p < 0`` to 0. Pressures are gauge, cavitation at 0.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Literal
+
+import numpy as np
+
+from crankfilm import _kernels
+from crankfilm.errors import InputError, SolverError
+
+Cavitation = Literal["reynolds", "gumbel"]
+Method = Literal["direct", "sor"]
+CAVITATION_MODELS = ("reynolds", "gumbel")
+METHODS = ("direct", "sor")
+
+
+@dataclass(frozen=True)
+class FilmProblem:
+    """One discrete film problem (all arrays SI, read-only by convention).
+
+    Attributes
+    ----------
+    gt : ndarray, shape (n_t, n_a + 1)
+        Conductance of the circumferential face between ``i`` and ``i + 1``
+        [m^3 / (Pa s) per unit area scaling, consistent with ``f``].
+    ga : ndarray, shape (n_t, n_a)
+        Conductance of the axial face between ``j`` and ``j + 1``.
+    f : ndarray, shape (n_f, n_t, n_a + 1)
+        Source fields at the nodes [Pa * conductance units].
+    p_lo, p_hi : ndarray, shape (n_t,)
+        Edge pressures at ``j = 0`` and ``j = n_a`` [Pa], field 0 only.
+    held : ndarray of bool, shape (n_t, n_a - 1)
+        Interior nodes held at 0 Pa (oil feed line).
+    """
+
+    gt: np.ndarray
+    ga: np.ndarray
+    f: np.ndarray
+    p_lo: np.ndarray
+    p_hi: np.ndarray
+    held: np.ndarray
+
+
+@dataclass(frozen=True)
+class FilmSolution:
+    """Pressure fields of a solved film.
+
+    Attributes
+    ----------
+    p : ndarray, shape (n_t, n_a + 1)
+        Pressure of the actual state [Pa], edges included.
+    dp : ndarray, shape (n_f - 1, n_t, n_a + 1)
+        Pressure per unit of each velocity component on the same cavitation set.
+    cavitated : ndarray of bool, shape (n_t, n_a - 1)
+        Interior nodes where ``p`` is at the cavitation pressure (not held).
+    iterations : int
+        Active-set iterations (``direct``) or sweeps (``sor``).
+    """
+
+    p: np.ndarray
+    dp: np.ndarray
+    cavitated: np.ndarray
+    iterations: int
+    extra: dict = field(default_factory=dict)
+
+
+def check_options(cavitation: str, method: str = "direct") -> None:
+    """Raise :class:`InputError` for an unknown cavitation model or method."""
+    if cavitation not in CAVITATION_MODELS:
+        raise InputError("cavitation", cavitation, f"must be one of {', '.join(CAVITATION_MODELS)}")
+    if method not in METHODS:
+        raise InputError("method", method, f"must be one of {', '.join(METHODS)}")
+
+
+def solve(
+    problem: FilmProblem,
+    cavitation: Cavitation = "reynolds",
+    method: Method = "direct",
+    warm: FilmSolution | None = None,
+    *,
+    max_iter: int = 60,
+    sor_omega: float = 1.9,
+    sor_tol: float = 1e-9,
+    sor_max_sweeps: int = 200_000,
+    where: str = "film",
+) -> FilmSolution:
+    """Solve a film problem.
+
+    Parameters
+    ----------
+    problem
+        The discrete problem.
+    cavitation
+        ``"reynolds"`` (exact complementarity) or ``"gumbel"`` (half-Sommerfeld).
+    method
+        ``"direct"`` (active set on a banded Cholesky factorisation) or ``"sor"``
+        (projected SOR, the paper's method; slow, for cross-checks only).
+    warm
+        A previous solution on the same grid: its cavitation set (``direct``) or its
+        pressure (``sor``) is the starting point.
+    where
+        Text naming the film and the instant, used in error messages.
+
+    Returns
+    -------
+    FilmSolution
+
+    Raises
+    ------
+    SolverError
+        If the active set does not settle or the matrix is not positive definite.
+    """
+    check_options(cavitation, method)
+    n_f, n_t, n_nodes = problem.f.shape
+    shape_int = (n_t, n_nodes - 2)
+    complementarity = cavitation == "reynolds"
+    if method == "sor":
+        return _solve_sor(problem, complementarity, warm, sor_omega, sor_tol, sor_max_sweeps,
+                          where)
+    if complementarity:
+        cav = (warm.cavitated.copy() if warm is not None and warm.cavitated.shape == shape_int
+               else np.zeros(shape_int, dtype=bool))
+        cav &= ~problem.held
+        out, it, status = _kernels.solve_film(problem.gt, problem.ga, problem.f, problem.p_lo,
+                                              problem.p_hi, problem.held, cav, True, max_iter)
+    else:
+        # Half-Sommerfeld: unconstrained field 0, then the unit fields on its positive set.
+        cav = np.zeros(shape_int, dtype=bool)
+        out, it, status = _kernels.solve_film(problem.gt, problem.ga, problem.f[:1],
+                                              problem.p_lo, problem.p_hi, problem.held, cav,
+                                              False, 1)
+        if status == _kernels.OK and n_f > 1:
+            cav = (out[0, :, 1:-1] < 0.0) & ~problem.held
+            full, _, status = _kernels.solve_film(problem.gt, problem.ga, problem.f,
+                                                  problem.p_lo, problem.p_hi, problem.held,
+                                                  cav, False, 1)
+            full[0] = np.maximum(out[0], 0.0)
+            out = full
+        else:
+            out[0] = np.maximum(out[0], 0.0)
+            cav = out[0, :, 1:-1] <= 0.0
+    if status != _kernels.OK:
+        raise SolverError(
+            f"{where}: Reynolds solver did not converge (cavitation set still changing after "
+            f"{it} active-set iterations, or the film matrix lost positive definiteness)"
+        )
+    return FilmSolution(p=out[0], dp=out[1:], cavitated=cav & ~problem.held, iterations=int(it))
+
+
+def _solve_sor(problem, complementarity, warm, omega, tol, max_sweeps, where) -> FilmSolution:
+    n_f, n_t, n_nodes = problem.f.shape
+    p = (warm.p.copy() if warm is not None and warm.p.shape == (n_t, n_nodes)
+         else np.zeros((n_t, n_nodes)))
+    sweeps, status = _kernels.sor_film(problem.gt, problem.ga, problem.f[0], problem.p_lo,
+                                       problem.p_hi, problem.held, complementarity, omega, tol,
+                                       max_sweeps, p)
+    if status != _kernels.OK:
+        raise SolverError(f"{where}: SOR did not converge in {sweeps} sweeps")
+    if not complementarity:
+        p = np.maximum(p, 0.0)
+    cav = (p[:, 1:-1] <= 0.0) & ~problem.held
+    dp = np.zeros((n_f - 1, n_t, n_nodes))
+    for k in range(1, n_f):
+        held_k = problem.held | cav
+        pk = np.zeros((n_t, n_nodes))
+        zero = np.zeros(n_t)
+        _, st = _kernels.sor_film(problem.gt, problem.ga, problem.f[k], zero, zero, held_k,
+                                  False, omega, tol, max_sweeps, pk)
+        if st != _kernels.OK:
+            raise SolverError(f"{where}: SOR did not converge for unit field {k}")
+        dp[k - 1] = pk
+    return FilmSolution(p=p, dp=dp, cavitated=cav, iterations=int(sweeps))
+
+
+# --------------------------------------------------------------------------------------
+# Pure-numpy twin (scipy.sparse), used by the tests to check the compiled kernels.
+# --------------------------------------------------------------------------------------
+
+
+def assemble_sparse(problem: FilmProblem, fixed: np.ndarray):
+    """Sparse matrix and right-hand sides of the problem with the nodes ``fixed`` at 0.
+
+    Returns
+    -------
+    A : scipy.sparse.csr_matrix, shape (n, n) with n = n_t (n_a - 1)
+    b : ndarray, shape (n, n_f)
+    """
+    import scipy.sparse as sp
+
+    gt, ga, f = problem.gt, problem.ga, problem.f
+    n_f, n_t, n_nodes = f.shape
+    n_j = n_nodes - 2
+    idx = np.arange(n_t * n_j).reshape(n_t, n_j)
+    jj = np.arange(1, n_j + 1)
+    g_e = gt[:, jj]
+    g_w = np.roll(gt, 1, axis=0)[:, jj]
+    g_n = ga[:, jj]
+    g_s = ga[:, jj - 1]
+    diag = g_e + g_w + g_n + g_s
+    rows = [idx.ravel()]
+    cols = [idx.ravel()]
+    vals = [diag.ravel()]
+    for nb, g in ((np.roll(idx, -1, axis=0), g_e), (np.roll(idx, 1, axis=0), g_w)):
+        rows.append(idx.ravel())
+        cols.append(nb.ravel())
+        vals.append(-g.ravel())
+    rows.append(idx[:, :-1].ravel())
+    cols.append(idx[:, 1:].ravel())
+    vals.append(-g_n[:, :-1].ravel())
+    rows.append(idx[:, 1:].ravel())
+    cols.append(idx[:, :-1].ravel())
+    vals.append(-g_s[:, 1:].ravel())
+    r = np.concatenate(rows)
+    c = np.concatenate(cols)
+    v = np.concatenate(vals)
+    b = -f[:, :, 1:-1].reshape(n_f, -1).T.copy()
+    b[idx[:, 0], 0] += ga[:, 0] * problem.p_lo
+    b[idx[:, -1], 0] += ga[:, -1] * problem.p_hi
+    fx = fixed.ravel()
+    keep = ~(fx[r] | fx[c])
+    r, c, v = r[keep], c[keep], v[keep]
+    r = np.concatenate([r, np.flatnonzero(fx)])
+    c = np.concatenate([c, np.flatnonzero(fx)])
+    v = np.concatenate([v, np.ones(fx.sum())])
+    b[fx] = 0.0
+    n = n_t * n_j
+    return sp.csr_matrix((v, (r, c)), shape=(n, n)), b
+
+
+def solve_reference(problem: FilmProblem, cavitation: Cavitation = "reynolds",
+                    max_iter: int = 100) -> FilmSolution:
+    """Same answer as :func:`solve` (``direct``), by sparse LU and a plain numpy active set."""
+    import scipy.sparse.linalg as sla
+
+    n_f, n_t, n_nodes = problem.f.shape
+    n_j = n_nodes - 2
+    held = problem.held.ravel()
+    cav = np.zeros_like(held)
+    A_full, b_full = assemble_sparse(problem, held)
+
+    def full_p(x):
+        p = np.empty((n_t, n_nodes))
+        p[:, 0] = problem.p_lo
+        p[:, -1] = problem.p_hi
+        p[:, 1:-1] = x.reshape(n_t, n_j)
+        return p
+
+    it = 0
+    for it in range(1, max_iter + 1):
+        A, b = assemble_sparse(problem, held | cav)
+        x = sla.spsolve(A.tocsc(), b[:, 0])
+        if cavitation == "gumbel":
+            cav = (x < 0.0) & ~held
+            break
+        lam = A_full @ x - b_full[:, 0]
+        new = np.where(cav, lam > 0.0, x < 0.0) & ~held
+        # Tiny values of either sign are at the boundary of the set; keep them as they are.
+        scale = np.abs(x).max()
+        new = np.where(np.abs(x) <= 1e-13 * scale, cav, new) if cav.any() else new
+        if np.array_equal(new, cav):
+            break
+        cav = new
+    A, b = assemble_sparse(problem, held | cav)
+    X = sla.spsolve(A.tocsc(), b)
+    X = X.reshape(-1, n_f) if X.ndim == 1 else X
+    p0 = np.maximum(full_p(X[:, 0]), 0.0) if cavitation == "reynolds" else None
+    if cavitation == "gumbel":
+        A0, b0 = assemble_sparse(problem, held)
+        p0 = np.maximum(full_p(sla.spsolve(A0.tocsc(), b0[:, 0])), 0.0)
+    dp = np.zeros((n_f - 1, n_t, n_nodes))
+    for k in range(1, n_f):
+        dp[k - 1, :, 1:-1] = X[:, k].reshape(n_t, n_j)
+    return FilmSolution(p=p0, dp=dp, cavitated=cav.reshape(n_t, n_j), iterations=it)
