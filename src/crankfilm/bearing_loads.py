@@ -135,12 +135,17 @@ def bearing_loads(sol: FilmSolution, h: np.ndarray, bearing: JournalBearing, gri
 
 
 def circumferential_flow(sol: FilmSolution, h: np.ndarray, bearing: JournalBearing, grid: Grid,
-                         omega: float, viscosity: float, i: int) -> float:
-    """Volume flow [m³/s] in the direction of rotation across the face between nodes i, i+1."""
+                         omega: float, viscosity: float, i: int,
+                         pressure_flow: bool = True) -> float:
+    """Volume flow [m³/s] in the direction of rotation across the face between nodes i, i+1.
+
+    ``pressure_flow=False`` keeps the Couette part only, as the short-bearing model
+    (which neglects circumferential pressure flow) must.
+    """
     R = bearing.radius
     dth, wz = _weights(grid, bearing)
     ip = (i + 1) % grid.n_theta
     hf = 0.5 * (h[i] + h[ip])
     dp = (sol.p[ip] - sol.p[i]) / dth
-    q = omega * R * hf / 2.0 - hf**3 / (12.0 * viscosity * R) * dp
+    q = omega * R * hf / 2.0 - (hf**3 / (12.0 * viscosity * R) * dp if pressure_flow else 0.0)
     return float(q @ wz)

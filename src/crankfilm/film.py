@@ -76,10 +76,13 @@ class Grid:
     def parse(cls, text: str, field: str = "grid") -> Grid:
         """Grid from text ``"72x24"`` (circumferential x axial)."""
         try:
-            a, b = str(text).lower().split("x")
-            return cls(int(a), int(b))
+            a, b = (int(v) for v in str(text).lower().split("x"))
         except ValueError:
             raise InputError(field, text, "must read NTHETAxNAXIAL, e.g. 72x24") from None
+        try:
+            return cls(a, b)
+        except InputError as exc:
+            raise InputError(field, text, exc.why) from None
 
     @cached_property
     def dtheta(self) -> float:

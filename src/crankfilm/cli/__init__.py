@@ -16,6 +16,13 @@ app = typer.Typer(
     add_completion=False,
 )
 
+
+
+@app.callback()
+def _root() -> None:
+    """Lubricated piston and crankshaft of small reciprocating compressors."""
+
+
 # Command modules register themselves on ``app`` when imported.
 from crankfilm.cli import bearing as _bearing  # noqa: E402,F401
 

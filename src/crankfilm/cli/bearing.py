@@ -1,0 +1,135 @@
+"""``crankfilm bearing``: the steady journal-bearing calculator."""
+
+from __future__ import annotations
+
+import json
+from typing import Annotated
+
+import typer
+
+from crankfilm.cli import app
+from crankfilm.errors import InputError
+
+_DIMENSIONAL = ("radius", "length", "clearance", "viscosity", "speed", "load")
+_UNITS = {"radius": "m", "length": "m", "clearance": "m", "viscosity": "Pa*s",
+          "speed": "rad/s", "load": "N"}
+
+
+def _choice(name: str, value: str, allowed: tuple[str, ...]) -> str:
+    if value not in allowed:
+        raise InputError(f"--{name}", value, f"must be one of {', '.join(allowed)}")
+    return value
+
+
+@app.command()
+def bearing(
+    l_over_d: Annotated[float | None, typer.Option(help="Length-to-diameter ratio L/D [-].")] = None,
+    eccentricity: Annotated[float | None, typer.Option(help="Eccentricity ratio e/C [-].")] = None,
+    radius: Annotated[str | None, typer.Option(help="Journal radius, e.g. 8mm.")] = None,
+    length: Annotated[str | None, typer.Option(help="Bearing length, e.g. 19.5mm.")] = None,
+    clearance: Annotated[str | None, typer.Option(help="Radial clearance, e.g. 11um.")] = None,
+    viscosity: Annotated[str | None, typer.Option(help='Oil viscosity, e.g. "5 mPa*s".')] = None,
+    speed: Annotated[str | None, typer.Option(help="Shaft speed, e.g. 3570rpm.")] = None,
+    load: Annotated[str | None, typer.Option(help="Steady load, e.g. 800N.")] = None,
+    model: Annotated[str, typer.Option(help="finite | short")] = "finite",
+    cavitation: Annotated[str, typer.Option(help="reynolds | gumbel")] = "reynolds",
+    feed: Annotated[str, typer.Option(
+        help="hmax: oil fed at 0 Pa on the line of maximum film (Raimondi & Boyd) | none")] = "hmax",
+    grid: Annotated[str, typer.Option(help="Grid NTHETAxNAXIAL.")] = "72x24",
+    as_json: Annotated[bool, typer.Option("--json", help="Print one JSON object.")] = False,
+) -> None:
+    """Steady, aligned journal bearing.
+
+    Dimensionless mode (--l-over-d and --eccentricity) prints the Raimondi–Boyd
+    quantities; dimensional mode (--radius --length --clearance --viscosity --speed
+    --load) finds the equilibrium under the load and prints its film numbers.
+    """
+    import numpy as np
+
+    from crankfilm import steady
+    from crankfilm.bearing import MODELS
+    from crankfilm.bearing_loads import M3S_TO_CM3H
+    from crankfilm.film import Grid, JournalBearing
+    from crankfilm.reynolds import CAVITATION_MODELS
+    from crankfilm.units import parse_quantity
+
+    _choice("model", model, MODELS)
+    _choice("cavitation", cavitation, CAVITATION_MODELS)
+    _choice("feed", feed, ("hmax", "none"))
+    g = Grid.parse(grid, "--grid")
+    dims = {k: v for k, v in zip(_DIMENSIONAL, (radius, length, clearance, viscosity, speed,
+                                                 load), strict=True) if v is not None}
+    if l_over_d is not None or eccentricity is not None:
+        if dims:
+            raise InputError(f"--{next(iter(dims))}", dims[next(iter(dims))],
+                             "dimensional options cannot be mixed with --l-over-d/--eccentricity")
+        if l_over_d is None or eccentricity is None:
+            missing = "--l-over-d" if l_over_d is None else "--eccentricity"
+            raise InputError(missing, "missing", "dimensionless mode needs both --l-over-d "
+                             "and --eccentricity")
+        out = steady.dimensionless(l_over_d, eccentricity, model, cavitation, feed, g)
+        if as_json:
+            typer.echo(json.dumps(out))
+            return
+        _table("Raimondi–Boyd quantities", [
+            ("model", out["model"], ""), ("L/D", f"{out['l_over_d']:g}", ""),
+            ("eccentricity ratio ε", f"{out['eccentricity']:g}", ""),
+            ("Sommerfeld number S", f"{out['sommerfeld']:.4g}", ""),
+            ("attitude angle", f"{out['attitude_deg']:.2f}", "deg"),
+            ("friction variable (R/C) f", f"{out['friction_variable']:.4g}", ""),
+            ("flow variable Q/(RCNL)", f"{out['flow_variable']:.4g}", ""),
+            ("side-flow ratio Qs/Q", f"{out['side_flow_ratio']:.4f}", ""),
+            ("P/p_max", f"{out['p_over_pmax']:.4f}", ""),
+            ("h_min/C", f"{out['min_film_ratio']:.4f}", ""),
+        ])
+        return
+    if not dims:
+        raise InputError("--l-over-d", "missing", "give --l-over-d and --eccentricity, or "
+                         "--radius --length --clearance --viscosity --speed --load")
+    missing = [k for k in _DIMENSIONAL if k not in dims]
+    if missing:
+        raise InputError(f"--{missing[0]}", "missing",
+                         "dimensional mode needs " + " ".join(f"--{k}" for k in _DIMENSIONAL))
+    si = {k: parse_quantity(v, _UNITS[k], f"--{k}") for k, v in dims.items()}
+    for k, v in si.items():
+        if not np.isfinite(v) or v <= 0.0:
+            raise InputError(f"--{k}", dims[k], "must be positive")
+    if si["clearance"] >= 0.1 * si["radius"]:
+        raise InputError("--clearance", dims["clearance"],
+                         f"must be below a tenth of the radius ({0.1 * si['radius'] * 1e6:g} um)")
+    jb = JournalBearing(si["radius"], si["length"], si["clearance"])
+    eq = steady.equilibrium(jb, si["speed"], si["viscosity"], si["load"], model, cavitation,
+                            feed, g)
+    ld = eq.film.loads
+    out = {
+        "eccentricity": eq.eccentricity,
+        "attitude_deg": eq.attitude_deg,
+        "min_film_um": ld.min_film * 1e6,
+        "max_pressure_MPa": ld.max_pressure * 1e-6,
+        "power_W": ld.power,
+        "leakage_cm3_per_h": ld.leakage * M3S_TO_CM3H,
+    }
+    if as_json:
+        typer.echo(json.dumps(out))
+        return
+    _table(f"Equilibrium under {si['load']:g} N ({model} model)", [
+        ("eccentricity ratio ε", f"{out['eccentricity']:.4f}", ""),
+        ("attitude angle", f"{out['attitude_deg']:.2f}", "deg"),
+        ("minimum film", f"{out['min_film_um']:.3f}", "µm"),
+        ("peak pressure", f"{out['max_pressure_MPa']:.3f}", "MPa"),
+        ("friction power", f"{out['power_W']:.3f}", "W"),
+        ("side leakage", f"{out['leakage_cm3_per_h']:.2f}", "cm³/h"),
+    ])
+
+
+def _table(title: str, rows: list[tuple[str, str, str]]) -> None:
+    from rich.console import Console
+    from rich.table import Table
+
+    t = Table(title=title)
+    t.add_column("quantity")
+    t.add_column("value", justify="right")
+    t.add_column("unit")
+    for r in rows:
+        t.add_row(*r)
+    Console().print(t)
