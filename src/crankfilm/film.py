@@ -173,7 +173,8 @@ def min_film_thickness(bearing: JournalBearing, state: JournalState) -> float:
     """Smallest film thickness in the bearing [m] (exact: h is linear in ζ, so at an edge)."""
     h = bearing.clearance
     for z in (-0.5 * bearing.length, 0.5 * bearing.length):
-        h = min(h, bearing.clearance - np.hypot(state.x + z * state.beta, state.y - z * state.alpha))
+        off = np.hypot(state.x + z * state.beta, state.y - z * state.alpha)
+        h = min(h, bearing.clearance - off)
     return float(h)
 
 

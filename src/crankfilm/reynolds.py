@@ -137,27 +137,25 @@ def solve(
         return _solve_sor(problem, complementarity, warm, sor_omega, sor_tol, sor_max_sweeps,
                           where)
     if complementarity:
-        cav = (warm.cavitated.copy() if warm is not None and warm.cavitated.shape == shape_int
-               else np.zeros(shape_int, dtype=bool))
+        if warm is not None and warm.cavitated.shape == shape_int:
+            cav = warm.cavitated.copy()
+        else:
+            # Cold start: cavitate where the film generates suction (source > 0), which is
+            # close to the final set and saves most active-set iterations.
+            cav = problem.f[0, :, 1:-1] > 0.0
         cav &= ~problem.held
         out, it, status = _kernels.solve_film(problem.gt, problem.ga, problem.f, problem.p_lo,
                                               problem.p_hi, problem.held, cav, True, max_iter)
     else:
-        # Half-Sommerfeld: unconstrained field 0, then the unit fields on its positive set.
+        # Half-Sommerfeld: p = max(p_lin, 0) of the unconstrained linear solution, so every
+        # field comes from one factorisation and the unit fields are masked to p > 0.
         cav = np.zeros(shape_int, dtype=bool)
-        out, it, status = _kernels.solve_film(problem.gt, problem.ga, problem.f[:1],
-                                              problem.p_lo, problem.p_hi, problem.held, cav,
-                                              False, 1)
-        if status == _kernels.OK and n_f > 1:
-            cav = (out[0, :, 1:-1] < 0.0) & ~problem.held
-            full, _, status = _kernels.solve_film(problem.gt, problem.ga, problem.f,
-                                                  problem.p_lo, problem.p_hi, problem.held,
-                                                  cav, False, 1)
-            full[0] = np.maximum(out[0], 0.0)
-            out = full
-        else:
-            out[0] = np.maximum(out[0], 0.0)
-            cav = out[0, :, 1:-1] <= 0.0
+        out, it, status = _kernels.solve_film(problem.gt, problem.ga, problem.f, problem.p_lo,
+                                              problem.p_hi, problem.held, cav, False, 1)
+        positive = out[0] > 0.0
+        out[0] = np.where(positive, out[0], 0.0)
+        out[1:] *= positive
+        cav = ~positive[:, 1:-1]
     if status != _kernels.OK:
         raise SolverError(
             f"{where}: Reynolds solver did not converge (cavitation set still changing after "
@@ -179,15 +177,16 @@ def _solve_sor(problem, complementarity, warm, omega, tol, max_sweeps, where) ->
         p = np.maximum(p, 0.0)
     cav = (p[:, 1:-1] <= 0.0) & ~problem.held
     dp = np.zeros((n_f - 1, n_t, n_nodes))
+    # Unit fields: on the cavitation set (Reynolds), or unconstrained then masked (Gümbel).
+    held_k = problem.held | cav if complementarity else problem.held
     for k in range(1, n_f):
-        held_k = problem.held | cav
         pk = np.zeros((n_t, n_nodes))
         zero = np.zeros(n_t)
         _, st = _kernels.sor_film(problem.gt, problem.ga, problem.f[k], zero, zero, held_k,
                                   False, omega, tol, max_sweeps, pk)
         if st != _kernels.OK:
             raise SolverError(f"{where}: SOR did not converge for unit field {k}")
-        dp[k - 1] = pk
+        dp[k - 1] = pk if complementarity else pk * (p > 0.0)
     return FilmSolution(p=p, dp=dp, cavitated=cav, iterations=int(sweeps))
 
 
@@ -265,7 +264,7 @@ def solve_reference(problem: FilmProblem, cavitation: Cavitation = "reynolds",
         return p
 
     it = 0
-    for it in range(1, max_iter + 1):
+    for it in range(1, max_iter + 1):  # noqa: B007 (it is reported)
         A, b = assemble_sparse(problem, held | cav)
         x = sla.spsolve(A.tocsc(), b[:, 0])
         if cavitation == "gumbel":
@@ -275,17 +274,18 @@ def solve_reference(problem: FilmProblem, cavitation: Cavitation = "reynolds",
         new = np.where(cav, lam > 0.0, x < 0.0) & ~held
         # Tiny values of either sign are at the boundary of the set; keep them as they are.
         scale = np.abs(x).max()
-        new = np.where(np.abs(x) <= 1e-13 * scale, cav, new) if cav.any() else new
+        new = np.where(~cav & (np.abs(x) <= 1e-13 * scale), False, new)
         if np.array_equal(new, cav):
             break
         cav = new
-    A, b = assemble_sparse(problem, held | cav)
+    fixed = held | cav if cavitation == "reynolds" else held
+    A, b = assemble_sparse(problem, fixed)
     X = sla.spsolve(A.tocsc(), b)
     X = X.reshape(-1, n_f) if X.ndim == 1 else X
-    p0 = np.maximum(full_p(X[:, 0]), 0.0) if cavitation == "reynolds" else None
+    p_lin = full_p(X[:, 0])
+    p0 = np.maximum(p_lin, 0.0)
     if cavitation == "gumbel":
-        A0, b0 = assemble_sparse(problem, held)
-        p0 = np.maximum(full_p(sla.spsolve(A0.tocsc(), b0[:, 0])), 0.0)
+        X = X * (X[:, :1] > 0.0)
     dp = np.zeros((n_f - 1, n_t, n_nodes))
     for k in range(1, n_f):
         dp[k - 1, :, 1:-1] = X[:, k].reshape(n_t, n_j)

@@ -148,7 +148,7 @@ def equilibrium(bearing: JournalBearing, omega: float, viscosity: float, load: f
     ang0 = -0.5 * np.pi + att0
     xy = eps0 * C * np.array([np.cos(ang0), np.sin(ang0)])
     warm = None
-    for it in range(1, 41):
+    for it in range(1, 41):  # noqa: B007 (it is reported)
         st = JournalState(x=xy[0], y=xy[1])
         bf = solve_bearing(bearing, grid, st, omega, viscosity, model, cavitation, feed,
                            warm=warm and warm.solution, where="steady bearing")

@@ -23,18 +23,21 @@ def _choice(name: str, value: str, allowed: tuple[str, ...]) -> str:
 
 @app.command()
 def bearing(
-    l_over_d: Annotated[float | None, typer.Option(help="Length-to-diameter ratio L/D [-].")] = None,
+    l_over_d: Annotated[float | None,
+                        typer.Option(help="Length-to-diameter ratio L/D [-].")] = None,
     eccentricity: Annotated[float | None, typer.Option(help="Eccentricity ratio e/C [-].")] = None,
     radius: Annotated[str | None, typer.Option(help="Journal radius, e.g. 8mm.")] = None,
     length: Annotated[str | None, typer.Option(help="Bearing length, e.g. 19.5mm.")] = None,
     clearance: Annotated[str | None, typer.Option(help="Radial clearance, e.g. 11um.")] = None,
-    viscosity: Annotated[str | None, typer.Option(help='Oil viscosity, e.g. "5 mPa*s".')] = None,
+    viscosity: Annotated[str | None,
+                         typer.Option(help='Oil viscosity, e.g. "5 mPa*s".')] = None,
     speed: Annotated[str | None, typer.Option(help="Shaft speed, e.g. 3570rpm.")] = None,
     load: Annotated[str | None, typer.Option(help="Steady load, e.g. 800N.")] = None,
     model: Annotated[str, typer.Option(help="finite | short")] = "finite",
     cavitation: Annotated[str, typer.Option(help="reynolds | gumbel")] = "reynolds",
     feed: Annotated[str, typer.Option(
-        help="hmax: oil fed at 0 Pa on the line of maximum film (Raimondi & Boyd) | none")] = "hmax",
+        help="hmax: oil fed at 0 Pa on the line of maximum film (Raimondi & Boyd) | none",
+    )] = "hmax",
     grid: Annotated[str, typer.Option(help="Grid NTHETAxNAXIAL.")] = "72x24",
     as_json: Annotated[bool, typer.Option("--json", help="Print one JSON object.")] = False,
 ) -> None:

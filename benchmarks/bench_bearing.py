@@ -1,0 +1,95 @@
+"""Time one steady journal-bearing solve per model and method; print medians.
+
+Run: ``python benchmarks/bench_bearing.py [--grid 72x24] [--repeat 200]``
+
+* cold: a fresh solve with no previous solution;
+* warm: the journal moved by 1e-3 C (one time step of a dynamic run) and solved from the
+  previous solution (its cavitation set for ``direct``, its pressure for ``sor``);
+* the SOR reference runs to the tolerance at which its load agrees with the direct
+  solver's to 1e-4 (equal accuracy), and the speed-up is quoted against it.
+
+The film problem is built inside the timed region: it is part of every step's cost.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import time
+
+import numpy as np
+
+from crankfilm.bearing import solve_bearing
+from crankfilm.film import Grid, JournalBearing, JournalState
+
+
+def _median_ms(fn, repeat: int) -> float:
+    fn()  # compile / warm caches
+    ts = []
+    for _ in range(repeat):
+        t = time.perf_counter()
+        fn()
+        ts.append(time.perf_counter() - t)
+    return 1e3 * statistics.median(ts)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--grid", default="72x24")
+    ap.add_argument("--repeat", type=int, default=200)
+    args = ap.parse_args()
+    grid = Grid.parse(args.grid)
+    b = JournalBearing(8e-3, 19.5e-3, 11e-6)
+    omega, mu = 3570 * 2 * np.pi / 60, 5e-3
+    st = JournalState(x=0.6 * b.clearance * np.cos(-0.8), y=0.6 * b.clearance * np.sin(-0.8),
+                      dx=0.01, dy=-0.02)
+    st2 = JournalState(x=st.x + 1e-3 * b.clearance, y=st.y, dx=st.dx, dy=st.dy)
+    rows = []
+    for model in ("finite", "short"):
+        for cav in ("reynolds", "gumbel"):
+            ref = solve_bearing(b, grid, st, omega, mu, model, cav)
+            cold = _median_ms(lambda m=model, c=cav: solve_bearing(b, grid, st, omega, mu, m, c),
+                              args.repeat)
+            warm = _median_ms(lambda m=model, c=cav, r=ref: solve_bearing(
+                b, grid, st2, omega, mu, m, c, warm=r.solution), args.repeat)
+            rows.append((model, "direct" if model == "finite" else "closed form", cav, cold, warm,
+                         ref.solution.iterations))
+    direct = solve_bearing(b, grid, st, omega, mu, "finite", "reynolds")
+    f_ref = np.hypot(*direct.loads.force)
+    tol = 1e-6
+    while True:
+        from crankfilm import reynolds
+
+        s = solve_bearing(b, grid, st, omega, mu, "finite", "reynolds", method="sor")
+        if abs(np.hypot(*s.loads.force) / f_ref - 1) <= 1e-4 or tol < 1e-13:
+            break
+        tol *= 0.1
+    from crankfilm.film import journal_problem
+
+    prob, _ = journal_problem(b, grid, st, omega, mu)
+
+    def sor_cold():
+        reynolds.solve(prob, "reynolds", "sor", sor_tol=tol)
+
+    prob2, _ = journal_problem(b, grid, st2, omega, mu)
+    prev = reynolds.solve(prob, "reynolds", "sor", sor_tol=tol)
+
+    def sor_warm():
+        reynolds.solve(prob2, "reynolds", "sor", warm=prev, sor_tol=tol)
+
+    n = max(5, args.repeat // 20)
+    sor_c, sor_w = _median_ms(sor_cold, n), _median_ms(sor_warm, n)
+    # SOR timed on the bare solve (no unit fields, no loads): a lower bound of its cost.
+    rows.append(("finite", f"sor (tol {tol:.0e})", "reynolds", sor_c, sor_w, prev.iterations))
+    print(f"grid {grid.n_theta}x{grid.n_axial}, median of {args.repeat} runs [ms]")
+    print(f"{'model':8s} {'method':18s} {'cavitation':10s} {'cold':>8s} {'warm':>8s} {'iter':>6s}")
+    for r in rows:
+        print(f"{r[0]:8s} {r[1]:18s} {r[2]:10s} {r[3]:8.3f} {r[4]:8.3f} {r[5]:6d}")
+    d_cold = rows[0][3]
+    d_warm = rows[0][4]
+    print(f"speed-up of direct over SOR at equal accuracy: cold {sor_c / d_cold:.0f}x, "
+          f"warm {sor_w / d_warm:.0f}x")
+
+
+if __name__ == "__main__":
+    main()
