@@ -145,27 +145,22 @@ def _cholesky_band(a, band):
 
 @njit(cache=True, fastmath=True)
 def _solve_band(a, band, x):
-    """Solve ``U^T U y = x`` in place for each column of ``x`` (shape (n, nrhs))."""
+    """Solve ``U^T U y = x`` in place for each row of ``x`` (shape (nrhs, n))."""
     n = a.shape[0]
-    nr = x.shape[1]
-    for r in range(n):
-        d = a[r, 0]
-        for c in range(nr):
-            x[r, c] /= d
-        mmax = min(band, n - 1 - r)
-        for m in range(1, mmax + 1):
-            u = a[r, m]
-            for c in range(nr):
-                x[r + m, c] -= u * x[r, c]
-    for r in range(n - 1, -1, -1):
-        mmax = min(band, n - 1 - r)
-        for m in range(1, mmax + 1):
-            u = a[r, m]
-            for c in range(nr):
-                x[r, c] -= u * x[r + m, c]
-        d = a[r, 0]
-        for c in range(nr):
-            x[r, c] /= d
+    for c in range(x.shape[0]):
+        xc = x[c]
+        for r in range(n):
+            v = xc[r] / a[r, 0]
+            xc[r] = v
+            mmax = min(band, n - 1 - r)
+            for m in range(1, mmax + 1):
+                xc[r + m] -= a[r, m] * v
+        for r in range(n - 1, -1, -1):
+            mmax = min(band, n - 1 - r)
+            s = xc[r]
+            for m in range(1, mmax + 1):
+                s -= a[r, m] * xc[r + m]
+            xc[r] = s / a[r, 0]
 
 
 @njit(cache=True)
@@ -174,7 +169,7 @@ def _rhs(gt, ga, f, p_lo, p_hi, pos, count, fields):
     n_t = gt.shape[0]
     n_j = pos.shape[1]
     n_a = n_j + 1
-    b = np.zeros((count, fields.shape[0]))
+    b = np.zeros((fields.shape[0], count))
     for i in range(n_t):
         for jj in range(n_j):
             p = pos[i, jj]
@@ -183,12 +178,12 @@ def _rhs(gt, ga, f, p_lo, p_hi, pos, count, fields):
             j = jj + 1
             for c in range(fields.shape[0]):
                 k = fields[c]
-                b[p, c] = -f[k, i, j]
+                b[c, p] = -f[k, i, j]
                 if k == 0:
                     if j == 1:
-                        b[p, c] += ga[i, 0] * p_lo[i]
+                        b[c, p] += ga[i, 0] * p_lo[i]
                     if j == n_a - 1:
-                        b[p, c] += ga[i, n_a - 1] * p_hi[i]
+                        b[c, p] += ga[i, n_a - 1] * p_hi[i]
     return b
 
 
@@ -198,7 +193,7 @@ def _scatter(x, pos, out, k, c):
     for i in range(n_t):
         for jj in range(n_j):
             p = pos[i, jj]
-            out[k, i, jj + 1] = x[p, c] if p >= 0 else 0.0
+            out[k, i, jj + 1] = x[c, p] if p >= 0 else 0.0
 
 
 @njit(cache=True)
@@ -305,6 +300,7 @@ def solve_film(gt, ga, f, p_lo, p_hi, held, cav, complementarity, max_iter):
             status = OK
             break
     if status == OK and n_f > 1:
+        # The unit-velocity fields on the final set, with the final factorisation.
         fields = np.arange(1, n_f)
         x = _rhs(gt, ga, f, p_lo, p_hi, pos, count, fields)
         _solve_band(a, band, x)

@@ -158,5 +158,6 @@ def test_reynolds_pressure_is_nonnegative_and_film_force_is_finite(ex, ey, vx, v
     bf = solve_bearing(main_bearing, Grid(36, 12), s, OMEGA, MU)
     assert bf.solution.p.min() >= 0.0
     assert np.all(np.isfinite(bf.loads.force)) and np.all(np.isfinite(bf.loads.jacobian))
-    # work done by the film on a squeezing journal is never positive (it only dissipates)
-    assert np.dot(bf.loads.force, [vx, vy]) <= 1e-12 * (1 + np.abs(bf.loads.force).sum())
+    # a pure squeeze film (no spin) only dissipates: its force never does positive work
+    sq = solve_bearing(main_bearing, Grid(36, 12), s, 0.0, MU)
+    assert np.dot(sq.loads.force, [vx, vy]) <= 1e-12 * (1 + np.abs(sq.loads.force).sum())

@@ -25,6 +25,8 @@ def _root() -> None:
 
 # Command modules register themselves on ``app`` when imported.
 from crankfilm.cli import bearing as _bearing  # noqa: E402,F401
+from crankfilm.cli import case as _case  # noqa: E402,F401
+from crankfilm.cli import loads as _loads  # noqa: E402,F401
 
 
 def main() -> None:
