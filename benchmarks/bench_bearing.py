@@ -5,8 +5,10 @@ Run: ``python benchmarks/bench_bearing.py [--grid 72x24] [--repeat 200]``
 * cold: a fresh solve with no previous solution;
 * warm: the journal moved by 1e-3 C (one time step of a dynamic run) and solved from the
   previous solution (its cavitation set for ``direct``, its pressure for ``sor``);
-* the SOR reference runs to the tolerance at which its load agrees with the direct
-  solver's to 1e-4 (equal accuracy), and the speed-up is quoted against it.
+* the SOR reference (``method="sor"``) runs to the loosest tolerance at which its film
+  force and damping matrix agree with the direct solver's to 1e-4 (equal accuracy), and
+  the speed-up is quoted against it. Both produce the same outputs: the pressure and the
+  four unit-velocity fields that give the damping matrix.
 
 The film problem is built inside the timed region: it is part of every step's cost.
 """
@@ -54,41 +56,38 @@ def main() -> None:
                 b, grid, st2, omega, mu, m, c, warm=r.solution), args.repeat)
             rows.append((model, "direct" if model == "finite" else "closed form", cav, cold, warm,
                          ref.solution.iterations))
+    # SOR reference: the loosest tolerance at which its force and damping matrix agree
+    # with the direct solver's to 1e-4 (equal accuracy for the dynamics, which needs both).
     direct = solve_bearing(b, grid, st, omega, mu, "finite", "reynolds")
-    f_ref = np.hypot(*direct.loads.force)
-    tol = 1e-6
+
+    def close(s):
+        f_ok = np.abs(s.loads.force - direct.loads.force).max() <= 1e-4 * np.abs(
+            direct.loads.force).max()
+        j_ok = np.abs(s.loads.jacobian - direct.loads.jacobian).max() <= 1e-4 * np.abs(
+            direct.loads.jacobian).max()
+        return f_ok and j_ok
+
+    tol = 1e-5
     while True:
-        from crankfilm import reynolds
-
-        s = solve_bearing(b, grid, st, omega, mu, "finite", "reynolds", method="sor")
-        if abs(np.hypot(*s.loads.force) / f_ref - 1) <= 1e-4 or tol < 1e-13:
+        s = solve_bearing(b, grid, st, omega, mu, "finite", "reynolds", method="sor",
+                          sor_tol=tol)
+        if close(s) or tol < 1e-13:
             break
-        tol *= 0.1
-    from crankfilm.film import journal_problem
-
-    prob, _ = journal_problem(b, grid, st, omega, mu)
-
-    def sor_cold():
-        reynolds.solve(prob, "reynolds", "sor", sor_tol=tol)
-
-    prob2, _ = journal_problem(b, grid, st2, omega, mu)
-    prev = reynolds.solve(prob, "reynolds", "sor", sor_tol=tol)
-
-    def sor_warm():
-        reynolds.solve(prob2, "reynolds", "sor", warm=prev, sor_tol=tol)
-
+        tol *= 0.3
     n = max(5, args.repeat // 20)
-    sor_c, sor_w = _median_ms(sor_cold, n), _median_ms(sor_warm, n)
-    # SOR timed on the bare solve (no unit fields, no loads): a lower bound of its cost.
-    rows.append(("finite", f"sor (tol {tol:.0e})", "reynolds", sor_c, sor_w, prev.iterations))
+    sor_c = _median_ms(lambda: solve_bearing(b, grid, st, omega, mu, "finite", "reynolds",
+                                             method="sor", sor_tol=tol), n)
+    sor_w = _median_ms(lambda: solve_bearing(b, grid, st2, omega, mu, "finite", "reynolds",
+                                             method="sor", sor_tol=tol, warm=s.solution), n)
+    rows.append(("finite", f"sor (tol {tol:.0e})", "reynolds", sor_c, sor_w, s.solution.iterations))
     print(f"grid {grid.n_theta}x{grid.n_axial}, median of {args.repeat} runs [ms]")
     print(f"{'model':8s} {'method':18s} {'cavitation':10s} {'cold':>8s} {'warm':>8s} {'iter':>6s}")
     for r in rows:
         print(f"{r[0]:8s} {r[1]:18s} {r[2]:10s} {r[3]:8.3f} {r[4]:8.3f} {r[5]:6d}")
     d_cold = rows[0][3]
     d_warm = rows[0][4]
-    print(f"speed-up of direct over SOR at equal accuracy: cold {sor_c / d_cold:.0f}x, "
-          f"warm {sor_w / d_warm:.0f}x")
+    print(f"speed-up of direct over SOR at equal accuracy (force and damping to 1e-4): "
+          f"cold {sor_c / d_cold:.0f}x, warm {sor_w / d_warm:.0f}x")
 
 
 if __name__ == "__main__":

@@ -39,6 +39,7 @@ def solve_bearing(
     method: reynolds.Method = "direct",
     warm: FilmSolution | None = None,
     where: str = "bearing",
+    sor_tol: float = 1e-9,
 ) -> BearingFilm:
     """Pressure, loads and damping of a journal bearing.
 
@@ -62,6 +63,8 @@ def solve_bearing(
         Previous solution to start from.
     where
         Label for error messages (bearing name and crank angle).
+    sor_tol
+        Convergence tolerance of the SOR reference (relative change per sweep).
     """
     if model not in MODELS:
         raise InputError("model", model, f"must be one of {', '.join(MODELS)}")
@@ -69,7 +72,7 @@ def solve_bearing(
         raise InputError("viscosity", viscosity, "must be positive")
     if model == "finite":
         problem, h = journal_problem(bearing, grid, state, omega, viscosity, feed)
-        sol = reynolds.solve(problem, cavitation, method, warm, where=where)
+        sol = reynolds.solve(problem, cavitation, method, warm, where=where, sor_tol=sor_tol)
     else:
         sol, h = solve_short(bearing, grid, state, omega, viscosity, cavitation)
     return BearingFilm(sol, h, bearing_loads(sol, h, bearing, grid, state, omega, viscosity))

@@ -97,7 +97,11 @@ def _numbers(bf: BearingFilm, bearing, grid, eps, angle, omega, mu, model, l_ove
 
 @dataclass(frozen=True)
 class Equilibrium:
-    """Equilibrium of an aligned journal under a steady load."""
+    """Equilibrium of an aligned journal under a steady load.
+
+    ``state`` is the journal position in the fixed frame (load along -Y); ``film`` was
+    solved in the line-of-centres frame (offset along +X), where its fields lie.
+    """
 
     eccentricity: float
     attitude_deg: float
@@ -147,13 +151,22 @@ def equilibrium(bearing: JournalBearing, omega: float, viscosity: float, load: f
     # direction of rotation).
     ang0 = -0.5 * np.pi + att0
     xy = eps0 * C * np.array([np.cos(ang0), np.sin(ang0)])
+    def film_force(xy, warm):
+        # The aligned bearing is axisymmetric: solve with the line of centres on the grid's
+        # θ = 0 (so the feed line falls on a node) and rotate the force back.
+        e = float(np.hypot(*xy))
+        ang = float(np.arctan2(xy[1], xy[0]))
+        _, bf = _steady(bearing, grid, e / C, 0.0, omega, viscosity, model, cavitation, feed,
+                        warm)
+        c, s = np.cos(ang), np.sin(ang)
+        fx, fy = bf.loads.force
+        return np.array([c * fx - s * fy, s * fx + c * fy]), bf
+
     warm = None
     for it in range(1, 41):  # noqa: B007 (it is reported)
-        st = JournalState(x=xy[0], y=xy[1])
-        bf = solve_bearing(bearing, grid, st, omega, viscosity, model, cavitation, feed,
-                           warm=warm and warm.solution, where="steady bearing")
+        force, bf = film_force(xy, warm and warm.solution)
         warm = bf
-        r = bf.loads.force + applied
+        r = force + applied
         if np.hypot(*r) <= tol * load:
             break
         d = 1e-6 * C
@@ -161,9 +174,7 @@ def equilibrium(bearing: JournalBearing, omega: float, viscosity: float, load: f
         for k in range(2):
             xk = xy.copy()
             xk[k] += d
-            bk = solve_bearing(bearing, grid, JournalState(x=xk[0], y=xk[1]), omega, viscosity,
-                               model, cavitation, feed, warm=bf.solution, where="steady bearing")
-            jac[:, k] = (bk.loads.force - bf.loads.force) / d
+            jac[:, k] = (film_force(xk, bf.solution)[0] - force) / d
         step = -np.linalg.solve(jac, r)
         new = xy + step
         lim = EPS_MAX * C

@@ -1,0 +1,5 @@
+"""``python -m crankfilm`` runs the command line."""
+
+from crankfilm.cli import main
+
+main()
