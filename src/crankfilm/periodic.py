@@ -51,7 +51,8 @@ class PeriodicRun:
 
 def march_to_periodic(one_cycle: Callable[[Any], tuple[Any, np.ndarray, Any]], state0: Any,
                       tol: float = 1e-3, max_cycles: int = 30, min_cycles: int = 2,
-                      on_cycle: Callable[[int, float], None] | None = None) -> PeriodicRun:
+                      on_cycle: Callable[[int, float], None] | None = None,
+                      extrapolate: Callable[[list], Any] | None = None) -> PeriodicRun:
     """Integrate cycles from ``state0`` until the orbit repeats.
 
     Parameters
@@ -68,22 +69,56 @@ def march_to_periodic(one_cycle: Callable[[Any], tuple[Any, np.ndarray, Any]], s
         Cycles always run (two are needed for a comparison).
     on_cycle
         Called after each cycle with (cycle number, change), e.g. to drive a progress bar.
+    extrapolate
+        Optional acceleration of a slowly decaying transient: called with the states at
+        the starts of the last three marched cycles, returns a new start state or None.
+        It is tried after every three plain cycles; convergence is still judged only
+        between two plain consecutive cycles.
     """
     if not tol > 0.0:
         raise InputError("numerics.orbit_tolerance", tol, "must be positive")
     if max_cycles < 2:
         raise InputError("numerics.max_cycles", max_cycles, "must be at least 2")
     state, prev, orbits = state0, None, []
+    # Cycle-end states since the last extrapolation; the first cycle from rest carries the
+    # fast transient as well, so it never enters an extrapolation.
+    starts: list = []
     change = float("inf")
     extra = None
     for cycle in range(1, max_cycles + 1):
         state, orbit, extra = one_cycle(state)
         orbits.append(orbit)
-        if prev is not None:
-            change = float(np.max(np.abs(orbit - prev)))
+        change = float("inf") if prev is None else float(np.max(np.abs(orbit - prev)))
         if on_cycle is not None:
             on_cycle(cycle, change)
         if cycle >= min_cycles and change < tol:
             return PeriodicRun(state, orbit, orbits, cycle, True, change, extra)
         prev = orbit
+        starts.append(state)
+        if extrapolate is not None and len(starts) >= 3:
+            new = extrapolate(starts[-3:])
+            starts = []
+            if new is not None:
+                state, prev = new, None
     return PeriodicRun(state, orbits[-1], orbits, max_cycles, False, change, extra)
+
+
+def aitken_start(x0: np.ndarray, x1: np.ndarray, x2: np.ndarray,
+                 ratio_range: tuple[float, float] = (0.3, 0.995)) -> np.ndarray | None:
+    """Aitken Δ² extrapolation of cycle-start states dominated by one slow decaying mode.
+
+    With d1 = x1 - x0, d2 = x2 - x1 and the decay ratio r = (d2·d1)/(d1·d1), the limit is
+    x2 + r/(1 - r) d2. Returns None unless r lies in ``ratio_range`` (a slow, monotone
+    decay), in which plain marching would take many cycles.
+    """
+    d1, d2 = x1 - x0, x2 - x1
+    den = float(d1 @ d1)
+    if den <= 0.0:
+        return None
+    r = float(d2 @ d1) / den
+    # The two steps must point the same way and shrink at the same rate (one mode).
+    if not ratio_range[0] < r < ratio_range[1]:
+        return None
+    if np.linalg.norm(d2 - r * d1) > 0.3 * np.linalg.norm(d2):
+        return None
+    return x2 + r / (1.0 - r) * d2

@@ -1,0 +1,91 @@
+"""``crankfilm case show|new``, and the case argument and ``--set`` option every command shares.
+
+Commands that take a case use :data:`CaseArg`, :data:`SetOpt` and :func:`load_cli_case`::
+
+    @app.command()
+    def piston(case: CaseArg = None, sets: SetOpt = None) -> None:
+        c = load_cli_case(case, sets)
+"""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+from typing import TYPE_CHECKING, Annotated
+
+import typer
+
+from crankfilm.cli import app
+from crankfilm.errors import InputError
+
+if TYPE_CHECKING:
+    from crankfilm.case import Case
+
+__all__ = ["CaseArg", "SetOpt", "case_app", "load_cli_case"]
+
+CaseArg = Annotated[
+    str | None,
+    typer.Argument(
+        help="Case file (TOML). Without it, the built-in baseline compressor.",
+        show_default=False,
+    ),
+]
+SetOpt = Annotated[
+    list[str] | None,
+    typer.Option(
+        "--set",
+        metavar="SECTION.FIELD=VALUE",
+        help='Override one case field, with units: --set "piston.clearance=5 um". '
+        "Repeatable; eccentric masses as eccentric_masses.NAME.FIELD.",
+        show_default=False,
+    ),
+]
+
+
+def load_cli_case(case: str | None, sets: list[str] | None) -> Case:
+    """Load and validate the case named on the command line, with its ``--set`` overrides.
+
+    Raises
+    ------
+    CaseError, InputError
+        Turned into a message and a non-zero exit by :func:`crankfilm.cli.main`.
+    """
+    from crankfilm.case import load_case
+
+    return load_case(case, sets or [])
+
+
+case_app = typer.Typer(
+    help="Compressor case files: show the resolved parameters, start a new case.",
+    no_args_is_help=True,
+)
+app.add_typer(case_app, name="case")
+
+
+@case_app.command("show")
+def show(case: CaseArg = None, sets: SetOpt = None) -> None:
+    """Print the resolved case (defaults and overrides applied) as TOML with units."""
+    from crankfilm.case import case_to_text
+
+    typer.echo(case_to_text(load_cli_case(case, sets)), nl=False)
+
+
+@case_app.command("new")
+def new(
+    name: Annotated[str, typer.Argument(help="File to write, NAME.toml.", show_default=False)],
+    force: Annotated[bool, typer.Option("--force", help="Overwrite an existing file.")] = False,
+) -> None:
+    """Write a commented copy of the baseline case to start a new one from."""
+    from crankfilm.case import baseline_text
+
+    path = Path(name)
+    if path.suffix != ".toml":
+        raise InputError("NAME", name, "must end in .toml")
+    if path.exists() and not force:
+        raise InputError("NAME", name, "already exists; pass --force to overwrite")
+    if not path.parent.is_dir():
+        raise InputError("NAME", name, f"directory {path.parent} does not exist")
+    text = re.sub(r'^name = ".*"$', f'name = "{path.stem}"', baseline_text(), count=1,
+                  flags=re.MULTILINE)
+    path.write_text(text, encoding="utf-8")
+    typer.echo(f"wrote {path} (a copy of the baseline; edit it, then `crankfilm case show {path}`)")
