@@ -38,6 +38,8 @@ class PeriodicRun:
         Largest change between the last two cycles [clearances] (inf after one cycle).
     extra
         The last cycle's other outputs, as returned by ``one_cycle``.
+    extrapolated : tuple of int
+        Cycles after which the start state was extrapolated.
     """
 
     state: Any
@@ -47,6 +49,7 @@ class PeriodicRun:
     converged: bool
     change: float
     extra: Any = None
+    extrapolated: tuple = ()
 
 
 def march_to_periodic(one_cycle: Callable[[Any], tuple[Any, np.ndarray, Any]], state0: Any,
@@ -83,6 +86,7 @@ def march_to_periodic(one_cycle: Callable[[Any], tuple[Any, np.ndarray, Any]], s
     # Cycle-end states since the last extrapolation; the first cycle from rest carries the
     # fast transient as well, so it never enters an extrapolation.
     starts: list = []
+    jumps: list[int] = []
     change = float("inf")
     extra = None
     for cycle in range(1, max_cycles + 1):
@@ -92,7 +96,7 @@ def march_to_periodic(one_cycle: Callable[[Any], tuple[Any, np.ndarray, Any]], s
         if on_cycle is not None:
             on_cycle(cycle, change)
         if cycle >= min_cycles and change < tol:
-            return PeriodicRun(state, orbit, orbits, cycle, True, change, extra)
+            return PeriodicRun(state, orbit, orbits, cycle, True, change, extra, tuple(jumps))
         prev = orbit
         starts.append(state)
         if extrapolate is not None and len(starts) >= 3:
@@ -100,7 +104,9 @@ def march_to_periodic(one_cycle: Callable[[Any], tuple[Any, np.ndarray, Any]], s
             starts = []
             if new is not None:
                 state, prev = new, None
-    return PeriodicRun(state, orbits[-1], orbits, max_cycles, False, change, extra)
+                jumps.append(cycle)
+    return PeriodicRun(state, orbits[-1], orbits, max_cycles, False, change, extra,
+                       tuple(jumps))
 
 
 def aitken_start(x0: np.ndarray, x1: np.ndarray, x2: np.ndarray,

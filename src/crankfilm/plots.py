@@ -14,7 +14,7 @@ from numpy.typing import ArrayLike
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
-__all__ = ["loads_figure", "new_figure"]
+__all__ = ["loads_figure", "new_figure", "piston_orbit_figure"]
 
 
 def new_figure(width: float = 11.0, height: float = 4.0) -> Figure:
@@ -79,4 +79,55 @@ def loads_figure(
     ax_pv.grid(alpha=0.3)
     if title:
         fig.suptitle(title)
+    return fig
+
+
+def piston_orbit_figure(history_deg: ArrayLike, e_top: ArrayLike, e_bottom: ArrayLike,
+                        l_p: ArrayLike, pin: float, skirt_length: float, clearance: float,
+                        title: str = "", extrapolated: tuple = ()) -> Figure:
+    """Piston secondary motion at four locations against crank angle (paper Fig. 3).
+
+    Parameters
+    ----------
+    history_deg
+        Crank angle since the start of the run [deg], every step of every cycle.
+    e_top, e_bottom
+        Skirt-axis displacement at the top and the bottom at those angles [m].
+    l_p
+        Engaged length over one cycle [m] (tiled over the cycles).
+    pin, skirt_length, clearance
+        a_pin, L_p and C_p [m].
+    extrapolated
+        Cycles after which the start state was extrapolated (marked on the plot).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        e/C_p at the top, the pin, the skirt boundary x' = l_p and the bottom.
+    """
+    deg = np.asarray(history_deg, dtype=float)
+    et, eb = np.asarray(e_top, dtype=float), np.asarray(e_bottom, dtype=float)
+    lp = np.resize(np.asarray(l_p, dtype=float), deg.size)
+
+    def at(x):
+        return (et + (eb - et) * x / skirt_length) / clearance
+
+    fig = new_figure(11.0, 4.2)
+    ax = fig.subplots()
+    ax.plot(deg, at(0.0), label="top")
+    ax.plot(deg, at(pin), label="pin")
+    ax.plot(deg, at(lp), label="skirt boundary (x′ = l_p)", ls="--")
+    ax.plot(deg, at(skirt_length), label="bottom")
+    ax.axhline(0.0, color="0.6", lw=0.6)
+    cycles = int(round(deg[-1] / 360.0))
+    for c in range(1, cycles):
+        ax.axvline(360.0 * c, color="0.85", lw=0.6)
+    for i, c in enumerate(extrapolated):
+        ax.axvline(360.0 * c, color="k", lw=0.8, ls=":",
+                   label="cycle-start extrapolation" if i == 0 else None)
+    ax.set(xlabel="crank angle since start φ [deg]", ylabel="eccentricity ratio e / C_p [-]",
+           title=title or "piston secondary motion, converging from rest")
+    ax.set_xlim(0, deg[-1])
+    ax.legend(loc="best", fontsize="small")
+    ax.grid(alpha=0.3)
     return fig

@@ -1,0 +1,81 @@
+"""``crankfilm piston``: the piston alone on its film, marched to the periodic orbit."""
+
+from __future__ import annotations
+
+import json
+import sys
+import time
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from crankfilm.cli import app
+from crankfilm.cli.case import CaseArg, SetOpt, load_cli_case
+
+
+@app.command()
+def piston(
+    case: CaseArg = None,
+    sets: SetOpt = None,
+    out: Annotated[Path | None, typer.Option(
+        "--out", help="Write piston.nc and piston_orbits.png here.")] = None,
+    as_json: Annotated[bool, typer.Option("--json", help="Print one JSON object.")] = False,
+) -> None:
+    """Piston secondary motion on its oil film (the crankshaft held fixed).
+
+    Prints the cycle-mean friction power and oil leakage (positive from the cylinder
+    towards the crankcase), the largest eccentricity ratio and the smallest film.
+    """
+    from crankfilm.bearing_loads import M3S_TO_CM3H
+    from crankfilm.cli.bearing import _table
+    from crankfilm.cli.progress import cycle_progress
+    from crankfilm.piston import run_piston
+
+    c = load_cli_case(case, sets)
+    n = c.numerics
+    t0 = time.perf_counter()
+    with cycle_progress("piston", n.max_cycles, n.orbit_tolerance,
+                        enabled=not as_json and sys.stderr.isatty()) as on_cycle:
+        run = run_piston(c, progress=on_cycle)
+    wall = time.perf_counter() - t0
+    summary = {
+        "converged": run.converged,
+        "cycles": run.cycles,
+        "power_W": run.power,
+        "leakage_cm3_per_h": run.leakage * M3S_TO_CM3H,
+        "max_eccentricity_ratio": run.max_eccentricity_ratio,
+        "min_film_um": run.min_film * 1e6,
+    }
+    if out is not None:
+        from crankfilm.plots import piston_orbit_figure
+        from crankfilm.results import piston_dataset
+
+        out.mkdir(parents=True, exist_ok=True)
+        ds = piston_dataset(run, c)
+        ds.to_netcdf(out / "piston.nc")
+        p = run.params
+        fig = piston_orbit_figure(ds["history_angle"].values, ds["history_e_top"].values,
+                                  ds["history_e_bottom"].values, run.outputs["l_p"], p.pin,
+                                  p.skirt_length, p.clearance,
+                                  title=f"piston orbits, {c.name} (C_p = "
+                                        f"{p.clearance * 1e6:g} µm), {run.cycles} cycles",
+                                  extrapolated=run.extrapolated)
+        fig.savefig(out / "piston_orbits.png", dpi=120)
+    if not run.converged:
+        print(f"warning: the piston orbit did not converge within {run.cycles} cycles "
+              f"(last change {run.change:.3g} C_p, tolerance {n.orbit_tolerance:g} C_p); "
+              "the numbers are from the last cycle", file=sys.stderr)
+    if as_json:
+        typer.echo(json.dumps(summary))
+        return
+    _table(f"piston on {c.name}: {'converged' if run.converged else 'NOT converged'} after "
+           f"{run.cycles} cycles ({wall:.1f} s)", [
+        ("friction power (cycle mean)", f"{summary['power_W']:.3f}", "W"),
+        ("oil leakage past the top, cylinder → crankcase", f"{summary['leakage_cm3_per_h']:.3f}",
+         "cm³/h"),
+        ("largest eccentricity ratio |e|/C_p", f"{summary['max_eccentricity_ratio']:.3f}", ""),
+        ("smallest film", f"{summary['min_film_um']:.3f}", "µm"),
+    ])
+    if out is not None:
+        typer.echo(f"wrote {out / 'piston.nc'} and {out / 'piston_orbits.png'}")

@@ -1,0 +1,40 @@
+"""The ``crankfilm piston`` command: summary keys, output files, errors."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import xarray as xr
+
+COARSE = ["--set", "numerics.piston_grid=24x10", "--set", "numerics.steps_per_cycle=180"]
+
+
+def run_cli(*args):
+    return subprocess.run([sys.executable, "-m", "crankfilm", *args], capture_output=True,
+                          text=True, timeout=300)
+
+
+def test_piston_json_summary_and_files(tmp_path):
+    r = run_cli("piston", *COARSE, "--out", str(tmp_path), "--json")
+    assert r.returncode == 0, r.stderr
+    out = json.loads(r.stdout)
+    assert set(out) == {"converged", "cycles", "power_W", "leakage_cm3_per_h",
+                        "max_eccentricity_ratio", "min_film_um"}
+    assert out["converged"] is True and out["cycles"] >= 2
+    assert out["power_W"] > 0 and out["leakage_cm3_per_h"] > 0
+    assert 0 < out["min_film_um"] < 4.0
+    ds = xr.open_dataset(tmp_path / "piston.nc")
+    assert ds.sizes["crank_angle"] == 180
+    assert all("units" in ds[v].attrs for v in ds.data_vars)
+    assert ds.attrs["piston.clearance"] == 4e-6
+    assert float(ds["power"].mean()) == __import__("pytest").approx(out["power_W"], rel=1e-9)
+    assert (tmp_path / "piston_orbits.png").stat().st_size > 10_000
+
+
+def test_piston_bad_case_field_is_one_clear_error():
+    r = run_cli("piston", "--set", "piston.clearance=-4 um")
+    assert r.returncode != 0
+    assert "Traceback" not in r.stderr
+    assert "piston.clearance" in r.stderr

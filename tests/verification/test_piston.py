@@ -1,0 +1,155 @@
+"""Piston secondary motion: closed forms, symmetry, the skirt window and the paper's trends."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from crankfilm import kinematics
+from crankfilm.case import load_case
+from crankfilm.errors import SolverError
+from crankfilm.film import Grid
+from crankfilm.piston import (
+    PistonState,
+    cycle_inputs,
+    params_from_case,
+    piston_cycle,
+    run_piston,
+    skirt_film,
+)
+
+COARSE = ["numerics.piston_grid=24x10", "numerics.steps_per_cycle=180",
+          "numerics.max_cycles=12"]
+
+
+@pytest.fixture(scope="module")
+def baseline():
+    return load_case(None, [])
+
+
+def _params(case, grid=None, cavitation="reynolds"):
+    return dataclasses.replace(params_from_case(case), grid=grid or Grid(48, 24),
+                               cavitation=cavitation)
+
+
+def test_centred_piston_without_side_load_stays_centred(baseline):
+    par = _params(baseline, Grid(24, 10))
+    inp = cycle_inputs(baseline, 180)
+    # No lateral pin force: the axisymmetric film has no reason to move the piston.
+    zero = np.zeros_like(inp.T0)
+    inp = dataclasses.replace(inp, T0=np.stack([inp.T0[:, 0], zero[:, 1]], -1), dT=zero)
+    (state, _), orbit, out = piston_cycle(par, inp, PistonState.at_rest())
+    assert np.abs(orbit).max() < 1e-12
+    assert np.abs(out["force"]).max() < 1e-9
+
+
+def _sleeve_squeeze(par, edot):
+    """Full-film squeeze force of a concentric sleeve moving sideways at ``edot``.
+
+    p = P(x) cos θ with P'' - P/R² = -12 μ ė / C³, P(0) = P(L) = 0, so
+    F = -π R (12 μ ė R² / C³) (L - 2 R tanh(L / 2R)).
+    """
+    R, L, C, mu = par.radius, par.skirt_length, par.clearance, par.viscosity
+    return -np.pi * R * (12 * mu * edot * R**2 / C**3) * (L - 2 * R * np.tanh(L / (2 * R)))
+
+
+def test_squeeze_film_of_concentric_sleeve_matches_closed_form(baseline):
+    par = _params(baseline, Grid(96, 48), "gumbel")
+    L, edot = par.skirt_length, 1e-4
+    # Half-Sommerfeld keeps the positive half of p = P cos θ: half the full-film force.
+    film = skirt_film(par, np.zeros(2), np.array([edot, edot]), 0.0, L, 0.0)
+    assert film.force == pytest.approx(0.5 * _sleeve_squeeze(par, edot), rel=0.01)
+    # the damping fields give the same force per unit velocity
+    assert film.jacobian[0].sum() * edot == pytest.approx(film.force, rel=1e-9)
+    # symmetric about mid-skirt: no moment about the middle
+    mid = dataclasses.replace(par, com=L / 2)
+    assert abs(skirt_film(mid, np.zeros(2), np.array([edot, edot]), 0.0, L, 0.0).moment) < (
+        1e-6 * abs(film.force) * L)
+
+
+@pytest.mark.parametrize("cavitation", ["reynolds", "gumbel"])
+def test_uncavitated_squeeze_film_matches_the_full_film_closed_form(baseline, cavitation):
+    # A top pressure far above the squeeze pressures keeps the whole film positive; the
+    # problem is linear, so the lateral force is the full-film squeeze force.
+    par = _params(baseline, Grid(96, 48), cavitation)
+    edot = 1e-4
+    film = skirt_film(par, np.zeros(2), np.array([edot, edot]), 0.0, par.skirt_length, 1e10)
+    assert film.solution.cavitated.sum() == 0
+    assert film.force == pytest.approx(_sleeve_squeeze(par, edot), rel=0.01)
+
+
+def test_reynolds_squeeze_film_carries_more_than_half_sommerfeld(baseline):
+    # Swift-Stieber: the film extends until dp/dn = 0, beyond the half-Sommerfeld edge.
+    edot = 1e-4
+    forces = {}
+    for cav in ("gumbel", "reynolds"):
+        par = _params(baseline, Grid(96, 48), cav)
+        forces[cav] = skirt_film(par, np.zeros(2), np.array([edot, edot]), 0.0,
+                                 par.skirt_length, 0.0).force
+    full = _sleeve_squeeze(_params(baseline), edot)
+    assert abs(forces["gumbel"]) < abs(forces["reynolds"]) < abs(full)
+
+
+@pytest.mark.parametrize("p_top", [0.0, 1.2e6])
+def test_concentric_piston_friction_is_couette_plus_pressure_shear(baseline, p_top):
+    """τ = μ V_p / C - (C/2) ∂p/∂x′ with p falling linearly from p_top to 0 over l_p:
+    F_f = -(μ V_p A / C + π R C p_top), A = 2 π R l_p."""
+    par = _params(baseline, Grid(36, 20))
+    R, C, mu = par.radius, par.clearance, par.viscosity
+    v_p, l_p = 3.0, 0.8 * par.skirt_length
+    film = skirt_film(par, np.zeros(2), np.zeros(2), v_p, l_p, p_top)
+    area = 2 * np.pi * R * l_p
+    assert film.friction == pytest.approx(-(mu * v_p * area / C + np.pi * R * C * p_top),
+                                          rel=1e-9)
+    # flow past the top: Couette drag plus Poiseuille, h³ Δp / (12 μ l_p) per unit width
+    q = 2 * np.pi * R * (v_p * C / 2 + C**3 * p_top / (12 * mu * l_p))
+    assert film.q_top == pytest.approx(q, rel=1e-9)
+
+
+def test_skirt_boundary_branches_off_the_bottom_inside_the_exit_window(baseline):
+    run = run_piston(load_case(None, COARSE))
+    deg = np.degrees(run.phi)
+    out_, in_ = np.degrees(kinematics.skirt_exit_angles(baseline))
+    o = run.outputs
+    inside = (deg < out_ - 0.5) | (deg > in_ + 0.5)
+    outside = (deg > out_ + 2) & (deg < in_ - 2)
+    np.testing.assert_array_equal(o["e_boundary"][inside], o["e_bottom"][inside])
+    assert np.all(o["l_p"][outside] < baseline.piston.skirt_length)
+    assert np.all(np.abs(o["e_boundary"][outside] - o["e_bottom"][outside]) > 0)
+
+
+@pytest.fixture(scope="module")
+def clearance_study():
+    return {c: run_piston(load_case(None, [*COARSE, f"piston.clearance={c} um"]))
+            for c in (3, 4, 5)}
+
+
+def test_larger_piston_clearance_lowers_power_and_raises_leakage(clearance_study):
+    p = [clearance_study[c].power for c in (3, 4, 5)]
+    q = [clearance_study[c].leakage for c in (3, 4, 5)]
+    assert p[0] > p[1] > p[2] > 0
+    assert 0 < q[0] < q[1] < q[2]
+
+
+def test_smaller_piston_clearance_gives_a_smaller_orbit(clearance_study):
+    size = []
+    for c in (3, 4, 5):
+        o = clearance_study[c].outputs
+        size.append(max(np.ptp(o["e_top"]), np.ptp(o["e_bottom"])))
+    assert size[0] < size[1] < size[2]
+
+
+def test_viscosity_raises_power_in_proportion_and_lowers_leakage():
+    runs = {mu: run_piston(load_case(None, [*COARSE, f"oil.viscosity={mu} mPa*s"]))
+            for mu in (5, 10)}
+    assert runs[10].power / runs[5].power == pytest.approx(2.0, rel=0.1)
+    assert runs[10].leakage / runs[5].leakage == pytest.approx(0.5, rel=0.1)
+
+
+def test_film_collapse_names_the_crank_angle_and_the_place(baseline):
+    par = _params(baseline, Grid(24, 10))
+    with pytest.raises(SolverError, match=r"crank angle 12\.0 deg.*collapse.*x' ="):
+        skirt_film(par, np.array([0.99 * par.clearance, 0.0]), np.zeros(2), 1.0,
+                   par.skirt_length, 0.0, where="piston at crank angle 12.0 deg")
