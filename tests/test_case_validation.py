@@ -213,7 +213,7 @@ def test_crank_pin_cannot_sit_inside_a_bearing():
 
 
 def test_refrigerant_must_be_known_to_coolprop():
-    only(problems("gas.refrigerant=R999x"), "gas.refrigerant", "CoolProp")
+    only(problems("gas.model=real-gas", "gas.refrigerant=R999x"), "gas.refrigerant", "CoolProp")
 
 
 def test_real_gas_suction_must_be_superheated():

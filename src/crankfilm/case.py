@@ -589,7 +589,9 @@ def _gas_rules(vals, get, blame, bad: set[str]) -> None:
     gas = vals["gas"]
     model = gas.get("model")
     fluid = None
-    if v := get("gas.refrigerant"):
+    # Only the real-gas model uses the refrigerant; importing CoolProp costs ~2 s, so
+    # polytropic and table cases do not pay for it.
+    if model == "real-gas" and (v := get("gas.refrigerant")):
         import CoolProp.CoolProp as CP
 
         try:
