@@ -98,10 +98,14 @@ class CycleInputs:
 
 @dataclass(frozen=True)
 class PistonState:
-    """Position (e_t, e_b) [m] and velocity [m/s] of the skirt axis."""
+    """Position (e_t, e_b) [m] and velocity [m/s] of the skirt axis.
+
+    ``dv`` is the velocity change of the last step, used only to predict the next one.
+    """
 
     q: np.ndarray
     v: np.ndarray
+    dv: np.ndarray | None = None
 
     @classmethod
     def at_rest(cls) -> PistonState:
@@ -257,7 +261,8 @@ def step_piston(par: PistonParams, state: PistonState, k: int, inputs: CycleInpu
     lever = par.pin - par.com
     phi = inputs.phi[k]
     where = f"piston at crank angle {np.degrees(phi) % 360:.1f} deg"
-    v = state.v.copy()
+    # Linear predictor: the quasi-static piston's velocity changes smoothly step to step.
+    v = state.v + state.dv if state.dv is not None else state.v.copy()
     # Fallback for a step that reaches the wall: halve back towards the last admissible
     # iterate (standing still, q = q_n, is admissible to begin with).
     v_prev = np.zeros(2)
@@ -293,7 +298,7 @@ def step_piston(par: PistonParams, state: PistonState, k: int, inputs: CycleInpu
     if film.min_film <= par.collapse_fraction * par.clearance:
         raise SolverError(f"{where}: piston film collapse, h_min = {film.min_film * 1e6:.3f} um")
     S = inputs.S0[k] + film.friction * inputs.dS[k]
-    return PistonState(q, v), PistonStep(film, T, S, it)
+    return PistonState(q, v, v - state.v), PistonStep(film, T, S, it)
 
 
 def _film_or_none(par, q, v, inputs, k, warm, where):
