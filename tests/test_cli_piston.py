@@ -29,7 +29,7 @@ def test_piston_json_summary_and_files(tmp_path):
     assert ds.sizes["crank_angle"] == 180
     assert all("units" in ds[v].attrs for v in ds.data_vars)
     assert ds.attrs["piston.clearance"] == 4e-6
-    assert float(ds["power"].mean()) == __import__("pytest").approx(out["power_W"], rel=1e-9)
+    assert float(ds["piston_power"].mean()) == __import__("pytest").approx(out["power_W"], rel=1e-9)
     assert (tmp_path / "piston_orbits.png").stat().st_size > 10_000
 
 

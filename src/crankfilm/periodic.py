@@ -55,7 +55,8 @@ class PeriodicRun:
 def march_to_periodic(one_cycle: Callable[[Any], tuple[Any, np.ndarray, Any]], state0: Any,
                       tol: float = 1e-3, max_cycles: int = 30, min_cycles: int = 2,
                       on_cycle: Callable[[int, float], None] | None = None,
-                      extrapolate: Callable[[list], Any] | None = None) -> PeriodicRun:
+                      extrapolate: Callable[[list], Any] | None = None,
+                      extrapolate_every: int = 3) -> PeriodicRun:
     """Integrate cycles from ``state0`` until the orbit repeats.
 
     Parameters
@@ -74,9 +75,11 @@ def march_to_periodic(one_cycle: Callable[[Any], tuple[Any, np.ndarray, Any]], s
         Called after each cycle with (cycle number, change), e.g. to drive a progress bar.
     extrapolate
         Optional acceleration of a slowly decaying transient: called with the states at
-        the starts of the last three marched cycles, returns a new start state or None.
-        It is tried after every three plain cycles; convergence is still judged only
-        between two plain consecutive cycles.
+        the ends of the last ``extrapolate_every`` marched cycles, returns a new start
+        state or None. Convergence is still judged only between two plain consecutive
+        cycles.
+    extrapolate_every : int
+        Plain cycles between extrapolations.
     """
     if not tol > 0.0:
         raise InputError("numerics.orbit_tolerance", tol, "must be positive")
@@ -99,8 +102,8 @@ def march_to_periodic(one_cycle: Callable[[Any], tuple[Any, np.ndarray, Any]], s
             return PeriodicRun(state, orbit, orbits, cycle, True, change, extra, tuple(jumps))
         prev = orbit
         starts.append(state)
-        if extrapolate is not None and len(starts) >= 3:
-            new = extrapolate(starts[-3:])
+        if extrapolate is not None and len(starts) >= extrapolate_every:
+            new = extrapolate(starts)
             starts = []
             if new is not None:
                 state, prev = new, None
@@ -128,3 +131,36 @@ def aitken_start(x0: np.ndarray, x1: np.ndarray, x2: np.ndarray,
     if np.linalg.norm(d2 - r * d1) > 0.3 * np.linalg.norm(d2):
         return None
     return x2 + r / (1.0 - r) * d2
+
+
+def rre_start(states: list[np.ndarray], max_jump: float = 50.0,
+              fit: float = 0.2) -> np.ndarray | None:
+    """Reduced-rank extrapolation of cycle-end states to the periodic state.
+
+    With differences ``u_i = x_{i+1} - x_i`` the limit is estimated as ``Σ γ_i x_i`` with
+    ``γ`` minimising ``|Σ γ_i u_i|`` subject to ``Σ γ_i = 1``: exact for a transient made
+    of up to ``len(states) - 2`` decaying modes, including the rotating (complex pair)
+    modes of a whirling shaft that defeat Aitken's scalar ratio.
+
+    Returns None when the modes do not explain the differences (the remaining difference
+    exceeds ``fit`` times the last one) or the jump would exceed ``max_jump`` times it.
+    """
+    x = np.asarray(states, dtype=float)
+    if x.shape[0] < 3:
+        return None
+    u = np.diff(x, axis=0)
+    last = float(np.linalg.norm(u[-1]))
+    if last == 0.0:
+        return None
+    # Minimise |U γ| with Σ γ = 1: eliminate the constraint through γ = e_0 + N c.
+    k = u.shape[0]
+    basis = np.vstack([-np.ones((1, k - 1)), np.eye(k - 1)])
+    c, *_ = np.linalg.lstsq(u.T @ basis, -u[0], rcond=1e-10)
+    gamma = np.eye(k)[0] + basis @ c
+    resid = float(np.linalg.norm(u.T @ gamma))
+    if resid > fit * last:
+        return None
+    new = gamma @ x[:-1]
+    if np.linalg.norm(new - x[-1]) > max_jump * last:
+        return None
+    return new

@@ -426,7 +426,7 @@ def run_piston(case, progress=None) -> PistonRun:
         # The lateral position has a slow mode (weak film stiffness against strong squeeze
         # damping); extrapolating the cycle-start positions saves tens of cycles.
         x = [np.concatenate([s[0].q, s[0].v]) / par.clearance for s in starts]
-        new = aitken_start(*x)
+        new = aitken_start(*x[-3:])
         if new is None:
             return None
         new = new * par.clearance

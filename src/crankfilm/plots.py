@@ -14,7 +14,8 @@ from numpy.typing import ArrayLike
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
-__all__ = ["loads_figure", "new_figure", "piston_orbit_figure"]
+__all__ = ["bearing_orbits", "loads_figure", "new_figure", "piston_orbit_figure", "piston_orbits",
+           "run_loads"]
 
 
 def new_figure(width: float = 11.0, height: float = 4.0) -> Figure:
@@ -130,4 +131,67 @@ def piston_orbit_figure(history_deg: ArrayLike, e_top: ArrayLike, e_bottom: Arra
     ax.set_xlim(0, deg[-1])
     ax.legend(loc="best", fontsize="small")
     ax.grid(alpha=0.3)
+    return fig
+
+
+def piston_orbits(ds, title: str = "") -> Figure:
+    """Fig. 3 from a result dataset (``piston.nc`` or ``result.nc``)."""
+    a = ds.attrs
+    return piston_orbit_figure(
+        ds["history_angle"].values, ds["history_piston_e_top"].values,
+        ds["history_piston_e_bottom"].values, ds["piston_l_p"].values,
+        float(a["piston.pin_below_top"]), float(a["piston.skirt_length"]),
+        float(a["piston.clearance"]), title=title,
+        extrapolated=tuple(int(c) for c in str(a.get("extrapolated_after_cycles", "")).split(",")
+                           if c),
+    )
+
+
+def bearing_orbits(datasets: dict, title: str = "") -> Figure:
+    """Crankshaft orbits at the main and sub-bearing centres inside their clearance circles
+    (paper Fig. 4 style), one curve per labelled result dataset of the converged cycle."""
+    fig = new_figure(10.0, 4.8)
+    axes = fig.subplots(1, 2)
+    t = np.linspace(0, 2 * np.pi, 200)
+    for ax, name in zip(axes, ("main_bearing", "sub_bearing"), strict=True):
+        ax.plot(np.cos(t), np.sin(t), color="0.5", lw=0.8, label="clearance circle")
+        for label, ds in datasets.items():
+            c = float(ds[f"{name}_clearance"])
+            x = ds[f"{name}_X_centre"].values / c
+            y = ds[f"{name}_Y_centre"].values / c
+            line, = ax.plot(np.r_[x, x[:1]], np.r_[y, y[:1]], label=label)
+            ax.plot(x[-1], y[-1], "o", color=line.get_color(), ms=3)
+        ax.set_aspect("equal")
+        ax.set(xlabel="X / C [-]", ylabel="Y / C [-]", xlim=(-1.05, 1.05), ylim=(-1.05, 1.05),
+               title=name.replace("_", " ") + " centre")
+        ax.axhline(0, color="0.85", lw=0.5)
+        ax.axvline(0, color="0.85", lw=0.5)
+        ax.legend(loc="lower left", fontsize="x-small")
+    if title:
+        fig.suptitle(title)
+    return fig
+
+
+def run_loads(ds, title: str = "") -> Figure:
+    """Crank-pin force, bearing film forces and friction powers against crank angle."""
+    deg = ds["crank_angle"].values
+    fig = new_figure(13.0, 4.2)
+    ax_s, ax_f, ax_w = fig.subplots(1, 3)
+    ax_s.plot(deg, ds["piston_S_x"], label="S_x")
+    ax_s.plot(deg, ds["piston_S_y"], label="S_y")
+    ax_s.set(xlabel="crank angle φ [deg]", ylabel="force [N]", title="crank-pin force on shaft")
+    for name in ("main_bearing", "sub_bearing"):
+        f = np.hypot(ds[f"{name}_F_X"], ds[f"{name}_F_Y"])
+        ax_f.plot(deg, f, label=name.replace("_", " "))
+        ax_w.plot(deg, ds[f"{name}_power"], label=name.replace("_", " "))
+    ax_w.plot(deg, ds["piston_power"], label="piston")
+    ax_f.set(xlabel="crank angle φ [deg]", ylabel="|F| [N]", title="bearing film force")
+    ax_w.set(xlabel="crank angle φ [deg]", ylabel="power [W]", title="friction power")
+    for ax in (ax_s, ax_f, ax_w):
+        ax.set_xlim(0, 360)
+        ax.set_xticks(np.arange(0, 361, 90))
+        ax.grid(alpha=0.3)
+        ax.legend(loc="best", fontsize="small")
+    if title:
+        fig.suptitle(title)
     return fig

@@ -72,13 +72,13 @@ def case_attributes(case: Case) -> dict[str, float | int | str]:
 def piston_dataset(run: PistonRun, case: Case) -> xr.Dataset:
     """The converged piston cycle, and the orbit history from rest, as a dataset."""
     deg = np.degrees(run.phi)
-    data = {k: ("crank_angle", run.outputs[k], {"units": u, "long_name": d})
+    data = {f"piston_{k}": ("crank_angle", run.outputs[k], {"units": u, "long_name": d})
             for k, (u, d) in PISTON_VARIABLES.items()}
     n_steps = run.phi.size
     step_deg = np.arange(1, run.history.shape[0] + 1) * 360.0 / n_steps
-    data["history_e_top"] = ("history_angle", run.history[:, 0] * run.params.clearance,
+    data["history_piston_e_top"] = ("history_angle", run.history[:, 0] * run.params.clearance,
                              {"units": "m", "long_name": "e_top over every cycle from rest"})
-    data["history_e_bottom"] = ("history_angle", run.history[:, 1] * run.params.clearance,
+    data["history_piston_e_bottom"] = ("history_angle", run.history[:, 1] * run.params.clearance,
                                 {"units": "m", "long_name": "e_bottom over every cycle"})
     ds = xr.Dataset(
         data,
@@ -91,6 +91,7 @@ def piston_dataset(run: PistonRun, case: Case) -> xr.Dataset:
             **case_attributes(case),
             "converged": int(run.converged), "cycles": run.cycles,
             "orbit_change": run.change, "power_W": run.power,
+            "extrapolated_after_cycles": ",".join(str(k) for k in run.extrapolated),
             "leakage_cm3_per_h": run.leakage * M3S_TO_CM3H,
             "leakage_sign": "positive from the cylinder towards the crankcase (minus the flow "
                             "into the cylinder)",

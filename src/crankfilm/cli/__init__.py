@@ -27,7 +27,9 @@ def _root() -> None:
 from crankfilm.cli import bearing as _bearing  # noqa: E402,F401
 from crankfilm.cli import case as _case  # noqa: E402,F401
 from crankfilm.cli import loads as _loads  # noqa: E402,F401
+from crankfilm.cli import orbit as _orbit  # noqa: E402,F401
 from crankfilm.cli import piston as _piston  # noqa: E402,F401
+from crankfilm.cli import run as _run  # noqa: E402,F401
 
 
 def main() -> None:

@@ -48,19 +48,14 @@ def piston(
         "min_film_um": run.min_film * 1e6,
     }
     if out is not None:
-        from crankfilm.plots import piston_orbit_figure
+        from crankfilm.plots import piston_orbits
         from crankfilm.results import piston_dataset
 
         out.mkdir(parents=True, exist_ok=True)
         ds = piston_dataset(run, c)
         ds.to_netcdf(out / "piston.nc")
-        p = run.params
-        fig = piston_orbit_figure(ds["history_angle"].values, ds["history_e_top"].values,
-                                  ds["history_e_bottom"].values, run.outputs["l_p"], p.pin,
-                                  p.skirt_length, p.clearance,
-                                  title=f"piston orbits, {c.name} (C_p = "
-                                        f"{p.clearance * 1e6:g} µm), {run.cycles} cycles",
-                                  extrapolated=run.extrapolated)
+        fig = piston_orbits(ds, title=f"piston orbits, {c.name} (C_p = "
+                                      f"{run.params.clearance * 1e6:g} µm), {run.cycles} cycles")
         fig.savefig(out / "piston_orbits.png", dpi=120)
     if not run.converged:
         print(f"warning: the piston orbit did not converge within {run.cycles} cycles "

@@ -1,0 +1,67 @@
+"""``crankfilm run``: the coupled piston–crankshaft simulation, the project's main job."""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from crankfilm.cli import app
+from crankfilm.cli.case import CaseArg, SetOpt, load_cli_case
+
+
+@app.command()
+def run(
+    case: CaseArg = None,
+    bearing_model: Annotated[str | None, typer.Option(
+        "--bearing-model", help="finite | short (default: the case's numerics.bearing_model)",
+        show_default=False)] = None,
+    sets: SetOpt = None,
+    out: Annotated[Path, typer.Option("--out", help="Output directory.")] = Path("crankfilm-out"),
+) -> None:
+    """Piston and crankshaft on their oil films, marched from rest to the periodic orbit.
+
+    Writes OUT/summary.json, OUT/result.nc (every state, load, pressure, power and flow
+    over the converged cycle) and the figures piston_orbits.png, bearing_orbits.png and
+    loads.png.
+    """
+    from crankfilm.bearing import MODELS
+    from crankfilm.cli.bearing import _table
+    from crankfilm.cli.progress import cycle_progress
+    from crankfilm.errors import InputError
+    from crankfilm.plots import bearing_orbits, piston_orbits, run_loads
+    from crankfilm.simulation import simulate
+
+    if bearing_model is not None and bearing_model not in MODELS:
+        raise InputError("--bearing-model", bearing_model, f"must be one of {', '.join(MODELS)}")
+    c = load_cli_case(case, sets)
+    n = c.numerics
+    model = bearing_model or n.bearing_model
+    with cycle_progress(f"{c.name} ({model})", n.max_cycles, n.orbit_tolerance,
+                        enabled=sys.stderr.isatty()) as on_cycle:
+        sim = simulate(c, model, progress=on_cycle)
+    out.mkdir(parents=True, exist_ok=True)
+    s = sim.summary
+    (out / "summary.json").write_text(json.dumps(s, indent=2) + "\n")
+    sim.dataset.to_netcdf(out / "result.nc")
+    label = f"{c.name}, {model} bearings"
+    piston_orbits(sim.dataset, title=f"piston orbits, {label}").savefig(
+        out / "piston_orbits.png", dpi=120)
+    bearing_orbits({model: sim.dataset}, title=f"crankshaft orbits, {label}").savefig(
+        out / "bearing_orbits.png", dpi=120)
+    run_loads(sim.dataset, title=label).savefig(out / "loads.png", dpi=120)
+    if not s["converged"]:
+        print(f"warning: the orbits did not converge within {s['cycles']} cycles; the numbers "
+              "are from the last cycle", file=sys.stderr)
+    labels = {"power_W": ("friction power", "W"), "leakage_cm3_per_h": ("oil leakage", "cm³/h"),
+              "max_eccentricity_ratio": ("largest eccentricity ratio", ""),
+              "min_film_um": ("smallest film", "µm"), "max_pressure_MPa": ("peak pressure", "MPa")}
+    rows = [(f"{sec.replace('_', ' ')}: {labels[k][0]}", f"{v:.4g}", labels[k][1])
+            for sec in ("piston", "main_bearing", "sub_bearing") for k, v in s[sec].items()]
+    _table(f"{c.name}, {model} bearings: {'converged' if s['converged'] else 'NOT converged'} "
+           f"after {s['cycles']} cycles ({s['wall_time_s']:.1f} s)", rows)
+    typer.echo(f"wrote {out}/summary.json, result.nc, piston_orbits.png, bearing_orbits.png, "
+               "loads.png")

@@ -1,0 +1,43 @@
+"""The ``crankfilm run`` command: summary.json shape, result.nc units, figures."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import xarray as xr
+
+COARSE = ["--set", "numerics.piston_grid=24x10", "--set", "numerics.bearing_grid=36x12",
+          "--set", "numerics.steps_per_cycle=120"]
+BEARING_KEYS = {"power_W", "leakage_cm3_per_h", "max_eccentricity_ratio", "min_film_um",
+                "max_pressure_MPa"}
+
+
+def test_run_writes_summary_dataset_and_figures(tmp_path):
+    r = subprocess.run([sys.executable, "-m", "crankfilm", "run", "--bearing-model", "short",
+                        *COARSE, "--out", str(tmp_path)], capture_output=True, text=True,
+                       timeout=600)
+    assert r.returncode == 0, r.stderr
+    s = json.loads((tmp_path / "summary.json").read_text())
+    assert set(s) == {"case", "bearing_model", "converged", "cycles", "wall_time_s", "piston",
+                      "main_bearing", "sub_bearing"}
+    assert set(s["piston"]) == {"power_W", "leakage_cm3_per_h", "max_eccentricity_ratio",
+                                "min_film_um"}
+    assert set(s["main_bearing"]) == BEARING_KEYS == set(s["sub_bearing"])
+    assert s["case"] == "baseline" and s["bearing_model"] == "short"
+    ds = xr.open_dataset(tmp_path / "result.nc")
+    assert ds.sizes["crank_angle"] == 120
+    assert all("units" in ds[v].attrs for v in ds.data_vars)
+    assert ds.attrs["main_bearing.clearance"] == 11e-6
+    assert float(ds["main_bearing_power"].mean()) == __import__("pytest").approx(
+        s["main_bearing"]["power_W"], rel=1e-9)
+    for f in ("piston_orbits.png", "bearing_orbits.png", "loads.png"):
+        assert (tmp_path / f).stat().st_size > 10_000
+
+
+def test_run_rejects_an_unknown_bearing_model():
+    r = subprocess.run([sys.executable, "-m", "crankfilm", "run", "--bearing-model", "long"],
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode != 0 and "Traceback" not in r.stderr
+    assert "--bearing-model" in r.stderr

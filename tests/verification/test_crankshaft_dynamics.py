@@ -1,0 +1,161 @@
+"""Crankshaft whirl: rigid-body signs, gyroscopics, balance, and finite vs short bearings."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from crankfilm import crankshaft as cs
+from crankfilm.case import load_case
+from crankfilm.film import Grid
+from crankfilm.journal_dynamics import FilmOptions
+
+GRID = Grid(36, 12)
+STEPS = 180
+
+
+@pytest.fixture(scope="module")
+def baseline():
+    return load_case()
+
+
+def free_rotor(polar_inertia: float, omega: float = 373.85) -> cs.CrankshaftParams:
+    """The baseline's shaft and rotor with no bearings and no eccentric masses."""
+    return cs.CrankshaftParams(mass=0.8, transverse_inertia=6e-4, polar_inertia=polar_inertia,
+                               pin_height=0.072, omega=omega, bearings=(), unbalances=(),
+                               films=FilmOptions(viscosity=5e-3))
+
+
+def test_spinning_rotor_given_a_tilt_rate_precesses_forward_at_omega_ip_over_it():
+    """Free gyroscopic rotor: the tilt rate turns with the spin at Ω = ω I_p / I_t."""
+    par = free_rotor(1.9e-4)
+    omega_n = par.omega * par.polar_inertia / par.transverse_inertia
+    dt = 2 * np.pi / (par.omega * 360)
+    state = dataclasses.replace(cs.at_rest(par), v=np.array([0.0, 0.0, 0.05, 0.0]))
+    angle, rate = [], []
+    for _ in range(720):
+        state, _, _ = cs.step_crankshaft(par, state, dt, (0.0, 0.0))
+        da, db = state.v[2:]
+        # The shaft axis at height z moves at z (β̇, -α̇): its direction, in the X-Y plane.
+        angle.append(np.arctan2(-da, db))
+        rate.append(np.hypot(da, db))
+    angle = np.unwrap(angle)
+    t = dt * np.arange(1, 721)
+    slope = np.polyfit(t, angle, 1)[0]
+    assert slope > 0.0  # forward: the same sense as the spin about +Z
+    assert slope == pytest.approx(omega_n, rel=2e-3)
+    assert np.ptp(rate) < 1e-3 * rate[0]  # a free rotor keeps its nutation amplitude
+    np.testing.assert_array_equal(state.q[:2], 0.0)  # tilting does not translate O
+
+
+def test_without_spin_inertia_a_tilt_rate_does_not_turn():
+    par = free_rotor(0.0)
+    dt = 2 * np.pi / (par.omega * 360)
+    state = dataclasses.replace(cs.at_rest(par), v=np.array([0.0, 0.0, 0.05, 0.0]))
+    for _ in range(100):
+        state, _, _ = cs.step_crankshaft(par, state, dt, (0.0, 0.0))
+    np.testing.assert_allclose(state.v, [0.0, 0.0, 0.05, 0.0], atol=1e-15)
+    assert state.q[2] == pytest.approx(0.05 * 100 * dt, rel=1e-12)
+
+
+@pytest.mark.parametrize("direction", [0, 1])
+def test_pin_force_above_the_centre_of_mass_accelerates_and_tilts_the_free_shaft(direction):
+    """M Ẍ0 = F; a force at height z adds M_X = -z F_Y, M_Y = z F_X (DESIGN §5)."""
+    par = free_rotor(0.0)
+    force = np.zeros(2)
+    force[direction] = 50.0
+    dt, n = 1e-5, 200
+    state = cs.at_rest(par)
+    for _ in range(n):
+        state, _, _ = cs.step_crankshaft(par, state, dt, force)
+    t = n * dt
+    z = par.pin_height
+    trans = force * t**2 / (2 * par.mass)
+    tilt = z * t**2 / (2 * par.transverse_inertia)
+    expected = np.array([trans[0], trans[1], -tilt * force[1], tilt * force[0]])
+    np.testing.assert_allclose(state.q, expected, rtol=2e-2, atol=1e-3 * np.abs(expected).max())
+
+
+def test_eccentric_mass_load_rotates_with_the_crank(baseline):
+    par = cs.from_case(baseline, grid=GRID)
+    par = dataclasses.replace(par, unbalances=(cs.Unbalance("w", 2e-4, np.radians(30), 0.05),))
+    w2 = 2e-4 * par.omega**2
+    for phi in (0.0, 1.0, 4.0):
+        f = w2 * np.array([np.cos(phi + np.radians(30)), np.sin(phi + np.radians(30))])
+        np.testing.assert_allclose(par.unbalance_load(phi),
+                                   [f[0], f[1], -0.05 * f[1], 0.05 * f[0]], rtol=1e-12,
+                                   atol=1e-12 * w2)
+
+
+def _three_masses(low_height: float) -> tuple[cs.Unbalance, ...]:
+    # 4 at 40 mm against 2 at 70 mm and 2 at low_height: forces cancel; moments too at 10 mm.
+    return (cs.Unbalance("a", 4e-4, 0.0, 0.040), cs.Unbalance("b", 2e-4, np.pi, 0.070),
+            cs.Unbalance("c", 2e-4, np.pi, low_height))
+
+
+def test_balanced_shaft_without_pin_load_stays_centred(baseline):
+    par = dataclasses.replace(cs.from_case(baseline, grid=GRID), unbalances=_three_masses(0.010))
+    run = cs.run_crankshaft(par, None, steps=72)
+    assert run.converged
+    assert np.abs(run.cycle.eccentricity).max() < 1e-12
+    # Control: the same masses with the moments no longer cancelling make the shaft whirl.
+    par = dataclasses.replace(par, unbalances=_three_masses(0.020))
+    run = cs.run_crankshaft(par, None, steps=72, max_cycles=3)
+    assert np.abs(run.cycle.eccentricity).max() > 1e-3
+
+
+@pytest.fixture(scope="module")
+def periodic_runs(baseline):
+    pin = cs.case_pin_force(baseline)
+    return {m: cs.run_crankshaft(cs.from_case(baseline, model=m, grid=GRID), pin, steps=STEPS)
+            for m in ("finite", "short")}
+
+
+def _orbit_radius(run: cs.CrankshaftRun) -> np.ndarray:
+    e = run.cycle.eccentricity[:, :, 0, :]  # bearing centres
+    return np.hypot(e[..., 0], e[..., 1]).max(axis=0)
+
+
+def test_finite_bearings_give_a_larger_orbit_and_more_friction_than_short_ones(periodic_runs):
+    """The paper's finding: the short-bearing model over-predicts the film's load capacity."""
+    fin, sho = periodic_runs["finite"], periodic_runs["short"]
+    assert fin.converged and sho.converged
+    assert np.all(_orbit_radius(fin) > 1.1 * _orbit_radius(sho))
+    assert fin.cycle.mean_power.sum() > sho.cycle.mean_power.sum()
+    assert np.all(fin.cycle.min_film.min(axis=0) < sho.cycle.min_film.min(axis=0))
+
+
+@pytest.mark.parametrize("model", ["finite", "short"])
+def test_mean_bearing_loads_balance_the_mean_pin_load_over_a_periodic_cycle(periodic_runs, model):
+    """Periodic motion: cycle means of M Ẍ0, I_t α̈ and the gyroscopic terms vanish.
+
+    The eccentric masses' loads average to zero over the revolution, so the films carry the
+    mean pin force and its moment about O.
+    """
+    run = periodic_runs[model]
+    par, cyc = run.params, run.cycle
+    z = np.array([b.height for b in par.bearings])
+    force = cyc.force.mean(axis=0)  # (n_b, 2)
+    moment = cyc.moment.mean(axis=0) + np.stack([-z * force[:, 1], z * force[:, 0]], axis=-1)
+    pin = cyc.pin_force.mean(axis=0)
+    pin_moment = par.pin_height * np.array([-pin[1], pin[0]])
+    assert np.hypot(*(force.sum(axis=0) + pin)) <= 0.01 * np.hypot(*pin)
+    assert np.hypot(*(moment.sum(axis=0) + pin_moment)) <= 0.01 * np.hypot(*pin_moment)
+
+
+def test_newton_needs_few_iterations_per_step_on_the_crankshaft(periodic_runs):
+    for run in periodic_runs.values():
+        it = run.cycle.iterations
+        assert it.max() <= 5
+        assert it.mean() < 2.0
+
+
+def test_film_collapse_names_the_bearing_the_crank_angle_and_h_min(baseline):
+    par = cs.from_case(baseline, grid=GRID)
+    with pytest.raises(cs.FilmCollapseError,
+                       match=r"^(main|sub) bearing: film collapse at crank angle [0-9.]+ deg: "
+                             r"h_min = [0-9.e-]+ um <= 0\.22 um"):
+        cs.run_crankshaft(par, lambda phi: np.stack([-2e5 * np.ones_like(phi), 0 * phi], -1),
+                          steps=72)
