@@ -61,7 +61,7 @@ def solve_short(bearing: JournalBearing, grid, state: JournalState, omega: float
         inv = 1.0 / h_c[None] ** 3
         p = (a * 0.5 * (zz**2 - 0.25 * L**2) + b / 6.0 * (zz**3 - 0.25 * L**2 * zz)) * inv
     else:
-        h, p = _tilted(bearing, grid, state, omega, viscosity, z)
+        h, p = _tilted_compiled(bearing, grid, state, omega, viscosity, z)
     if np.any(h <= 0.0):
         from crankfilm.errors import InputError
 
@@ -74,8 +74,25 @@ def solve_short(bearing: JournalBearing, grid, state: JournalState, omega: float
     return FilmSolution(p=p0, dp=dp, cavitated=cav, iterations=0), np.asarray(h)
 
 
+def _tilted_compiled(bearing, grid, state, omega, viscosity, z):
+    """:func:`_tilted` by the compiled column kernel (the numpy version is its test twin)."""
+    from crankfilm._kernels import short_columns
+    from crankfilm.film import film_thickness
+
+    th = grid.theta
+    h = film_thickness(bearing, state, th, z)
+    f_ends = source_fields(bearing, th, np.array([z[0], z[-1]]), state, omega, viscosity)
+    f_lo = np.ascontiguousarray(f_ends[:, :, 0])
+    f_slope = (f_ends[:, :, 1] - f_lo) / bearing.length
+    h_slope = (h[:, -1] - h[:, 0]) / bearing.length
+    return h, short_columns(h[:, 0].copy(), h_slope, f_lo, f_slope, z, _GL_X, _GL_W)
+
+
 def _tilted(bearing, grid, state, omega, viscosity, z):
-    """Column-wise quadrature for a tilted journal; returns h at nodes and p (5, n_θ, n_ζ)."""
+    """Column-wise quadrature for a tilted journal; returns h at nodes and p (5, n_θ, n_ζ).
+
+    Pure numpy; the solver uses :func:`_tilted_compiled`, and the tests compare the two.
+    """
     from crankfilm.film import film_thickness
 
     th = grid.theta

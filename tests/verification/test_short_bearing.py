@@ -44,3 +44,31 @@ def test_finite_bearing_tends_to_short_bearing_as_l_over_d_vanishes(eps):
     assert abs(ratios[-1] - 1.0) <= 0.03
     # and the gap closes monotonically as the bearing gets shorter
     assert abs(ratios[0] - 1) > abs(ratios[1] - 1) > abs(ratios[2] - 1)
+
+
+def test_compiled_tilted_columns_match_numpy_twin():
+    from crankfilm import short_bearing as sb
+    from crankfilm.film import JournalBearing, JournalState, zeta_nodes
+
+    b = JournalBearing(8e-3, 19.5e-3, 11e-6)
+    g = Grid(48, 16)
+    st = JournalState(x=4e-6, y=-3e-6, alpha=2e-4, beta=-1.5e-4, dx=2e-3, dy=-1e-3,
+                      dalpha=0.05, dbeta=0.08)
+    z = zeta_nodes(b, g)
+    _, p_np = sb._tilted(b, g, st, 373.0, 5e-3, z)
+    _, p_nb = sb._tilted_compiled(b, g, st, 373.0, 5e-3, z)
+    np.testing.assert_allclose(p_nb, p_np, rtol=0, atol=1e-12 * np.abs(p_np).max())
+
+
+def test_tilted_short_bearing_tends_to_the_aligned_closed_form():
+    """A vanishing tilt must give the aligned closed form (quadrature vs closed form)."""
+    from crankfilm.bearing import solve_bearing
+    from crankfilm.film import JournalBearing, JournalState
+
+    b = JournalBearing(8e-3, 19.5e-3, 11e-6)
+    aligned = JournalState(x=5e-6, y=-2e-6, dx=1e-3)
+    tilted = JournalState(x=5e-6, y=-2e-6, dx=1e-3, beta=1e-12)
+    fa = solve_bearing(b, Grid(), aligned, 373.0, 5e-3, "short").loads
+    ft = solve_bearing(b, Grid(), tilted, 373.0, 5e-3, "short").loads
+    np.testing.assert_allclose(ft.force, fa.force, rtol=1e-6)
+    np.testing.assert_allclose(ft.jacobian[:2, :2], fa.jacobian[:2, :2], rtol=1e-6)
