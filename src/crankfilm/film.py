@@ -10,7 +10,7 @@ from the bearing centre, ζ ∈ [-L/2, L/2]. The journal centre at ζ is
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import cached_property
+from functools import cached_property, lru_cache
 
 import numpy as np
 
@@ -196,6 +196,40 @@ def feed_line_mask(grid: Grid, state: JournalState) -> np.ndarray:
     return held
 
 
+@dataclass(frozen=True, eq=False)
+class _Frame:
+    """Everything of a journal film that depends only on the bearing and the grid."""
+
+    z: np.ndarray
+    zf: np.ndarray
+    c_n: np.ndarray
+    s_n: np.ndarray
+    c_f: np.ndarray
+    s_f: np.ndarray
+    unit: np.ndarray
+    zero: np.ndarray
+    no_hold: np.ndarray
+
+
+@lru_cache(maxsize=64)
+def _frame(bearing: JournalBearing, grid: Grid) -> _Frame:
+    # Built once per bearing and grid: the time loop then only evaluates h and the sources.
+    z = zeta_nodes(bearing, grid)
+    zf = (grid.s_face - 0.5) * bearing.length
+    fr = _Frame(z=z, zf=zf, c_n=np.cos(grid.theta)[:, None], s_n=np.sin(grid.theta)[:, None],
+                c_f=np.cos(grid.theta_face)[:, None], s_f=np.sin(grid.theta_face)[:, None],
+                unit=squeeze_unit_fields(grid.theta, z), zero=np.zeros(grid.n_theta),
+                no_hold=np.zeros((grid.n_theta, grid.n_axial - 1), dtype=bool))
+    for a in (fr.z, fr.zf, fr.c_n, fr.s_n, fr.c_f, fr.s_f, fr.unit, fr.zero, fr.no_hold):
+        a.flags.writeable = False
+    return fr
+
+
+def _h(bearing: JournalBearing, st: JournalState, c: np.ndarray, s: np.ndarray,
+       z: np.ndarray) -> np.ndarray:
+    return bearing.clearance - (st.x + z * st.beta) * c - (st.y - z * st.alpha) * s
+
+
 def journal_problem(bearing: JournalBearing, grid: Grid, state: JournalState, omega: float,
                     viscosity: float, feed: str = "none") -> tuple[FilmProblem, np.ndarray]:
     """Discrete Reynolds problem of a journal bearing (bearing fixed, journal spinning).
@@ -220,27 +254,24 @@ def journal_problem(bearing: JournalBearing, grid: Grid, state: JournalState, om
     """
     if feed not in ("none", "hmax"):
         raise InputError("feed", feed, "must be one of none, hmax")
-    R, L = bearing.radius, bearing.length
+    fr = _frame(bearing, grid)
+    R = bearing.radius
     dth = grid.dtheta
-    dz = L / grid.n_axial
-    z = zeta_nodes(bearing, grid)
-    zf = (grid.s_face - 0.5) * L
-    h = film_thickness(bearing, state, grid.theta, z)
+    dz = bearing.length / grid.n_axial
+    h = _h(bearing, state, fr.c_n, fr.s_n, fr.z)
     if np.any(h <= 0.0):
         raise InputError("journal position", f"h_min = {h.min():.3g} m",
                          "the journal touches the bearing (eccentricity must stay below 1)")
-    h_tf = film_thickness(bearing, state, grid.theta_face, z)
-    h_af = film_thickness(bearing, state, grid.theta, zf)
+    h_tf = _h(bearing, state, fr.c_f, fr.s_f, fr.z)
+    h_af = _h(bearing, state, fr.c_n, fr.s_n, fr.zf)
     # Conductances of the equation scaled by the cell area (Δθ Δζ cancels against R).
     gt = h_tf**3 / (R * dth) ** 2
     ga = h_af**3 / dz**2
     n_t, n_n = h.shape
     f = np.empty((5, n_t, n_n))
-    dh_dtheta = (h_tf - np.roll(h_tf, 1, axis=0)) / dth
-    unit = squeeze_unit_fields(grid.theta, z)
-    f[1:] = 12.0 * viscosity * unit
+    np.multiply(12.0 * viscosity, fr.unit, out=f[1:])
     v = state.velocities()
+    dh_dtheta = (h_tf - np.roll(h_tf, 1, axis=0)) / dth
     f[0] = 6.0 * viscosity * omega * dh_dtheta + np.tensordot(v, f[1:], axes=1)
-    held = feed_line_mask(grid, state) if feed == "hmax" else np.zeros((n_t, n_n - 2), bool)
-    zero = np.zeros(n_t)
-    return FilmProblem(gt=gt, ga=ga, f=f, p_lo=zero, p_hi=zero, held=held), h
+    held = feed_line_mask(grid, state) if feed == "hmax" else fr.no_hold
+    return FilmProblem(gt=gt, ga=ga, f=f, p_lo=fr.zero, p_hi=fr.zero, held=held), h
