@@ -30,6 +30,7 @@ from crankfilm.cli import loads as _loads  # noqa: E402,F401
 from crankfilm.cli import orbit as _orbit  # noqa: E402,F401
 from crankfilm.cli import piston as _piston  # noqa: E402,F401
 from crankfilm.cli import run as _run  # noqa: E402,F401
+from crankfilm.cli import sweep as _sweep  # noqa: E402,F401
 
 
 def main() -> None:
