@@ -461,3 +461,30 @@ def test_a_job_worker_processes_cannot_receive_is_refused_up_front(tmp_path):
     with pytest.raises(TypeError, match="top-level function"):
         run_sweep(spec, tmp_path / "out", lambda case, model: piston_job(case, model))
     assert not list((tmp_path / "out" / "cases").iterdir())
+
+
+def test_vary_together_steps_fields_in_lock_step_within_the_factorial_grid():
+    from crankfilm.sweeps import parse_sweep
+
+    spec = parse_sweep({
+        "bearing_models": ["short"],
+        "vary": {"oil.viscosity": ["3 mPa*s", "5 mPa*s"]},
+        "vary_together": {"main_bearing.clearance": ["7 um", "13 um"],
+                          "sub_bearing.clearance": ["8 um", "12 um"]},
+    })
+    assert len(spec.cases) == 4
+    pairs = {(c.case.oil.viscosity, c.case.main_bearing.clearance, c.case.sub_bearing.clearance)
+             for c in spec.cases}
+    assert pairs == {(3e-3, 7e-6, 8e-6), (3e-3, 13e-6, 12e-6), (5e-3, 7e-6, 8e-6),
+                     (5e-3, 13e-6, 12e-6)}
+    assert spec.varied_fields == ("oil.viscosity", "main_bearing.clearance",
+                                  "sub_bearing.clearance")
+
+
+def test_vary_together_lists_of_unequal_length_are_refused():
+    from crankfilm.errors import InputError
+    from crankfilm.sweeps import parse_sweep
+
+    with pytest.raises(InputError, match="same length"):
+        parse_sweep({"vary_together": {"main_bearing.clearance": ["7 um", "13 um"],
+                                       "sub_bearing.clearance": ["8 um"]}})

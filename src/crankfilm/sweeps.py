@@ -7,6 +7,9 @@ A sweep file (TOML) names a base case, the fields to vary and the bearing models
     [vary]                                 # full factorial grid, in file order
     "main_bearing.clearance" = ["7 um", "11 um", "13 um"]
     "oil.viscosity" = ["3 mPa*s", "5 mPa*s"]
+    [vary_together]                        # optional: equal-length lists, zipped, one
+    "piston.mass" = ["24.5 g", "35 g"]     # more factor of the grid (scale parts together)
+    "rod.mass" = ["21 g", "30 g"]
     [set]                                  # optional fixed overrides for every case
     "piston.clearance" = "4 um"
 
@@ -117,7 +120,7 @@ SUMMARY_COLUMNS: tuple[str, ...] = (
 #: ``job(case, bearing_model) -> (summary, dataset)``; must be a picklable top-level function.
 Job = Callable[[Case, str], "tuple[dict, xr.Dataset]"]
 
-_TOP_KEYS = ("base", "bearing_models", "vary", "set")
+_TOP_KEYS = ("base", "bearing_models", "vary", "vary_together", "set")
 #: Keys of a case record that are the sweep's bookkeeping, not the job's summary.
 _RECORD_KEYS = ("case_id", "status", "error", "transient", "overrides", "varied", "sweep_key",
                 "job", "traceback")
@@ -434,7 +437,7 @@ def parse_sweep(raw: Mapping[str, Any], base_dir: Path | None = None,
                 models = listed
 
     tables: dict[str, dict] = {}
-    for section in ("vary", "set"):
+    for section in ("vary", "vary_together", "set"):
         t = raw.get(section, {})
         if not isinstance(t, dict):
             problems.append(InputError(section, t, f"must be a table: [{section}] with "
@@ -444,12 +447,16 @@ def parse_sweep(raw: Mapping[str, Any], base_dir: Path | None = None,
     for key in tables["vary"].keys() & tables["set"].keys():
         problems.append(InputError(f"set.{key}", tables["set"][key],
                                    "is also in [vary]; a field is either varied or set"))
+    for key in tables["vary_together"].keys() & (tables["vary"].keys() | tables["set"].keys()):
+        problems.append(InputError(f"vary_together.{key}", tables["vary_together"][key],
+                                   "is also in [vary] or [set]; a field appears once"))
 
     names = _mass_names(base_path, problems) if base_ok else None
 
     # Each entry on its own: is it a case field, and is its value valid for that field?
     fixed: list[tuple[str, Any]] = []
     vary: list[tuple[str, tuple[Any, ...]]] = []
+    together: list[tuple[str, tuple[Any, ...]]] = []
     if names is not None:
         for key, value in tables["set"].items():
             if (why := _key_problem(key, names)) is not None:
@@ -473,14 +480,38 @@ def parse_sweep(raw: Mapping[str, Any], base_dir: Path | None = None,
                 bad = _probe(base_path, [*set_texts, _override(key, v, base_dir)])[1]
                 problems += _own_problems("vary", key, v, bad)
             vary.append((key, listed))
+        # [vary_together]: equal-length lists stepped in lock-step (one factor of the grid).
+        for key, values in tables["vary_together"].items():
+            if (why := _key_problem(key, names)) is not None:
+                problems.append(InputError(f"vary_together.{key}", values, why))
+                continue
+            listed = _check_list(f"vary_together.{key}", values, problems)
+            if listed is None:
+                continue
+            for v in listed:
+                bad = _probe(base_path, [*set_texts, _override(key, v, base_dir)])[1]
+                problems += _own_problems("vary_together", key, v, bad)
+            together.append((key, listed))
+        lengths = {len(v) for _, v in together}
+        if len(lengths) > 1:
+            problems.append(InputError(
+                "vary_together", {k: len(v) for k, v in together},
+                "every list in [vary_together] must have the same length"))
     if problems:
         _raise(problems, name)
     if models is None:  # the base case's own model, with [set] applied where it can be
         probe = _probe(base_path, set_texts)[0] or _probe(base_path, [])[0]
         models = (probe.numerics.bearing_model if probe is not None else BEARING_MODELS[0],)
 
-    # Every case as it will run: rules that tie fields together are judged here.
-    points = list(itertools.product(*(vals for _, vals in vary)))
+    # Every case as it will run: rules that tie fields together are judged here. The
+    # [vary_together] fields form one more factor, stepped in lock-step, after [vary].
+    n_plain = len(vary)
+    factors = [vals for _, vals in vary]
+    if together:
+        factors.append(tuple(zip(*(vals for _, vals in together), strict=True)))
+    points = [(*combo[:n_plain], *(combo[n_plain] if together else ()))
+              for combo in itertools.product(*factors)]
+    vary = [*vary, *together]
     width = max(3, len(str(len(points) - 1)))
     cases: list[SweepCase] = []
     failures: list[tuple[str, str, list[InputError]]] = []
@@ -502,7 +533,7 @@ def parse_sweep(raw: Mapping[str, Any], base_dir: Path | None = None,
         problems = [*problems[:_MAX_LISTED],
                     InputError("...", f"{n} more", "problems of the same kind")]
     # Two spellings of one value ("11 um", "0.011 mm") would run the same case twice.
-    for j, (key, _) in enumerate(vary):
+    for j, (key, _) in enumerate(vary[:n_plain]):
         seen: dict[Any, Any] = {}
         for c in cases:
             text, si = points[c.point][j], c.varied[j][1]
