@@ -896,8 +896,8 @@ def _open_executor(executor: Any, job: Job, workers: int | None, n_jobs: int):
         try:
             from distributed import Client
         except ImportError:
-            raise InputError("--scheduler", executor, "needs Dask: pip install "
-                             "'crankfilm[dask]' (dask[distributed])") from None
+            raise InputError("--scheduler", executor, "needs Dask's distributed package "
+                             "(a crankfilm dependency): reinstall crankfilm") from None
 
         try:
             client = Client(executor)
