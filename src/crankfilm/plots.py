@@ -14,8 +14,8 @@ from numpy.typing import ArrayLike
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
-__all__ = ["bearing_orbits", "loads_figure", "new_figure", "piston_orbit_figure", "piston_orbits",
-           "run_loads"]
+__all__ = ["bearing_orbits", "loads_figure", "new_figure", "piston_orbit_comparison",
+           "piston_orbit_figure", "piston_orbits", "run_loads", "trend_figure"]
 
 
 def new_figure(width: float = 11.0, height: float = 4.0) -> Figure:
@@ -190,6 +190,58 @@ def run_loads(ds, title: str = "") -> Figure:
     for ax in (ax_s, ax_f, ax_w):
         ax.set_xlim(0, 360)
         ax.set_xticks(np.arange(0, 361, 90))
+        ax.grid(alpha=0.3)
+        ax.legend(loc="best", fontsize="small")
+    if title:
+        fig.suptitle(title)
+    return fig
+
+
+def piston_orbit_comparison(datasets: dict, title: str = "") -> Figure:
+    """Converged-cycle piston motion at the top, pin, skirt boundary and bottom, one curve
+    per labelled result dataset (paper Fig. 5 style)."""
+    fig = new_figure(12.0, 6.0)
+    axes = fig.subplots(2, 2, sharex=True).ravel()
+    where = (("top", None), ("pin", "pin"), ("skirt boundary", "boundary"), ("bottom", None))
+    for ax, (name, _) in zip(axes, where, strict=True):
+        for label, ds in datasets.items():
+            c = float(ds.attrs["piston.clearance"])
+            key = {"top": "e_top", "pin": "e_pin", "skirt boundary": "e_boundary",
+                   "bottom": "e_bottom"}[name]
+            ax.plot(ds["crank_angle"], ds[f"piston_{key}"] / c, label=label)
+        ax.set(title=name, ylabel="e / C_p [-]")
+        ax.grid(alpha=0.3)
+        ax.set_xlim(0, 360)
+        ax.set_xticks(np.arange(0, 361, 90))
+    for ax in axes[2:]:
+        ax.set_xlabel("crank angle φ [deg]")
+    axes[0].legend(loc="best", fontsize="small")
+    if title:
+        fig.suptitle(title)
+    return fig
+
+
+def trend_figure(tables: dict, field: str, x_scale: float, xlabel: str,
+                 quantities: list[tuple[str, str]], title: str = "") -> Figure:
+    """Cycle-mean results against a varied field, one line per labelled table.
+
+    Parameters
+    ----------
+    tables
+        Label (e.g. bearing model) → table with one row per case (``sweep.csv`` rows).
+    field
+        Column of the varied field (SI values), drawn as ``value * x_scale``.
+    xlabel
+        Axis label with units.
+    quantities
+        ``(column, axis label)`` per panel.
+    """
+    fig = new_figure(5.0 * len(quantities), 4.0)
+    axes = np.atleast_1d(fig.subplots(1, len(quantities)))
+    for ax, (col, ylabel) in zip(axes, quantities, strict=True):
+        for label, t in tables.items():
+            ax.plot(np.asarray(t[field], dtype=float) * x_scale, t[col], "o-", label=label)
+        ax.set(xlabel=xlabel, ylabel=ylabel)
         ax.grid(alpha=0.3)
         ax.legend(loc="best", fontsize="small")
     if title:

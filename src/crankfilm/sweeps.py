@@ -70,6 +70,7 @@ import json
 import math
 import os
 import pickle
+import threading
 import time
 import tomllib
 import traceback
@@ -119,6 +120,10 @@ SUMMARY_COLUMNS: tuple[str, ...] = (
 
 #: ``job(case, bearing_model) -> (summary, dataset)``; must be a picklable top-level function.
 Job = Callable[[Case, str], "tuple[dict, xr.Dataset]"]
+
+#: The HDF5 library under netCDF4 is not thread-safe: every netCDF read or write of this
+#: process goes through this lock (sweeps may run side by side in threads).
+NETCDF_LOCK = threading.RLock()
 
 _TOP_KEYS = ("base", "bearing_models", "vary", "vary_together", "set")
 #: Keys of a case record that are the sweep's bookkeeping, not the job's summary.
@@ -795,7 +800,8 @@ def _write_record(out_dir: Path, sc: SweepCase, key: str, job_name: str,
     if status == "ok":
         ds = res["dataset"].assign_attrs({"sweep.case_id": sc.case_id, "sweep.key": key})
         try:
-            _write_atomic(nc, lambda p: ds.to_netcdf(p, engine="netcdf4"))
+            with NETCDF_LOCK:
+                _write_atomic(nc, lambda p: ds.to_netcdf(p, engine="netcdf4"))
         except Exception as exc:  # e.g. attributes netCDF cannot hold
             status, error = "failed", f"could not write result.nc: {_error_text(exc)}"
             res = {**res, "traceback": traceback.format_exc()}
@@ -1047,8 +1053,9 @@ def _joined_dataset(spec: SweepSpec, out: Path, table: pd.DataFrame) -> xr.Datas
     ids = [sc.case_id for sc in spec.cases]
     ok = [sc for sc, s in zip(spec.cases, table["status"], strict=True) if s == "ok"]
     if ok:
-        parts = [xr.load_dataset(_case_dir(out, sc) / "result.nc", engine="netcdf4")
-                 for sc in ok]
+        with NETCDF_LOCK:
+            parts = [xr.load_dataset(_case_dir(out, sc) / "result.nc", engine="netcdf4")
+                     for sc in ok]
         ds = xr.concat(parts, dim=pd.Index([sc.case_id for sc in ok], name="case"),
                        data_vars="all", coords="different", compat="equals", join="outer",
                        combine_attrs="drop_conflicts")
@@ -1122,7 +1129,8 @@ def join_sweep(spec: SweepSpec, out_dir: str | Path) -> tuple[Path, Path, pd.Dat
     _write_atomic(csv_path, lambda p: table.to_csv(p, index=False))
     try:
         ds = _joined_dataset(spec, out, table)
-        _write_atomic(nc_path, lambda p: ds.to_netcdf(p, engine="netcdf4"))
+        with NETCDF_LOCK:
+            _write_atomic(nc_path, lambda p: ds.to_netcdf(p, engine="netcdf4"))
     except (ValueError, TypeError, OSError, KeyError) as exc:
         raise CrankfilmError(f"could not join the cases into {nc_path}: {_error_text(exc)} "
                              f"(each case is in {out / 'cases'}, the table in {csv_path})"

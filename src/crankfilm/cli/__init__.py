@@ -29,6 +29,7 @@ from crankfilm.cli import case as _case  # noqa: E402,F401
 from crankfilm.cli import loads as _loads  # noqa: E402,F401
 from crankfilm.cli import orbit as _orbit  # noqa: E402,F401
 from crankfilm.cli import piston as _piston  # noqa: E402,F401
+from crankfilm.cli import reproduce as _reproduce  # noqa: E402,F401
 from crankfilm.cli import run as _run  # noqa: E402,F401
 from crankfilm.cli import sweep as _sweep  # noqa: E402,F401
 

@@ -1,0 +1,58 @@
+"""``crankfilm reproduce``: every study of Kim & Han (2004), its figures and a report."""
+
+from __future__ import annotations
+
+import os
+import sys
+import time
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from crankfilm.cli import app
+
+
+@app.command()
+def reproduce(
+    out: Annotated[Path, typer.Option("--out", help="Output directory.")] = Path("reproduce"),
+    quick: Annotated[bool, typer.Option(
+        "--quick", help="Coarse grids and fewer points: the whole report in a few minutes.")
+    ] = False,
+    workers: Annotated[int, typer.Option(help="Worker processes.")] = max(
+        1, len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else 2),
+) -> None:
+    """Run the paper's studies (BASELINE.md) and write fig03.png … fig12.png, table2.csv and
+    report.html, with each of the paper's findings marked holds / does not hold."""
+    from crankfilm.errors import InputError
+    from crankfilm.reproduce import reproduce as run
+
+    if workers < 1:
+        raise InputError("--workers", workers, "must be at least 1")
+    t0 = time.perf_counter()
+    bar = None
+    if sys.stderr.isatty():
+        from rich.console import Console
+        from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeElapsedColumn
+
+        bar = Progress("runs", BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
+                       console=Console(stderr=True))
+        bar.start()
+        task = bar.add_task("runs", total=None)
+
+        def progress(done, total):
+            bar.update(task, completed=done, total=total)
+    else:
+        progress = None
+    try:
+        res = run(out, quick=quick, workers=workers, progress=progress)
+    finally:
+        if bar is not None:
+            bar.stop()
+    held = sum(f.holds for f in res["findings"])
+    typer.echo(f"{len(res['figures'])} figures, table2.csv and report.html in {out} "
+               f"({time.perf_counter() - t0:.0f} s)")
+    typer.echo(f"paper findings that hold: {held} of {len(res['findings'])}")
+    for f in res["findings"]:
+        mark = "holds        " if f.holds else "does not hold"
+        typer.echo(f"  [{mark}] {f.text}")
