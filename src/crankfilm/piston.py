@@ -29,7 +29,7 @@ import numpy as np
 from crankfilm import reynolds
 from crankfilm.errors import SolverError
 from crankfilm.film import Grid
-from crankfilm.periodic import aitken_start, march_to_periodic
+from crankfilm.periodic import Anderson, march_to_periodic
 from crankfilm.reynolds import FilmProblem, FilmSolution
 
 
@@ -360,6 +360,7 @@ class PistonRun:
     change: float
     params: PistonParams
     extrapolated: tuple = ()
+    unstable: bool = False
 
     @property
     def power(self) -> float:
@@ -406,6 +407,27 @@ def piston_cycle(par: PistonParams, inputs: CycleInputs, state: PistonState,
     return (state, warm), orbit, out
 
 
+def piston_vector(par: PistonParams, st: PistonState) -> np.ndarray:
+    """Piston state as fractions of C_p (velocities divided by ω)."""
+    return np.concatenate([st.q, st.v / par.omega]) / par.clearance
+
+
+def piston_from_vector(par: PistonParams, x: np.ndarray) -> PistonState:
+    """Inverse of :func:`piston_vector` (no predictor history)."""
+    x = x * par.clearance
+    return PistonState(x[:2], x[2:] * par.omega)
+
+
+def piston_accelerator(par: PistonParams) -> Anderson:
+    """Anderson acceleration of the piston's cycle map.
+
+    The lateral position has a slow mode (weak film stiffness against strong squeeze
+    damping): plain marching may take hundreds of cycles to walk to the periodic orbit.
+    """
+    return Anderson(lambda st: piston_vector(par, st[0]),
+                    lambda x, st: (piston_from_vector(par, x), st[1]))
+
+
 def run_piston(case, progress=None) -> PistonRun:
     """The piston alone on the mechanism of ``case``, marched to its periodic orbit.
 
@@ -422,18 +444,8 @@ def run_piston(case, progress=None) -> PistonRun:
     def one(st):
         return piston_cycle(par, inputs, *st)
 
-    def extrapolate(starts):
-        # The lateral position has a slow mode (weak film stiffness against strong squeeze
-        # damping); extrapolating the cycle-start positions saves tens of cycles.
-        x = [np.concatenate([s[0].q, s[0].v]) / par.clearance for s in starts]
-        new = aitken_start(*x[-3:])
-        if new is None:
-            return None
-        new = new * par.clearance
-        return (PistonState(new[:2], new[2:]), starts[-1][1])
-
     run = march_to_periodic(one, (PistonState.at_rest(), None), n.orbit_tolerance,
-                            n.max_cycles, on_cycle=progress, extrapolate=extrapolate)
+                            n.max_cycles, on_cycle=progress, accelerate=piston_accelerator(par))
     hist = np.concatenate(run.orbits, axis=0)
     return PistonRun(inputs.phi, run.extra, hist, run.cycles, run.converged, run.change, par,
-                     run.extrapolated)
+                     run.extrapolated, run.unstable)

@@ -92,6 +92,7 @@ def piston_dataset(run: PistonRun, case: Case) -> xr.Dataset:
             "converged": int(run.converged), "cycles": run.cycles,
             "orbit_change": run.change, "power_W": run.power,
             "extrapolated_after_cycles": ",".join(str(k) for k in run.extrapolated),
+            "orbit_unstable": int(run.unstable),
             "leakage_cm3_per_h": run.leakage * M3S_TO_CM3H,
             "leakage_sign": "positive from the cylinder towards the crankcase (minus the flow "
                             "into the cylinder)",

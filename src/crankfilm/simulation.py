@@ -21,7 +21,7 @@ from crankfilm import crankshaft as cs
 from crankfilm.bearing import MODELS
 from crankfilm.bearing_loads import M3S_TO_CM3H
 from crankfilm.errors import InputError
-from crankfilm.periodic import aitken_start, march_to_periodic, rre_start
+from crankfilm.periodic import Anderson, march_to_periodic
 from crankfilm.piston import (
     OUTPUTS as PISTON_OUTPUTS,
 )
@@ -31,6 +31,8 @@ from crankfilm.piston import (
     cycle_inputs,
     eccentricity_at,
     params_from_case,
+    piston_from_vector,
+    piston_vector,
     step_piston,
 )
 from crankfilm.results import PISTON_VARIABLES, case_attributes
@@ -123,41 +125,35 @@ def simulate(case, bearing_model: str | None = None,
     def one(state):
         return _cycle(pp, inputs, sp, state)
 
-    # Scales that make the shaft's coordinates fractions of the clearance.
+    # One vector of the whole coupled state for Anderson mixing: piston and shaft
+    # coordinates as fractions of their clearances, velocities divided by ω.
     c_ref = min(b.bearing.clearance for b in sp.bearings)
     z_ref = max(abs(b.height) for b in sp.bearings) or 1.0
     q_scale = np.array([c_ref, c_ref, c_ref / z_ref, c_ref / z_ref])
 
-    def extrapolate(starts):
-        # The piston's slow lateral mode and the shaft's whirl transient decay at different
-        # rates, so each is extrapolated on its own (Aitken assumes one mode).
-        new_p, new_s = None, None
-        x = [np.concatenate([s[0].q, s[0].v]) / pp.clearance for s in starts]
-        if (xp := aitken_start(*x[-3:])) is not None:
-            xp = xp * pp.clearance
-            new_p = PistonState(xp[:2], xp[2:])
-        y = [np.concatenate([s[2].q / q_scale, s[2].v / (q_scale * sp.omega)]) for s in starts]
-        if (ys := rre_start(y)) is not None:
-            last = starts[-1][2]
-            dq = ys[:4] * q_scale - last.q
-            dv = ys[4:] * q_scale * sp.omega - last.v
-            # Shift the BDF2 history with the state, so the scheme restarts smoothly.
-            new_s = dataclasses.replace(
-                last, q=last.q + dq, v=last.v + dv,
-                q_prev=None if last.q_prev is None else last.q_prev + dq,
-                v_prev=None if last.v_prev is None else last.v_prev + dv)
-        if new_p is None and new_s is None:
-            return None
-        last = starts[-1]
-        return (new_p or last[0], last[1], new_s or last[2], last[3])
+    def to_vector(state):
+        sh = state[2]
+        return np.concatenate([piston_vector(pp, state[0]), sh.q / q_scale,
+                               sh.v / (q_scale * sp.omega)])
+
+    def from_vector(x, state):
+        sh = state[2]
+        dq = x[4:8] * q_scale - sh.q
+        dv = x[8:] * q_scale * sp.omega - sh.v
+        # Shift the BDF2 history with the state, so the scheme restarts smoothly.
+        shaft = dataclasses.replace(
+            sh, q=sh.q + dq, v=sh.v + dv,
+            q_prev=None if sh.q_prev is None else sh.q_prev + dq,
+            v_prev=None if sh.v_prev is None else sh.v_prev + dv)
+        return (piston_from_vector(pp, x[:4]), state[1], shaft, state[3])
 
     state0 = (PistonState.at_rest(), None, cs.at_rest(sp), None)
     run = march_to_periodic(one, state0, num.orbit_tolerance, num.max_cycles,
-                            on_cycle=progress, extrapolate=extrapolate, extrapolate_every=4)
+                            on_cycle=progress, accelerate=Anderson(to_vector, from_vector))
     pout, sh = run.extra
     hist = np.concatenate(run.orbits, axis=0)
     piston = PistonRun(inputs.phi, pout, hist[:, :2], run.cycles, run.converged, run.change,
-                       pp, run.extrapolated)
+                       pp, run.extrapolated, run.unstable)
     wall = time.perf_counter() - t0
     summary = _summary(case, model, run, piston, sh, sp, wall)
     ds = _dataset(case, model, inputs.phi, piston, sh, sp, summary, hist)
@@ -238,7 +234,8 @@ def _dataset(case, model, phi, piston, sh, sp, summary, hist) -> xr.Dataset:
         data[f"{name}_clearance"] = ((), sp.bearings[i].bearing.clearance, {"units": "m"})
     attrs = {**case_attributes(case), "bearing_model": model,
              "converged": int(summary["converged"]), "cycles": summary["cycles"],
-             "extrapolated_after_cycles": ",".join(str(c) for c in piston.extrapolated)}
+             "extrapolated_after_cycles": ",".join(str(c) for c in piston.extrapolated),
+             "orbit_unstable": int(piston.unstable)}
     for sec in ("piston", *BEARINGS):
         for k, v in summary[sec].items():
             attrs[f"summary.{sec}.{k}"] = float(v)

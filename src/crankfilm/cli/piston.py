@@ -61,6 +61,10 @@ def piston(
         print(f"warning: the piston orbit did not converge within {run.cycles} cycles "
               f"(last change {run.change:.3g} C_p, tolerance {n.orbit_tolerance:g} C_p); "
               "the numbers are from the last cycle", file=sys.stderr)
+    if run.unstable:
+        print("warning: the periodic orbit found repels slowly (the cycle-to-cycle change grew "
+              "over the check cycles): over many cycles the piston walks away from it",
+              file=sys.stderr)
     if as_json:
         typer.echo(json.dumps(summary))
         return

@@ -59,6 +59,10 @@ def run(
     labels = {"power_W": ("friction power", "W"), "leakage_cm3_per_h": ("oil leakage", "cm³/h"),
               "max_eccentricity_ratio": ("largest eccentricity ratio", ""),
               "min_film_um": ("smallest film", "µm"), "max_pressure_MPa": ("peak pressure", "MPa")}
+    if sim.piston.unstable:
+        print("warning: the periodic orbit found repels slowly (the cycle-to-cycle change grew "
+              "over the check cycles): over many cycles the piston walks away from it",
+              file=sys.stderr)
     rows = [(f"{sec.replace('_', ' ')}: {labels[k][0]}", f"{v:.4g}", labels[k][1])
             for sec in ("piston", "main_bearing", "sub_bearing") for k, v in s[sec].items()]
     _table(f"{c.name}, {model} bearings: {'converged' if s['converged'] else 'NOT converged'} "
