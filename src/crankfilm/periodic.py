@@ -153,7 +153,9 @@ def march_to_periodic(one_cycle: Callable[[Any], tuple[Any, np.ndarray, Any]], s
     change = float("inf")
     extra = None
     hist: list[tuple[np.ndarray, np.ndarray]] = []
-    for cycle in range(1, max_cycles + 1):
+    cycle = 0
+    while cycle < max_cycles:
+        cycle += 1
         x = accelerate.to_vector(state) if accelerate is not None else None
         state, orbit, extra = one_cycle(state)
         orbits.append(orbit)
@@ -178,9 +180,12 @@ def march_to_periodic(one_cycle: Callable[[Any], tuple[Any, np.ndarray, Any]], s
                 if on_cycle is not None:
                     on_cycle(cycle, changes[-1])
             growing = len(changes) > 2 and bool(np.all(np.diff(changes) > 0))
-            ok = changes[-1] < tol
-            return PeriodicRun(state, orbit, orbits, cycle, ok, changes[-1], extra,
-                               tuple(jumps), unstable=growing)
+            change = changes[-1]
+            if change < tol or cycle >= max_cycles:
+                return PeriodicRun(state, orbit, orbits, cycle, change < tol, change, extra,
+                                   tuple(jumps), unstable=growing)
+            hist, prev = [], orbit  # drifted off during the check: mix afresh from here
+            continue
         prev = orbit
         if accelerate is not None and cycle >= accelerate.start:
             g = accelerate.to_vector(state)
