@@ -115,8 +115,8 @@ def bearing_loads(sol: FilmSolution, h: np.ndarray, bearing: JournalBearing, gri
     """
     R = bearing.radius
     dth, wz = _weights(grid, bearing)
-    res = pressure_resultants(sol.p, bearing, grid)
-    jac = pressure_resultants(sol.dp, bearing, grid).T  # columns: velocity components
+    both = pressure_resultants(np.concatenate([sol.p[None], sol.dp]), bearing, grid)
+    res, jac = both[0], both[1:].T  # jacobian columns: velocity components
     dp_dth = (np.roll(sol.p, -1, axis=0) - np.roll(sol.p, 1, axis=0)) / (2.0 * dth)
     tau = viscosity * omega * R / h + h / (2.0 * R) * dp_dth
     torque = float(R**2 * dth * (tau @ wz).sum())
