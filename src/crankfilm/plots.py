@@ -150,7 +150,7 @@ def piston_orbits(ds, title: str = "") -> Figure:
 def bearing_orbits(datasets: dict, title: str = "") -> Figure:
     """Crankshaft orbits at the main and sub-bearing centres inside their clearance circles
     (paper Fig. 4 style), one curve per labelled result dataset of the converged cycle."""
-    fig = new_figure(10.0, 4.8)
+    fig = new_figure(12.0, 4.8)
     axes = fig.subplots(1, 2)
     t = np.linspace(0, 2 * np.pi, 200)
     for ax, name in zip(axes, ("main_bearing", "sub_bearing"), strict=True):
@@ -159,14 +159,16 @@ def bearing_orbits(datasets: dict, title: str = "") -> Figure:
             c = float(ds[f"{name}_clearance"])
             x = ds[f"{name}_X_centre"].values / c
             y = ds[f"{name}_Y_centre"].values / c
-            line, = ax.plot(np.r_[x, x[:1]], np.r_[y, y[:1]], label=label)
+            # Short-model results dashed, so the two models stay apart when overlaid.
+            ls = "--" if str(label).startswith("short") else "-"
+            line, = ax.plot(np.r_[x, x[:1]], np.r_[y, y[:1]], ls=ls, label=label)
             ax.plot(x[-1], y[-1], "o", color=line.get_color(), ms=3)
         ax.set_aspect("equal")
         ax.set(xlabel="X / C [-]", ylabel="Y / C [-]", xlim=(-1.05, 1.05), ylim=(-1.05, 1.05),
                title=name.replace("_", " ") + " centre")
         ax.axhline(0, color="0.85", lw=0.5)
         ax.axvline(0, color="0.85", lw=0.5)
-        ax.legend(loc="lower left", fontsize="x-small")
+    axes[1].legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize="x-small")
     if title:
         fig.suptitle(title)
     return fig
