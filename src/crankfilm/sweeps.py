@@ -474,29 +474,20 @@ def parse_sweep(raw: Mapping[str, Any], base_dir: Path | None = None,
                 problems += _own_problems("set", key, value, bad)
                 fixed.append((key, value))
         set_texts = [_override(k, v, base_dir) for k, v in fixed]
-        for key, values in tables["vary"].items():
-            if (why := _key_problem(key, names)) is not None:
-                problems.append(InputError(f"vary.{key}", values, why))
-                continue
-            listed = _check_list(f"vary.{key}", values, problems)
-            if listed is None:
-                continue
-            for v in listed:
-                bad = _probe(base_path, [*set_texts, _override(key, v, base_dir)])[1]
-                problems += _own_problems("vary", key, v, bad)
-            vary.append((key, listed))
-        # [vary_together]: equal-length lists stepped in lock-step (one factor of the grid).
-        for key, values in tables["vary_together"].items():
-            if (why := _key_problem(key, names)) is not None:
-                problems.append(InputError(f"vary_together.{key}", values, why))
-                continue
-            listed = _check_list(f"vary_together.{key}", values, problems)
-            if listed is None:
-                continue
-            for v in listed:
-                bad = _probe(base_path, [*set_texts, _override(key, v, base_dir)])[1]
-                problems += _own_problems("vary_together", key, v, bad)
-            together.append((key, listed))
+        # [vary] fields are factors of the grid; [vary_together] lists (equal lengths) are
+        # stepped in lock-step as one more factor.
+        for section, into in (("vary", vary), ("vary_together", together)):
+            for key, values in tables[section].items():
+                if (why := _key_problem(key, names)) is not None:
+                    problems.append(InputError(f"{section}.{key}", values, why))
+                    continue
+                listed = _check_list(f"{section}.{key}", values, problems)
+                if listed is None:
+                    continue
+                for v in listed:
+                    bad = _probe(base_path, [*set_texts, _override(key, v, base_dir)])[1]
+                    problems += _own_problems(section, key, v, bad)
+                into.append((key, listed))
         lengths = {len(v) for _, v in together}
         if len(lengths) > 1:
             problems.append(InputError(

@@ -15,6 +15,26 @@ _UNITS = {"radius": "m", "length": "m", "clearance": "m", "viscosity": "Pa*s",
           "speed": "rad/s", "load": "N"}
 
 
+def journal_quantities(given: dict[str, str]) -> dict[str, float]:
+    """Parse journal options given as text with units into SI; all must be positive.
+
+    Keys among ``radius, length, clearance, viscosity, speed, load``; the radial clearance
+    must be below a tenth of the radius.
+    """
+    import numpy as np
+
+    from crankfilm.units import parse_quantity
+
+    si = {k: parse_quantity(v, _UNITS[k], f"--{k}") for k, v in given.items()}
+    for k, v in si.items():
+        if not np.isfinite(v) or v <= 0.0:
+            raise InputError(f"--{k}", given[k], "must be positive")
+    if "clearance" in si and "radius" in si and si["clearance"] >= 0.1 * si["radius"]:
+        raise InputError("--clearance", given["clearance"],
+                         f"must be below a tenth of the radius ({0.1 * si['radius'] * 1e6:g} um)")
+    return si
+
+
 def _choice(name: str, value: str, allowed: tuple[str, ...]) -> str:
     if value not in allowed:
         raise InputError(f"--{name}", value, f"must be one of {', '.join(allowed)}")
@@ -47,14 +67,12 @@ def bearing(
     quantities; dimensional mode (--radius --length --clearance --viscosity --speed
     --load) finds the equilibrium under the load and prints its film numbers.
     """
-    import numpy as np
 
     from crankfilm import steady
     from crankfilm.bearing import MODELS
     from crankfilm.bearing_loads import M3S_TO_CM3H
     from crankfilm.film import Grid, JournalBearing
     from crankfilm.reynolds import CAVITATION_MODELS
-    from crankfilm.units import parse_quantity
 
     _choice("model", model, MODELS)
     _choice("cavitation", cavitation, CAVITATION_MODELS)
@@ -93,13 +111,7 @@ def bearing(
     if missing:
         raise InputError(f"--{missing[0]}", "missing",
                          "dimensional mode needs " + " ".join(f"--{k}" for k in _DIMENSIONAL))
-    si = {k: parse_quantity(v, _UNITS[k], f"--{k}") for k, v in dims.items()}
-    for k, v in si.items():
-        if not np.isfinite(v) or v <= 0.0:
-            raise InputError(f"--{k}", dims[k], "must be positive")
-    if si["clearance"] >= 0.1 * si["radius"]:
-        raise InputError("--clearance", dims["clearance"],
-                         f"must be below a tenth of the radius ({0.1 * si['radius'] * 1e6:g} um)")
+    si = journal_quantities(dims)
     jb = JournalBearing(si["radius"], si["length"], si["clearance"])
     eq = steady.equilibrium(jb, si["speed"], si["viscosity"], si["load"], model, cavitation,
                             feed, g)

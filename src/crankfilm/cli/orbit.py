@@ -8,11 +8,10 @@ from typing import Annotated
 import typer
 
 from crankfilm.cli import app
+from crankfilm.cli.bearing import journal_quantities
 from crankfilm.errors import InputError
 
 _REQUIRED = ("radius", "length", "clearance", "viscosity", "speed")
-_UNITS = {"radius": "m", "length": "m", "clearance": "m", "viscosity": "Pa*s",
-          "speed": "rad/s", "mass": "kg"}
 _EXAMPLES = {"radius": "8mm", "length": "19.5mm", "clearance": "11um",
              "viscosity": '"5 mPa*s"', "speed": "3570rpm"}
 #: h_min / C that counts as film collapse (as the case files' default).
@@ -101,13 +100,7 @@ def orbit(
         if given[k] is None:
             raise InputError(f"--{k}", "missing", f"required, with a unit, e.g. --{k} "
                              f"{_EXAMPLES[k]}")
-    si = {k: parse_quantity(v, _UNITS[k], f"--{k}") for k, v in given.items()}
-    for k, v in si.items():
-        if not np.isfinite(v) or v <= 0.0:
-            raise InputError(f"--{k}", given[k], "must be positive")
-    if si["clearance"] >= 0.1 * si["radius"]:
-        raise InputError("--clearance", given["clearance"],
-                         f"must be below a tenth of the radius ({0.1 * si['radius'] * 1e6:g} um)")
+    si = journal_quantities(given)
     m = 0.0
     if mass is not None:
         m = parse_quantity(mass, "kg", "--mass")
