@@ -99,7 +99,7 @@ def piston_orbit_figure(history_deg: ArrayLike, e_top: ArrayLike, e_bottom: Arra
     pin, skirt_length, clearance
         a_pin, L_p and C_p [m].
     extrapolated
-        Cycles after which the start state was extrapolated (marked on the plot).
+        Cycles after which the next start was accelerated (marked on the plot).
 
     Returns
     -------
@@ -125,7 +125,7 @@ def piston_orbit_figure(history_deg: ArrayLike, e_top: ArrayLike, e_bottom: Arra
         ax.axvline(360.0 * c, color="0.85", lw=0.6)
     for i, c in enumerate(extrapolated):
         ax.axvline(360.0 * c, color="k", lw=0.8, ls=":",
-                   label="cycle-start extrapolation" if i == 0 else None)
+                   label="accelerated cycle start (Anderson)" if i == 0 else None)
     ax.set(xlabel="crank angle since start φ [deg]", ylabel="eccentricity ratio e / C_p [-]",
            title=title or "piston secondary motion, converging from rest")
     ax.set_xlim(0, deg[-1])
