@@ -31,6 +31,8 @@ from crankfilm.piston import (
     cycle_inputs,
     eccentricity_at,
     params_from_case,
+    piston_accelerator,
+    piston_cycle,
     piston_from_vector,
     piston_vector,
     step_piston,
@@ -147,13 +149,36 @@ def simulate(case, bearing_model: str | None = None,
             v_prev=None if sh.v_prev is None else sh.v_prev + dv)
         return (piston_from_vector(pp, x[:4]), state[1], shaft, state[3])
 
-    state0 = (PistonState.at_rest(), None, cs.at_rest(sp), None)
-    run = march_to_periodic(one, state0, num.orbit_tolerance, num.max_cycles,
-                            on_cycle=progress, accelerate=Anderson(to_vector, from_vector))
+    # The piston does not feel the shaft, so its periodic orbit is found first, alone and
+    # cheaply; the coupled march then starts from it and only the shaft has to settle.
+    def piston_one(state):
+        return piston_cycle(pp, inputs, *state)
+
+    pre = march_to_periodic(piston_one, (PistonState.at_rest(), None), num.orbit_tolerance,
+                            num.max_cycles, on_cycle=progress,
+                            accelerate=piston_accelerator(pp))
+    n_pre = pre.cycles
+
+    def coupled_progress(cycle, change):
+        if progress is not None:
+            progress(n_pre + cycle, change)
+
+    state0 = (pre.state[0], pre.state[1], cs.at_rest(sp), None)
+    run = march_to_periodic(one, state0, num.orbit_tolerance,
+                            max(2, num.max_cycles - n_pre), on_cycle=coupled_progress,
+                            accelerate=Anderson(to_vector, from_vector))
     pout, sh = run.extra
     hist = np.concatenate(run.orbits, axis=0)
-    piston = PistonRun(inputs.phi, pout, hist[:, :2], run.cycles, run.converged, run.change,
-                       pp, run.extrapolated, run.unstable)
+    pre_hist = np.concatenate(pre.orbits, axis=0)
+    # Shaft history starts with the coupled march (NaN while the piston ran alone).
+    hist = np.concatenate([
+        np.concatenate([pre_hist, np.full((pre_hist.shape[0], hist.shape[1] - 2), np.nan)],
+                       axis=1), hist])
+    jumps = (*pre.extrapolated, *(n_pre + c for c in run.extrapolated))
+    converged = pre.converged and run.converged
+    piston = PistonRun(inputs.phi, pout, hist[:, :2], n_pre + run.cycles, converged, run.change,
+                       pp, jumps, pre.unstable or run.unstable)
+    run = dataclasses.replace(run, cycles=n_pre + run.cycles, converged=converged)
     wall = time.perf_counter() - t0
     summary = _summary(case, model, run, piston, sh, sp, wall)
     ds = _dataset(case, model, inputs.phi, piston, sh, sp, summary, hist)

@@ -60,7 +60,8 @@ def test_piston_results_do_not_depend_on_the_bearing_model(baseline_runs):
     # The shaft's micron motion does not act back on the piston (DESIGN.md §2).
     a = baseline_runs["finite"].summary["piston"]
     b = baseline_runs["short"].summary["piston"]
-    assert a["power_W"] == pytest.approx(b["power_W"], rel=1e-3)
+    for k in ("power_W", "leakage_cm3_per_h", "max_eccentricity_ratio", "min_film_um"):
+        assert a[k] == pytest.approx(b[k], rel=1e-3), k  # both within the orbit tolerance
 
 
 def test_pin_force_carries_the_piston_friction(baseline_runs):
