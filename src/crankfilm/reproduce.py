@@ -400,6 +400,12 @@ def write_report(out_dir: Path, figs: dict, table: pd.DataFrame, found: list[Fin
         f"<tr><td>{html.escape(f.text)}</td><td>{html.escape(f.ours)}</td>"
         f"<td class='{'ok' if f.holds else 'no'}'>{'holds' if f.holds else 'does not hold'}"
         "</td></tr>" for f in found)
+    lost = [f"{key} {r['case_id']} ({r['cycles']} cycles)" for key, res in results.items()
+            for _, r in res.table.iterrows()
+            if r["status"] == "ok" and not bool(r["converged"])]
+    lost_html = ("<p>Runs that did not reach the periodic orbit within the cycle limit (their "
+                 "last cycle is used above): " + html.escape(", ".join(lost)) + "</p>"
+                 if lost else "<p>Every run reached the periodic orbit.</p>")
     figs_html = "\n".join(f"<figure><img src='{k}.png' alt='{k}'><figcaption>{k}</figcaption>"
                           "</figure>" for k in sorted(figs))
     page = f"""<!doctype html>
@@ -415,6 +421,7 @@ img {{ max-width: 100%; }}
 <p>{'<b>Quick run</b>: coarse grids and few points; not for conclusions.' if quick else
     'Full run at the default numerics.'} {n_all} runs, {n_failed} failed, {n_conv} converged
 to the periodic orbit within the cycle limit.</p>
+{lost_html}
 <h2>What the paper found, and what we find</h2>
 <table><tr><th>paper</th><th>crankfilm</th><th></th></tr>
 {rows}

@@ -164,8 +164,9 @@ def simulate(case, bearing_model: str | None = None,
             progress(n_pre + cycle, change)
 
     state0 = (pre.state[0], pre.state[1], cs.at_rest(sp), None)
-    run = march_to_periodic(one, state0, num.orbit_tolerance,
-                            max(2, num.max_cycles - n_pre), on_cycle=coupled_progress,
+    # The coupled march has its own cycle budget: the piston's cycles alone are cheap.
+    run = march_to_periodic(one, state0, num.orbit_tolerance, num.max_cycles,
+                            on_cycle=coupled_progress,
                             accelerate=Anderson(to_vector, from_vector))
     pout, sh = run.extra
     hist = np.concatenate(run.orbits, axis=0)
