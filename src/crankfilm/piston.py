@@ -394,17 +394,24 @@ def piston_cycle(par: PistonParams, inputs: CycleInputs, state: PistonState,
     for k in range(n):
         state, st = step_piston(par, state, k, inputs, dt, warm)
         warm = st.film.solution
-        q, lp = state.q, inputs.l_p[k]
-        e = eccentricity_at(q, np.array([0.0, par.pin, lp, par.skirt_length]), par.skirt_length)
-        f = st.film
-        vals = (e[0], e[1], e[2], e[3], state.v[0], state.v[1], f.min_film, f.min_film_at,
-                f.friction, -f.friction * inputs.v_p[k], f.q_top, f.q_bottom, f.force,
-                f.moment, f.max_pressure, st.T[0], st.T[1], st.S[0], st.S[1], lp,
-                inputs.v_p[k], inputs.p_top[k])
-        for name, val in zip(OUTPUTS, vals, strict=True):
-            out[name][k] = val
+        record_step(out, k, par, inputs, state, st)
     orbit = np.stack([out["e_top"], out["e_bottom"]], axis=-1) / par.clearance
     return (state, warm), orbit, out
+
+
+def record_step(out: dict, k: int, par: PistonParams, inputs: CycleInputs, state: PistonState,
+                st: PistonStep) -> None:
+    """Write the outputs of step ``k`` (names in :data:`OUTPUTS`) into ``out``."""
+    lp = inputs.l_p[k]
+    e = eccentricity_at(state.q, np.array([0.0, par.pin, lp, par.skirt_length]),
+                        par.skirt_length)
+    f = st.film
+    vals = (e[0], e[1], e[2], e[3], state.v[0], state.v[1], f.min_film, f.min_film_at,
+            f.friction, -f.friction * inputs.v_p[k], f.q_top, f.q_bottom, f.force,
+            f.moment, f.max_pressure, st.T[0], st.T[1], st.S[0], st.S[1], lp,
+            inputs.v_p[k], inputs.p_top[k])
+    for name, val in zip(OUTPUTS, vals, strict=True):
+        out[name][k] = val
 
 
 def piston_vector(par: PistonParams, st: PistonState) -> np.ndarray:

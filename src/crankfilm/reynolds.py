@@ -19,7 +19,7 @@ a banded Cholesky factorisation; ``"gumbel"`` solves without constraint and clip
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Literal
 
 import numpy as np
@@ -80,7 +80,6 @@ class FilmSolution:
     dp: np.ndarray
     cavitated: np.ndarray
     iterations: int
-    extra: dict = field(default_factory=dict)
 
 
 def check_options(cavitation: str, method: str = "direct") -> None:

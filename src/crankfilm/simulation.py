@@ -29,12 +29,12 @@ from crankfilm.piston import (
     PistonRun,
     PistonState,
     cycle_inputs,
-    eccentricity_at,
     params_from_case,
     piston_accelerator,
     piston_cycle,
     piston_from_vector,
     piston_vector,
+    record_step,
     step_piston,
 )
 from crankfilm.results import PISTON_VARIABLES, case_attributes
@@ -82,16 +82,7 @@ def _cycle(pp, inputs, sp, state):
         p_state, st = step_piston(pp, p_state, k, inputs, dt, p_warm)
         p_warm = st.film.solution
         s_state, so, s_warm = cs.step_crankshaft(sp, s_state, dt, st.S, s_warm)
-        lp = inputs.l_p[k]
-        e = eccentricity_at(p_state.q, np.array([0.0, pp.pin, lp, pp.skirt_length]),
-                            pp.skirt_length)
-        f = st.film
-        vals = (e[0], e[1], e[2], e[3], p_state.v[0], p_state.v[1], f.min_film,
-                f.min_film_at, f.friction, -f.friction * inputs.v_p[k], f.q_top, f.q_bottom,
-                f.force, f.moment, f.max_pressure, st.T[0], st.T[1], st.S[0], st.S[1], lp,
-                inputs.v_p[k], inputs.p_top[k])
-        for name, val in zip(PISTON_OUTPUTS, vals, strict=True):
-            pout[name][k] = val
+        record_step(pout, k, pp, inputs, p_state, st)
         for key in ("power", "leakage", "min_film", "max_pressure", "force", "moment",
                     "eccentricity"):
             sh[key][k] = getattr(so, key)
