@@ -10,6 +10,13 @@ import typer
 from crankfilm.cli import app
 from crankfilm.errors import InputError
 
+# Journal options shared by the bearing and orbit commands (text with units).
+RadiusOpt = Annotated[str | None, typer.Option(help="Journal radius, e.g. 8mm.")]
+LengthOpt = Annotated[str | None, typer.Option(help="Bearing length, e.g. 19.5mm.")]
+ClearanceOpt = Annotated[str | None, typer.Option(help="Radial clearance, e.g. 11um.")]
+ViscosityOpt = Annotated[str | None, typer.Option(help='Oil viscosity, e.g. "5 mPa*s".')]
+SpeedOpt = Annotated[str | None, typer.Option(help="Shaft speed, e.g. 3570rpm.")]
+
 _DIMENSIONAL = ("radius", "length", "clearance", "viscosity", "speed", "load")
 _UNITS = {"radius": "m", "length": "m", "clearance": "m", "viscosity": "Pa*s",
           "speed": "rad/s", "load": "N"}
@@ -46,12 +53,11 @@ def bearing(
     l_over_d: Annotated[float | None,
                         typer.Option(help="Length-to-diameter ratio L/D [-].")] = None,
     eccentricity: Annotated[float | None, typer.Option(help="Eccentricity ratio e/C [-].")] = None,
-    radius: Annotated[str | None, typer.Option(help="Journal radius, e.g. 8mm.")] = None,
-    length: Annotated[str | None, typer.Option(help="Bearing length, e.g. 19.5mm.")] = None,
-    clearance: Annotated[str | None, typer.Option(help="Radial clearance, e.g. 11um.")] = None,
-    viscosity: Annotated[str | None,
-                         typer.Option(help='Oil viscosity, e.g. "5 mPa*s".')] = None,
-    speed: Annotated[str | None, typer.Option(help="Shaft speed, e.g. 3570rpm.")] = None,
+    radius: RadiusOpt = None,
+    length: LengthOpt = None,
+    clearance: ClearanceOpt = None,
+    viscosity: ViscosityOpt = None,
+    speed: SpeedOpt = None,
     load: Annotated[str | None, typer.Option(help="Steady load, e.g. 800N.")] = None,
     model: Annotated[str, typer.Option(help="finite | short")] = "finite",
     cavitation: Annotated[str, typer.Option(help="reynolds | gumbel")] = "reynolds",

@@ -8,7 +8,14 @@ from typing import Annotated
 import typer
 
 from crankfilm.cli import app
-from crankfilm.cli.bearing import journal_quantities
+from crankfilm.cli.bearing import (
+    ClearanceOpt,
+    LengthOpt,
+    RadiusOpt,
+    SpeedOpt,
+    ViscosityOpt,
+    journal_quantities,
+)
 from crankfilm.errors import InputError
 
 _REQUIRED = ("radius", "length", "clearance", "viscosity", "speed")
@@ -50,12 +57,11 @@ def orbit(
         help="CSV load table with columns crank_angle_deg, F_x_N, F_y_N (the load on the "
              "journal over one revolution, interpolated periodically).",
         show_default=False)],
-    radius: Annotated[str | None, typer.Option(help="Journal radius, e.g. 8mm.")] = None,
-    length: Annotated[str | None, typer.Option(help="Bearing length, e.g. 19.5mm.")] = None,
-    clearance: Annotated[str | None, typer.Option(help="Radial clearance, e.g. 11um.")] = None,
-    viscosity: Annotated[str | None,
-                         typer.Option(help='Oil viscosity, e.g. "5 mPa*s".')] = None,
-    speed: Annotated[str | None, typer.Option(help="Shaft speed, e.g. 3570rpm.")] = None,
+    radius: RadiusOpt = None,
+    length: LengthOpt = None,
+    clearance: ClearanceOpt = None,
+    viscosity: ViscosityOpt = None,
+    speed: SpeedOpt = None,
     model: Annotated[str, typer.Option(help="finite | short")] = "finite",
     cavitation: Annotated[str, typer.Option(help="reynolds | gumbel")] = "reynolds",
     feed: Annotated[str, typer.Option(
