@@ -10,8 +10,8 @@ import argparse
 import csv
 from pathlib import Path
 
-from crankfilm.film import Grid
-from crankfilm.steady import dimensionless, ocvirk
+from crankfilm.film.journal import Grid
+from crankfilm.film.steady import dimensionless, ocvirk
 
 HERE = Path(__file__).resolve().parent
 TABLE = HERE.parent / "tests" / "data" / "raimondi_boyd.csv"

@@ -18,8 +18,8 @@ from pathlib import Path
 
 import numpy as np
 
-from crankfilm.film import Grid
-from crankfilm.steady import dimensionless
+from crankfilm.film.journal import Grid
+from crankfilm.film.steady import dimensionless
 
 HERE = Path(__file__).resolve().parent
 TABLE = HERE.parent / "tests" / "data" / "raimondi_boyd.csv"

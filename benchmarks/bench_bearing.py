@@ -21,8 +21,8 @@ import time
 
 import numpy as np
 
-from crankfilm.bearing import solve_bearing
-from crankfilm.film import Grid, JournalBearing, JournalState
+from crankfilm.film.bearing import solve_bearing
+from crankfilm.film.journal import Grid, JournalBearing, JournalState
 
 
 def median_ms(fn, repeat: int) -> float:

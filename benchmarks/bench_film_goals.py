@@ -18,9 +18,9 @@ import argparse
 import numpy as np
 from bench_bearing import median_ms  # a sibling script: the same timing rule
 
-from crankfilm import steady
-from crankfilm.bearing import solve_bearing
-from crankfilm.film import Grid, JournalBearing, JournalState
+from crankfilm.film import steady
+from crankfilm.film.bearing import solve_bearing
+from crankfilm.film.journal import Grid, JournalBearing, JournalState
 
 
 def main() -> None:
@@ -43,7 +43,7 @@ def main() -> None:
     te = median_ms(lambda: steady.equilibrium(b, omega, mu, 800.0), max(5, n // 4))
     rows.append(("equilibrium under 800 N, 72x24", te, "<= 4 ms"))
     try:
-        from crankfilm.reynolds import STEADY_CAVITATION_MODELS
+        from crankfilm.film.reynolds import STEADY_CAVITATION_MODELS
     except ImportError:  # a version without JFO (the baseline)
         STEADY_CAVITATION_MODELS = ()
 

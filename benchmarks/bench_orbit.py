@@ -18,10 +18,10 @@ import time
 
 import numpy as np
 
-from crankfilm import crankshaft as cs
-from crankfilm.case import load_case
-from crankfilm.film import Grid, JournalBearing
-from crankfilm.orbit import LoadTable, solve_orbit
+from crankfilm.config.case import load_case
+from crankfilm.dynamics import crankshaft as cs
+from crankfilm.dynamics.orbit import LoadTable, solve_orbit
+from crankfilm.film.journal import Grid, JournalBearing
 
 
 def representative_table() -> LoadTable:

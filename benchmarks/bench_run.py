@@ -25,7 +25,7 @@ def main() -> None:
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--profile", action="store_true")
     args = ap.parse_args()
-    from crankfilm.case import load_case
+    from crankfilm.config.case import load_case
 
     case = load_case(None, [])
     b = case.numerics.bearing_grid
@@ -49,7 +49,7 @@ def main() -> None:
                   f"revolutions, converged {s['converged']}, |λ|max piston "
                   f"{st['piston_max_multiplier']:.4f}, shaft {st['shaft_max_multiplier']:.4f}")
     if args.profile:
-        from crankfilm.simulation import simulate
+        from crankfilm.runs import simulate
 
         prof = cProfile.Profile()
         prof.runcall(simulate, case, "finite")

@@ -10,12 +10,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from crankfilm import crankshaft as cs
-from crankfilm import shaft_orbit as so
-from crankfilm.case import load_case
-from crankfilm.film import Grid
-from crankfilm.piston import cycle_inputs, params_from_case
-from crankfilm.piston_orbit import piston_cycle_map
+from crankfilm.config.case import load_case
+from crankfilm.dynamics import crankshaft as cs
+from crankfilm.dynamics import shaft_orbit as so
+from crankfilm.dynamics.piston import cycle_inputs, params_from_case
+from crankfilm.dynamics.piston_orbit import piston_cycle_map
+from crankfilm.film.journal import Grid
 
 
 def _fd(cycle, x0, h):

@@ -11,8 +11,8 @@ import argparse
 
 import numpy as np
 
-from crankfilm.case import load_case
-from crankfilm.piston import PistonState, cycle_inputs, params_from_case, piston_cycle
+from crankfilm.config.case import load_case
+from crankfilm.dynamics.piston import PistonState, cycle_inputs, params_from_case, piston_cycle
 
 
 def main() -> None:

@@ -3,7 +3,7 @@
 Run: ``python benchmarks/piston_march_check.py [--set section.field=value ...]
 [--max-cycles 4000]``. Marches the piston from concentric at rest, one revolution after
 another, until the orbit changes by less than 1e-6 C_p between revolutions, then prints
-the largest difference from :func:`crankfilm.piston.run_piston`'s orbit at equal crank
+the largest difference from :func:`crankfilm.dynamics.piston.run_piston`'s orbit at equal crank
 angle, the power and leakage of both, and the march's late decay ratio per revolution
 against the largest Floquet multiplier. At the default numerics this takes about 1100
 revolutions (the test suite runs the same check on a coarse grid).
@@ -16,8 +16,14 @@ import time
 
 import numpy as np
 
-from crankfilm.case import load_case
-from crankfilm.piston import PistonState, cycle_inputs, params_from_case, piston_cycle, run_piston
+from crankfilm.config.case import load_case
+from crankfilm.dynamics.piston import (
+    PistonState,
+    cycle_inputs,
+    params_from_case,
+    piston_cycle,
+    run_piston,
+)
 
 
 def main() -> None:

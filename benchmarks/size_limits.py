@@ -1,8 +1,8 @@
-"""The timings behind the size limits of :mod:`crankfilm.limits`, measured against them.
+"""The timings behind the size limits of :mod:`crankfilm.config.limits`, measured against them.
 
 Run: ``python benchmarks/size_limits.py``. Times one piston step (a short piston run on
 three grids) and one finite-bearing film solve (three grids), and prints each beside the
-estimate :mod:`crankfilm.limits` uses. The estimates only need to be right within a few
+estimate :mod:`crankfilm.config.limits` uses. The estimates only need to be right within a few
 times: they decide what is refused as taking longer than a day.
 """
 
@@ -10,11 +10,11 @@ from __future__ import annotations
 
 import time
 
-from crankfilm import limits
-from crankfilm.bearing import solve_bearing
-from crankfilm.case import load_case
-from crankfilm.film import Grid, JournalBearing, JournalState
-from crankfilm.piston import run_piston
+from crankfilm.config import limits
+from crankfilm.config.case import load_case
+from crankfilm.dynamics.piston import run_piston
+from crankfilm.film.bearing import solve_bearing
+from crankfilm.film.journal import Grid, JournalBearing, JournalState
 
 
 def piston_step(grid: str, steps: int = 90, cycles: int = 2) -> float:

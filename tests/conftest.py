@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from crankfilm.film import JournalBearing
+from crankfilm.film.journal import JournalBearing
 
 HERE = Path(__file__).resolve().parent
 SHARED = HERE.parent.parent / "shared" / "reference"

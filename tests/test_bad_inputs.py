@@ -12,8 +12,8 @@ import time
 
 import pytest
 
-from crankfilm.case import baseline_text, load_case
 from crankfilm.cli.harness import invoke
+from crankfilm.config.case import baseline_text, load_case
 from crankfilm.errors import CaseError, InputError, SolverError
 
 COARSE = ["--set", "numerics.piston_grid=16x4", "--set", "numerics.bearing_grid=16x4",
@@ -89,7 +89,7 @@ def test_skirt_longer_than_the_bore_is_refused():
 
 
 def test_eccentricity_ratio_of_one_or_more_is_a_collapse_not_a_result():
-    from crankfilm.diagnose import check_summary
+    from crankfilm.results.diagnose import check_summary
 
     with pytest.raises(SolverError, match="piston.max_eccentricity_ratio = 1.99.*collapse"):
         check_summary({"converged": True, "piston": {"max_eccentricity_ratio": 1.99}})
@@ -117,8 +117,8 @@ def test_piston_collapse_names_the_input_most_likely_responsible():
 
 
 def test_bearing_collapse_hint_gives_the_capacity_in_newtons():
-    from crankfilm.diagnose import explain
-    from crankfilm.journal_dynamics import FilmCollapseError
+    from crankfilm.dynamics.journal import FilmCollapseError
+    from crankfilm.results.diagnose import explain
 
     case = load_case(None, ["numerics.bearing_grid=36x12"])
     exc = explain(case, FilmCollapseError("main_bearing", 123.0, 1e-7, 2.2e-7, 11e-6))
@@ -282,7 +282,7 @@ def test_run_checks_its_output_directory_before_simulating(tmp_path):
 
 
 def test_one_clearance_limit_for_case_files_and_the_command_line(table):
-    from crankfilm.case import MAX_CLEARANCE_RATIO
+    from crankfilm.config.case import MAX_CLEARANCE_RATIO
 
     # 0.2 mm on an 8 mm journal: C/R = 0.025, over the one limit of 0.01.
     assert MAX_CLEARANCE_RATIO == 0.01

@@ -7,7 +7,7 @@ import re
 
 import pytest
 
-from crankfilm.case import baseline_text, load_case
+from crankfilm.config.case import baseline_text, load_case
 from crankfilm.errors import CaseError, CrankfilmError, InputError
 
 

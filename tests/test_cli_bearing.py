@@ -9,7 +9,7 @@ import sys
 import numpy as np
 import pytest
 
-from crankfilm.steady import dimensionless
+from crankfilm.film.steady import dimensionless
 
 DIMLESS_KEYS = {"model", "l_over_d", "eccentricity", "sommerfeld", "attitude_deg",
                 "friction_variable", "flow_variable", "side_flow_ratio", "p_over_pmax",
@@ -62,7 +62,7 @@ def test_dimensional_coefficients_scale_to_the_dimensionless_ones():
                 "--viscosity", "5 mPa*s", "--speed", f"{rpm}rpm", "--load", f"{load}N", "--json")
     assert r.returncode == 0, r.stderr
     out = json.loads(r.stdout)
-    from crankfilm.coefficients import dimensionless_coefficients
+    from crankfilm.film.coefficients import dimensionless_coefficients
 
     d = dimensionless_coefficients(L / (2 * R), out["eccentricity"], "finite", "reynolds", "hmax")
     k = np.array(out["stiffness_N_per_m"])

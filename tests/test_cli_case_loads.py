@@ -10,10 +10,10 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from crankfilm.case import load_case
 from crankfilm.cli import app, main
-from crankfilm.gas import cylinder_pressure
-from crankfilm.mechanism import mechanism_loads
+from crankfilm.config.case import load_case
+from crankfilm.mechanism.gas import cylinder_pressure
+from crankfilm.mechanism.loads import mechanism_loads
 
 runner = CliRunner()
 

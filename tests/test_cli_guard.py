@@ -14,9 +14,9 @@ def _boom(*args, **kwargs):
 
 
 def test_unexpected_exception_is_one_line_with_the_rerun_hint(monkeypatch):
-    import crankfilm.case
+    import crankfilm.config.case
 
-    monkeypatch.setattr(crankfilm.case, "case_to_text", _boom)
+    monkeypatch.setattr(crankfilm.config.case, "case_to_text", _boom)
     r = invoke(["case", "show", "--set", "oil.viscosity=6 mPa*s"])
     assert r.code == 3
     lines = r.err.strip().splitlines()
@@ -28,9 +28,9 @@ def test_unexpected_exception_is_one_line_with_the_rerun_hint(monkeypatch):
 
 
 def test_traceback_flag_anywhere_shows_the_stack(monkeypatch):
-    import crankfilm.case
+    import crankfilm.config.case
 
-    monkeypatch.setattr(crankfilm.case, "case_to_text", _boom)
+    monkeypatch.setattr(crankfilm.config.case, "case_to_text", _boom)
     for args in (["--traceback", "case", "show"], ["case", "show", "--traceback"]):
         r = invoke(args)
         assert r.code == 3
@@ -45,9 +45,9 @@ def test_input_errors_stay_one_line_with_exit_status_2():
 
 
 def test_console_entry_point_guards_an_injected_exception():
-    code = ("import crankfilm.case, sys\n"
+    code = ("import crankfilm.config.case, sys\n"
             "def boom(*a, **k): raise KeyError('injected')\n"
-            "crankfilm.case.case_to_text = boom\n"
+            "crankfilm.config.case.case_to_text = boom\n"
             "from crankfilm.cli import main\n"
             "main(['case', 'show'])\n")
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,

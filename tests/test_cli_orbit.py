@@ -10,9 +10,9 @@ import numpy as np
 import pytest
 
 from crankfilm.cli import main
+from crankfilm.dynamics.orbit import read_load_table, solve_orbit
 from crankfilm.errors import InputError
-from crankfilm.film import Grid, JournalBearing
-from crankfilm.orbit import read_load_table, solve_orbit
+from crankfilm.film.journal import Grid, JournalBearing
 
 KEYS = {"min_film_um", "min_film_crank_angle_deg", "max_pressure_MPa", "power_W",
         "max_eccentricity_ratio"}

@@ -22,10 +22,10 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from crankfilm.case import SECTIONS, baseline_text, load_case
 from crankfilm.cli.harness import invoke
+from crankfilm.config.case import SECTIONS, baseline_text, load_case
+from crankfilm.config.quantity import MAX_LENGTH
 from crankfilm.errors import CaseError, InputError
-from crankfilm.quantity import MAX_LENGTH
 
 FUZZ = settings(derandomize=True, database=None, deadline=None, print_blob=True,
                 suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large,
@@ -54,7 +54,7 @@ FIELDS = [(("eccentric_masses.balancer." if s == "eccentric_masses" else f"{s}."
           for s, cls in SECTIONS.items() for f in cls.__dataclass_fields__.values()]
 FIELD_NAMES = {p for p, *_ in FIELDS} | {f"eccentric_masses.crank.{n}" for _, s, n, _ in FIELDS
                                         if s == "eccentric_masses"} | set(SECTIONS)
-# What a strict quantity text looks like, written independently of crankfilm.quantity.
+# What a strict quantity text looks like, written independently of crankfilm.config.quantity.
 STRICT = re.compile(r"^\s*[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?\s*([A-Za-zµ°][\w*/^ °µ]*)?\s*$")
 
 
@@ -236,7 +236,7 @@ CELL = st.one_of(st.floats().map(repr), st.integers(-400, 800).map(str),
        rows=st.lists(st.lists(CELL, min_size=0, max_size=4), max_size=12),
        sorted_angles=st.booleans())
 def test_fuzz_load_tables(tmp_path, header, rows, sorted_angles):
-    from crankfilm.orbit import LOAD_COLUMNS, read_load_table
+    from crankfilm.dynamics.orbit import LOAD_COLUMNS, read_load_table
 
     if sorted_angles:
         rows = [[str(10 * i), *r[1:]] for i, r in enumerate(rows)]
@@ -275,8 +275,8 @@ VALUES = st.one_of(QUANTITY, st.integers(-5, 400), st.floats(),
     "set": st.dictionaries(st.sampled_from(SWEEP_FIELDS), VALUES, max_size=2),
     "junk": st.integers()}))
 def test_fuzz_sweep_files(tmp_path, raw):
-    from crankfilm.case import validate
-    from crankfilm.sweeps import SweepError, parse_sweep
+    from crankfilm.config.case import validate
+    from crankfilm.studies.sweeps import SweepError, parse_sweep
 
     raw = dict(raw)
     try:

@@ -19,8 +19,8 @@ import psutil
 import pytest
 
 from crankfilm.cli.harness import invoke
-from crankfilm.sweep_faults import sweep_lock
-from crankfilm.sweeps import load_sweep, piston_job, run_sweep
+from crankfilm.studies.faults import sweep_lock
+from crankfilm.studies.sweeps import load_sweep, piston_job, run_sweep
 
 N_CASES = 6
 # Each case runs all 12 cycles (the tolerance is out of reach): ~1.5 s on one core.
@@ -119,8 +119,8 @@ def test_sigkilled_parent_leaves_no_workers_and_the_rerun_resumes(tmp_path):
 
 def test_signal_during_a_record_write_is_held_until_the_write_is_done(tmp_path, monkeypatch):
     # Raised inside to_netcdf, the interrupt would leave HDF5's lock taken: a hang at exit.
-    from crankfilm import sweeps
-    from crankfilm.sweep_faults import SweepInterrupted
+    from crankfilm.studies import sweeps
+    from crankfilm.studies.faults import SweepInterrupted
 
     real, sent = sweeps.write_atomic, []
 
@@ -175,8 +175,7 @@ def test_damaged_records_are_detected_on_resume_and_recomputed(tmp_path):
 def test_resume_key_follows_the_package_version_and_the_pressure_table(tmp_path, monkeypatch):
     import importlib.metadata
 
-    from crankfilm import sweeps
-
+    from crankfilm.studies import sweeps
     table = tmp_path / "p.csv"
     table.write_text("crank_angle_deg,p_cyl_Pa\n0,1e6\n90,5e5\n180,1.3e5\n270,5e5\n")
     sweep = tmp_path / "s.toml"
@@ -195,7 +194,7 @@ def test_resume_key_follows_the_package_version_and_the_pressure_table(tmp_path,
 @pytest.mark.parametrize("address", ["ucx://host:8786", "nonsense", "tcp://host:99999"])
 def test_scheduler_address_is_checked_before_connecting(address):
     from crankfilm.errors import InputError
-    from crankfilm.sweep_faults import check_scheduler_address
+    from crankfilm.studies.faults import check_scheduler_address
 
     with pytest.raises(InputError, match="--scheduler"):
         check_scheduler_address(address)

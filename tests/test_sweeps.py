@@ -23,7 +23,7 @@ import pytest
 import xarray as xr
 
 from crankfilm.errors import CaseError, InputError
-from crankfilm.sweeps import (
+from crankfilm.studies.sweeps import (
     SUMMARY_COLUMNS,
     SweepError,
     load_sweep,
@@ -392,7 +392,7 @@ def test_example_sweep_file_loads():
 
 
 def test_paths_are_relative_to_the_sweep_file(tmp_path, monkeypatch):
-    from crankfilm.case import baseline_text
+    from crankfilm.config.case import baseline_text
 
     d = tmp_path / "study"
     d.mkdir()
@@ -434,7 +434,7 @@ def test_cli_sweep_piston_writes_the_files_and_resumes(tmp_path):
     for cid in t["case_id"]:
         assert (out / "cases" / cid / "result.nc").is_file()
         rec = json.loads((out / "cases" / cid / "summary.json").read_text())
-        assert rec["job"] == "crankfilm.sweeps:piston_job"
+        assert rec["job"] == "crankfilm.studies.sweeps:piston_job"
     with xr.open_dataset(out / "sweep.nc") as ds:
         assert ds.sizes["case"] == 2 and ds.sizes["crank_angle"] == 90
 
@@ -464,7 +464,7 @@ def test_a_job_worker_processes_cannot_receive_is_refused_up_front(tmp_path):
 
 
 def test_vary_together_steps_fields_in_lock_step_within_the_factorial_grid():
-    from crankfilm.sweeps import parse_sweep
+    from crankfilm.studies.sweeps import parse_sweep
 
     spec = parse_sweep({
         "bearing_models": ["short"],
@@ -483,7 +483,7 @@ def test_vary_together_steps_fields_in_lock_step_within_the_factorial_grid():
 
 def test_vary_together_lists_of_unequal_length_are_refused():
     from crankfilm.errors import InputError
-    from crankfilm.sweeps import parse_sweep
+    from crankfilm.studies.sweeps import parse_sweep
 
     with pytest.raises(InputError, match="same length"):
         parse_sweep({"vary_together": {"main_bearing.clearance": ["7 um", "13 um"],

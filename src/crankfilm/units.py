@@ -1,6 +1,6 @@
 """Units at the input boundary: text with units in, SI floats out.
 
-pint is used here and in :mod:`crankfilm.quantity` (the strict grammar that guards it),
+pint is used here and in :mod:`crankfilm.config.quantity` (the strict grammar that guards it),
 nowhere else; everything downstream is plain SI floats.
 """
 
@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from functools import lru_cache
 
-from crankfilm.quantity import parse_quantity
+from crankfilm.config.quantity import parse_quantity
 
 __all__ = ["parse_quantity", "registry"]
 

@@ -13,9 +13,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from crankfilm.bearing import solve_bearing
-from crankfilm.film import Grid, JournalBearing, JournalState
-from crankfilm.steady import dimensionless
+from crankfilm.film.bearing import solve_bearing
+from crankfilm.film.journal import Grid, JournalBearing, JournalState
+from crankfilm.film.steady import dimensionless
 
 GOLDEN = Path(__file__).with_name("golden_bearing.json")
 BEARING = JournalBearing(8e-3, 19.5e-3, 11e-6)

@@ -12,11 +12,11 @@ from pathlib import Path
 
 import numpy as np
 
-from crankfilm import crankshaft as cs
-from crankfilm import shaft_orbit as so
-from crankfilm.case import load_case
-from crankfilm.film import Grid, JournalBearing
-from crankfilm.orbit import LoadTable, solve_orbit
+from crankfilm.config.case import load_case
+from crankfilm.dynamics import crankshaft as cs
+from crankfilm.dynamics import shaft_orbit as so
+from crankfilm.dynamics.orbit import LoadTable, solve_orbit
+from crankfilm.film.journal import Grid, JournalBearing
 
 GOLDEN = Path(__file__).with_name("golden_dynamics.json")
 GRID = Grid(36, 12)

@@ -11,8 +11,8 @@ from pathlib import Path
 
 import numpy as np
 
-from crankfilm.case import load_case
-from crankfilm.piston import run_piston
+from crankfilm.config.case import load_case
+from crankfilm.dynamics.piston import run_piston
 
 GOLDEN = Path(__file__).with_name("golden_piston.json")
 

@@ -7,11 +7,11 @@ import dataclasses
 import numpy as np
 import pytest
 
-from crankfilm import crankshaft as cs
-from crankfilm import shaft_orbit as so
-from crankfilm.case import load_case
-from crankfilm.film import Grid
-from crankfilm.journal_dynamics import FilmOptions
+from crankfilm.config.case import load_case
+from crankfilm.dynamics import crankshaft as cs
+from crankfilm.dynamics import shaft_orbit as so
+from crankfilm.dynamics.journal import FilmOptions
+from crankfilm.film.journal import Grid
 
 GRID = Grid(36, 12)
 STEPS = 180

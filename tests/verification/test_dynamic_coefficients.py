@@ -7,9 +7,9 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from crankfilm import _deriv_twin, reynolds
-from crankfilm.bearing import position_jacobian, solve_bearing
-from crankfilm.coefficients import (
+from crankfilm.film import _deriv_twin, reynolds
+from crankfilm.film.bearing import position_jacobian, solve_bearing
+from crankfilm.film.coefficients import (
     PAIRS,
     ROSS_COLUMNS,
     dimensionless_coefficients,
@@ -18,7 +18,7 @@ from crankfilm.coefficients import (
     speed_table,
     write_ross_table,
 )
-from crankfilm.film import Grid, JournalState, journal_position_fields, journal_problem
+from crankfilm.film.journal import Grid, JournalState, journal_position_fields, journal_problem
 from tests.conftest import MU, OMEGA
 
 TILTED = JournalState(x=4e-6, y=-3e-6, alpha=2e-4, beta=-1.5e-4, dx=2e-3, dy=-1e-3,

@@ -10,8 +10,8 @@ import CoolProp.CoolProp as CP
 import numpy as np
 import pytest
 
-from crankfilm.case import load_case
-from crankfilm.gas import cylinder_pressure, indicated_work
+from crankfilm.config.case import load_case
+from crankfilm.mechanism.gas import cylinder_pressure, indicated_work
 
 BASE = load_case(None)
 REAL = load_case(None, ["gas.model=real-gas"])

@@ -9,10 +9,9 @@ import pytest
 from scipy.integrate import quad
 from scipy.optimize import brentq
 
-from crankfilm import jfo, reynolds
-from crankfilm.bearing import side_outflow, solve_bearing, supply_flow
-from crankfilm.bearing_loads import pressure_resultants
-from crankfilm.film import (
+from crankfilm.film import jfo, reynolds
+from crankfilm.film.bearing import side_outflow, solve_bearing, supply_flow
+from crankfilm.film.journal import (
     Grid,
     JournalBearing,
     JournalState,
@@ -21,6 +20,7 @@ from crankfilm.film import (
     journal_position_fields,
     journal_problem,
 )
+from crankfilm.film.loads import pressure_resultants
 from tests.conftest import MU, OMEGA
 
 
@@ -140,7 +140,7 @@ def test_jfo_supply_equals_the_conservative_side_leakage_of_a_steady_bearing(mai
 
 def _march(bearing, grid, states, dt):
     """Implicit JFO steps along prescribed journal positions; yields each step's pieces."""
-    from crankfilm.film import film_thickness, journal_jfo_step_terms, zeta_nodes
+    from crankfilm.film.journal import film_thickness, journal_jfo_step_terms, zeta_nodes
 
     z = zeta_nodes(bearing, grid)
     st0 = states[0]
@@ -180,7 +180,7 @@ def test_jfo_time_steps_conserve_mass_per_control_volume_and_over_the_domain(mai
 
 def test_jfo_time_step_jacobian_equals_central_differences(main_bearing):
     """∂F/∂x_new of one implicit step (the step's squeeze included) for the dynamics' Newton."""
-    from crankfilm.film import (
+    from crankfilm.film.journal import (
         film_thickness,
         journal_jfo_step_terms,
         squeeze_position_fields,
@@ -219,7 +219,7 @@ def test_jfo_time_step_jacobian_equals_central_differences(main_bearing):
 def test_split_solver_matches_the_sparse_lu_twin_with_re_formation_inside_the_film(
         main_bearing):
     """The banded factorisation with its low-rank correction solves the same balance as LU."""
-    from crankfilm.film import film_thickness, journal_jfo_step_terms, zeta_nodes
+    from crankfilm.film.journal import film_thickness, journal_jfo_step_terms, zeta_nodes
 
     C = main_bearing.clearance
     grid = Grid(48, 12)
@@ -238,7 +238,7 @@ def test_split_solver_matches_the_sparse_lu_twin_with_re_formation_inside_the_fi
         np.testing.assert_allclose(b.theta, a.theta, rtol=0, atol=1e-10)
         np.testing.assert_allclose(b.dp, a.dp, rtol=0, atol=1e-10 * np.abs(a.dp).max())
     # the step re-forms the film inside the bearing: the low-rank correction is exercised
-    from crankfilm.jfo_split import SplitSolver
+    from crankfilm.film.jfo_split import SplitSolver
 
     assert SplitSolver(prob.gt, prob.ga, prob.held, b.cavitated, terms.couette,
                        terms.squeeze).k > 0
@@ -247,7 +247,7 @@ def test_split_solver_matches_the_sparse_lu_twin_with_re_formation_inside_the_fi
 @pytest.mark.parametrize("cavitation", ["reynolds", "jfo"])
 def test_groove_at_a_supply_pressure_holds_its_nodes_and_balances_the_film(main_bearing,
                                                                             cavitation):
-    from crankfilm.feed import Feed
+    from crankfilm.film.feed import Feed
 
     grid = Grid()
     feed = Feed("groove", angle=0.5 * np.pi, width=np.radians(20), pressure=1e5)

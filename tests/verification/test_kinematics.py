@@ -8,8 +8,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from crankfilm import kinematics as kin
-from crankfilm.case import load_case
+from crankfilm.config.case import load_case
+from crankfilm.mechanism import kinematics as kin
 
 BASE = load_case(None)
 R, L, LG, OMEGA = BASE.crank.radius, BASE.rod.length, BASE.rod.com_from_crank_pin, 373.8

@@ -9,10 +9,10 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from crankfilm import kinematics as kin
-from crankfilm.case import load_case
-from crankfilm.gas import cylinder_pressure, indicated_work
-from crankfilm.mechanism import crank_torque, mechanism_loads
+from crankfilm.config.case import load_case
+from crankfilm.mechanism import kinematics as kin
+from crankfilm.mechanism.gas import cylinder_pressure, indicated_work
+from crankfilm.mechanism.loads import crank_torque, mechanism_loads
 
 BASE = load_case(None)
 OFFSET = replace(BASE, crank=replace(BASE.crank, pin_offset=1.5e-3))

@@ -5,10 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from crankfilm import steady
-from crankfilm.errors import SolverError
-from crankfilm.film import Grid, JournalBearing
-from crankfilm.journal_dynamics import (
+from crankfilm.dynamics.journal import (
     BodyState,
     FilmBody,
     FilmCollapseError,
@@ -16,7 +13,10 @@ from crankfilm.journal_dynamics import (
     Support,
     step,
 )
-from crankfilm.orbit import _ALIGNED, LoadTable, solve_orbit
+from crankfilm.dynamics.orbit import _ALIGNED, LoadTable, solve_orbit
+from crankfilm.errors import SolverError
+from crankfilm.film import steady
+from crankfilm.film.journal import Grid, JournalBearing
 from tests.conftest import MU, OMEGA
 
 GRID = Grid(36, 12)

@@ -5,13 +5,13 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from crankfilm import crankshaft as cs
-from crankfilm import shaft_orbit as so
-from crankfilm.case import load_case
-from crankfilm.film import Grid
-from crankfilm.piston import PistonState, cycle_inputs, params_from_case, piston_cycle
-from crankfilm.piston_orbit import periodic_piston, piston_cycle_map, piston_run
-from crankfilm.shaft_orbit import shaft_cycle_map
+from crankfilm.config.case import load_case
+from crankfilm.dynamics import crankshaft as cs
+from crankfilm.dynamics import shaft_orbit as so
+from crankfilm.dynamics.piston import PistonState, cycle_inputs, params_from_case, piston_cycle
+from crankfilm.dynamics.piston_orbit import periodic_piston, piston_cycle_map, piston_run
+from crankfilm.dynamics.shaft_orbit import shaft_cycle_map
+from crankfilm.film.journal import Grid
 
 COARSE = ["numerics.piston_grid=24x10", "numerics.steps_per_cycle=180"]
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from crankfilm.periodic import march_to_periodic
+from crankfilm.dynamics.periodic import march_to_periodic
 
 
 def _linear_map(a: np.ndarray, b: np.ndarray):

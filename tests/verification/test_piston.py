@@ -7,11 +7,8 @@ import dataclasses
 import numpy as np
 import pytest
 
-from crankfilm import kinematics
-from crankfilm.case import load_case
-from crankfilm.errors import SolverError
-from crankfilm.film import Grid
-from crankfilm.piston import (
+from crankfilm.config.case import load_case
+from crankfilm.dynamics.piston import (
     PistonState,
     cycle_inputs,
     params_from_case,
@@ -19,6 +16,9 @@ from crankfilm.piston import (
     run_piston,
     skirt_film,
 )
+from crankfilm.errors import SolverError
+from crankfilm.film.journal import Grid
+from crankfilm.mechanism import kinematics
 
 COARSE = ["numerics.piston_grid=24x10", "numerics.steps_per_cycle=180"]
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from crankfilm.steady import dimensionless
+from crankfilm.film.steady import dimensionless
 from tests.conftest import raimondi_boyd_rows
 
 ROWS = raimondi_boyd_rows()

@@ -7,9 +7,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from crankfilm import _kernels, reynolds
-from crankfilm.bearing import solve_bearing
-from crankfilm.film import Grid, JournalBearing, JournalState, journal_problem
+from crankfilm.film import _kernels, reynolds
+from crankfilm.film.bearing import solve_bearing
+from crankfilm.film.journal import Grid, JournalBearing, JournalState, journal_problem
 from tests.conftest import MU, OMEGA
 
 TILTED = JournalState(x=4e-6, y=-3e-6, alpha=2e-4, beta=-1.5e-4, dx=2e-3, dy=-1e-3,
@@ -22,7 +22,7 @@ def _unconstrained_force(bearing, grid, state):
     out, _, status = _kernels.solve_film(prob.gt, prob.ga, prob.f[:1], prob.p_lo, prob.p_hi,
                                          prob.held, cav, False, 1)
     assert status == _kernels.OK
-    from crankfilm.bearing_loads import pressure_resultants
+    from crankfilm.film.loads import pressure_resultants
 
     return pressure_resultants(out[0], bearing, grid)
 
@@ -180,7 +180,7 @@ def test_coarse_grid_start_settles_the_active_set_in_a_few_iterations(main_beari
 
 
 def test_equilibrium_newton_jacobian_equals_central_differences(main_bearing):
-    from crankfilm.steady import _force_and_jacobian
+    from crankfilm.film.steady import _force_and_jacobian
 
     xy = np.array([3e-6, -6e-6])
     args = (main_bearing, Grid(), OMEGA, MU, "finite", "reynolds", "hmax", None)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from crankfilm.shooting import CycleEval, attracting_orbit, floquet, newton_orbit
+from crankfilm.dynamics.shooting import CycleEval, attracting_orbit, floquet, newton_orbit
 
 
 def _rk4_map(rhs, jac, period: float, steps: int = 200):

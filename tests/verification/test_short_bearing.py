@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from crankfilm.film import Grid
-from crankfilm.steady import dimensionless, ocvirk
+from crankfilm.film.journal import Grid
+from crankfilm.film.steady import dimensionless, ocvirk
 
 
 @pytest.mark.parametrize("eps", [0.1, 0.3, 0.5, 0.7])
@@ -47,8 +47,8 @@ def test_finite_bearing_tends_to_short_bearing_as_l_over_d_vanishes(eps):
 
 
 def test_compiled_tilted_columns_match_numpy_twin():
-    from crankfilm import short_bearing as sb
-    from crankfilm.film import JournalBearing, JournalState, zeta_nodes
+    from crankfilm.film import short_bearing as sb
+    from crankfilm.film.journal import JournalBearing, JournalState, zeta_nodes
 
     b = JournalBearing(8e-3, 19.5e-3, 11e-6)
     g = Grid(48, 16)
@@ -62,8 +62,8 @@ def test_compiled_tilted_columns_match_numpy_twin():
 
 def test_tilted_short_bearing_tends_to_the_aligned_closed_form():
     """A vanishing tilt must give the aligned closed form (quadrature vs closed form)."""
-    from crankfilm.bearing import solve_bearing
-    from crankfilm.film import JournalBearing, JournalState
+    from crankfilm.film.bearing import solve_bearing
+    from crankfilm.film.journal import JournalBearing, JournalState
 
     b = JournalBearing(8e-3, 19.5e-3, 11e-6)
     aligned = JournalState(x=5e-6, y=-2e-6, dx=1e-3)
@@ -76,9 +76,9 @@ def test_tilted_short_bearing_tends_to_the_aligned_closed_form():
 
 @pytest.mark.parametrize("tilt", [(0.0, 0.0), (1e-4, -2e-4)])
 def test_compiled_short_position_derivative_equals_its_complex_step_twin(tilt):
-    from crankfilm.bearing import solve_bearing
-    from crankfilm.film import Grid, JournalBearing, JournalState
-    from crankfilm.short_bearing import (
+    from crankfilm.film.bearing import solve_bearing
+    from crankfilm.film.journal import Grid, JournalBearing, JournalState
+    from crankfilm.film.short_bearing import (
         position_derivative_short,
         position_derivative_short_reference,
     )

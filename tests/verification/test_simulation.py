@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from crankfilm.case import load_case
-from crankfilm.simulation import BEARINGS, simulate
+from crankfilm.config.case import load_case
+from crankfilm.runs import BEARINGS, simulate
 
 
 @pytest.fixture(scope="module")
@@ -67,8 +67,8 @@ def test_piston_results_do_not_depend_on_the_bearing_model(baseline_runs):
 def test_pin_force_carries_the_piston_friction(baseline_runs):
     ds = baseline_runs["short"].dataset
     case = load_case(None, [])
-    from crankfilm.gas import cylinder_pressure
-    from crankfilm.mechanism import mechanism_loads
+    from crankfilm.mechanism.gas import cylinder_pressure
+    from crankfilm.mechanism.loads import mechanism_loads
 
     phi = np.radians(ds["crank_angle"].values)
     dry = mechanism_loads(phi, cylinder_pressure(case).p(phi), case)

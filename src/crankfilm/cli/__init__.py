@@ -40,7 +40,7 @@ def _root(
         "memory and time); memory beyond what is free stays refused.")] = False,
 ) -> None:
     """Lubricated piston and crankshaft of small reciprocating compressors."""
-    from crankfilm.limits import set_allow_large
+    from crankfilm.config.limits import set_allow_large
 
     if allow_large:
         set_allow_large(True)
@@ -81,7 +81,7 @@ def main(argv: list[str] | None = None) -> None:
     argv
         The arguments (default: ``sys.argv[1:]``).
     """
-    from crankfilm.limits import set_allow_large
+    from crankfilm.config.limits import set_allow_large
 
     args, flags = _split_flags(list(sys.argv[1:] if argv is None else argv))
     show = "--traceback" in flags

@@ -39,8 +39,8 @@ def journal_quantities(given: dict[str, str]) -> dict[str, float]:
     (``main_bearing.radius``, ``oil.viscosity``, ...); the clearance obeys the same
     clearance-to-radius limit as the case files.
     """
-    from crankfilm.case import clearance_problem, field_check
-    from crankfilm.quantity import quantity_range
+    from crankfilm.config.case import clearance_problem, field_check
+    from crankfilm.config.quantity import quantity_range
     from crankfilm.units import parse_quantity
 
     si = {}
@@ -59,11 +59,11 @@ def journal_quantities(given: dict[str, str]) -> dict[str, float]:
 
 
 def check_grid(grid: str, solves: float):
-    """The ``--grid`` text as a :class:`crankfilm.film.Grid`, within the size limits."""
+    """The ``--grid`` text as a :class:`crankfilm.film.journal.Grid`, within the size limits."""
     import re
 
-    from crankfilm import limits
-    from crankfilm.film import Grid
+    from crankfilm.config import limits
+    from crankfilm.film.journal import Grid
 
     if re.fullmatch(r"[0-9]{1,9}[xX][0-9]{1,9}", str(grid).strip()) is None:
         raise InputError("--grid", grid, "must read NTHETAxNAXIAL, e.g. 72x24")
@@ -129,9 +129,9 @@ def bearing(
     --load) finds the equilibrium under the load and prints its film numbers.
     """
 
-    from crankfilm.bearing import MODELS
-    from crankfilm.feed import FEEDS
-    from crankfilm.reynolds import STEADY_CAVITATION_MODELS
+    from crankfilm.film.bearing import MODELS
+    from crankfilm.film.feed import FEEDS
+    from crankfilm.film.reynolds import STEADY_CAVITATION_MODELS
 
     _choice("model", model, MODELS)
     _choice("cavitation", cavitation, STEADY_CAVITATION_MODELS)
@@ -173,12 +173,11 @@ def bearing(
 
 
 def _dimensionless_mode(l_over_d, eccentricity, model, cavitation, fd, g, as_json) -> None:
-    from crankfilm import steady
-
+    from crankfilm.film import steady
     _ranged("l-over-d", l_over_d, *L_OVER_D_RANGE)
     steady.check_eccentricity(eccentricity)  # (0, EPS_MAX], and finite
     _ranged("eccentricity", eccentricity, EPS_MIN, steady.EPS_MAX)
-    from crankfilm.coefficients import dimensionless_coefficients
+    from crankfilm.film.coefficients import dimensionless_coefficients
 
     out = steady.dimensionless(l_over_d, eccentricity, model, cavitation, fd, g)
     out.update(dimensionless_coefficients(l_over_d, eccentricity, model, cavitation, fd, g))
@@ -201,11 +200,11 @@ def _dimensionless_mode(l_over_d, eccentricity, model, cavitation, fd, g, as_jso
 
 
 def _dimensional_mode(si, model, cavitation, fd, g, speed_range, table, as_json) -> None:
-    from crankfilm import steady
-    from crankfilm.bearing import cavitated_fraction, supply_flow
-    from crankfilm.bearing_loads import M3S_TO_CM3H
-    from crankfilm.coefficients import PAIRS, film_coefficients, speed_table, write_ross_table
-    from crankfilm.film import JournalBearing
+    from crankfilm.film import steady
+    from crankfilm.film.bearing import cavitated_fraction, supply_flow
+    from crankfilm.film.coefficients import PAIRS, film_coefficients, speed_table, write_ross_table
+    from crankfilm.film.journal import JournalBearing
+    from crankfilm.film.loads import M3S_TO_CM3H
 
     jb = JournalBearing(si["radius"], si["length"], si["clearance"])
     eq = steady.equilibrium(jb, si["speed"], si["viscosity"], si["load"], model, cavitation,
@@ -253,7 +252,7 @@ def _feed(kind: str, angle: str, width: str, pressure: str):
     """The feed of the options; a groove's angle is turned from the load (along -Y) to θ."""
     import numpy as np
 
-    from crankfilm.feed import Feed
+    from crankfilm.film.feed import Feed
     from crankfilm.units import parse_quantity
 
     a = parse_quantity(angle, "rad", "--groove-angle")
@@ -288,7 +287,7 @@ def _speed_range(text: str):
     lo, hi = (parse_quantity(v, "rad/s", "--speed-range") for v in parts[:2])
     if not (np.isfinite(lo) and np.isfinite(hi)) or lo <= 0.0 or hi < lo:
         raise InputError("--speed-range", text, "needs 0 < START <= STOP")
-    from crankfilm.case import field_check
+    from crankfilm.config.case import field_check
 
     check = field_check("operating", "speed")[1]  # the case files' speed range
     if (why := check(lo) or check(hi)) is not None:

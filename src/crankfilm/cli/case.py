@@ -20,7 +20,7 @@ from crankfilm.cli import app
 from crankfilm.errors import InputError
 
 if TYPE_CHECKING:
-    from crankfilm.case import Case
+    from crankfilm.config.case import Case
 
 __all__ = ["CaseArg", "SetOpt", "case_app", "load_cli_case"]
 
@@ -51,7 +51,7 @@ def load_cli_case(case: str | None, sets: list[str] | None) -> Case:
     CaseError, InputError
         Turned into a message and a non-zero exit by :func:`crankfilm.cli.main`.
     """
-    from crankfilm.case import load_case
+    from crankfilm.config.case import load_case
 
     return load_case(case, sets or [])
 
@@ -66,7 +66,7 @@ app.add_typer(case_app, name="case")
 @case_app.command("show")
 def show(case: CaseArg = None, sets: SetOpt = None) -> None:
     """Print the resolved case (defaults and overrides applied) as TOML with units."""
-    from crankfilm.case import case_to_text
+    from crankfilm.config.case import case_to_text
 
     typer.echo(case_to_text(load_cli_case(case, sets)), nl=False)
 
@@ -77,8 +77,8 @@ def new(
     force: Annotated[bool, typer.Option("--force", help="Overwrite an existing file.")] = False,
 ) -> None:
     """Write a commented copy of the baseline case to start a new one from."""
-    from crankfilm.case import baseline_text
-    from crankfilm.outputs import check_names, prepare_out_dir, write_atomic
+    from crankfilm.config.case import baseline_text
+    from crankfilm.results.files import check_names, prepare_out_dir, write_atomic
 
     path = Path(name)
     check_names(path, "NAME")

@@ -20,14 +20,14 @@ __all__ = ["Invocation", "invoke", "WORK_ENTRY_POINTS"]
 
 #: Functions whose call means "the work started" (module, attribute).
 WORK_ENTRY_POINTS = (
-    ("crankfilm.piston", "run_piston"),
-    ("crankfilm.simulation", "simulate"),
-    ("crankfilm.steady", "equilibrium"),
-    ("crankfilm.steady", "dimensionless"),
-    ("crankfilm.orbit", "solve_orbit"),
-    ("crankfilm.mechanism", "mechanism_loads"),
-    ("crankfilm.sweeps", "_compute"),
-    ("crankfilm.reproduce", "reproduce"),
+    ("crankfilm.dynamics.piston", "run_piston"),
+    ("crankfilm.runs", "simulate"),
+    ("crankfilm.film.steady", "equilibrium"),
+    ("crankfilm.film.steady", "dimensionless"),
+    ("crankfilm.dynamics.orbit", "solve_orbit"),
+    ("crankfilm.mechanism.loads", "mechanism_loads"),
+    ("crankfilm.studies.sweeps", "_compute"),
+    ("crankfilm.studies.reproduce", "reproduce"),
 )
 
 

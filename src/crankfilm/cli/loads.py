@@ -30,10 +30,10 @@ def loads(
     """
     import numpy as np
 
-    from crankfilm.gas import cylinder_pressure
-    from crankfilm.mechanism import crank_torque, mechanism_loads
-    from crankfilm.outputs import prepare_out_dir, write_atomic
-    from crankfilm.plots import loads_figure
+    from crankfilm.mechanism.gas import cylinder_pressure
+    from crankfilm.mechanism.loads import crank_torque, mechanism_loads
+    from crankfilm.results.files import prepare_out_dir, write_atomic
+    from crankfilm.results.plots import loads_figure
 
     c = load_cli_case(case, sets)
     prepare_out_dir(out)

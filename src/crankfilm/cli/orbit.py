@@ -86,13 +86,13 @@ def orbit(
     """
     import numpy as np
 
-    from crankfilm.bearing import MODELS, solve_bearing
-    from crankfilm.bearing_loads import M3S_TO_CM3H
+    from crankfilm.dynamics.journal import FilmCollapseError
+    from crankfilm.dynamics.orbit import read_load_table, solve_orbit
     from crankfilm.errors import SolverError
-    from crankfilm.film import JournalBearing, JournalState
-    from crankfilm.journal_dynamics import FilmCollapseError
-    from crankfilm.orbit import read_load_table, solve_orbit
-    from crankfilm.reynolds import CAVITATION_MODELS
+    from crankfilm.film.bearing import MODELS, solve_bearing
+    from crankfilm.film.journal import JournalBearing, JournalState
+    from crankfilm.film.loads import M3S_TO_CM3H
+    from crankfilm.film.reynolds import CAVITATION_MODELS
     from crankfilm.units import parse_quantity
 
     _choice("model", model, MODELS)

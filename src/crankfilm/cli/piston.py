@@ -27,12 +27,12 @@ def piston(
     Prints the cycle-mean friction power and oil leakage (positive from the cylinder
     towards the crankcase), the largest eccentricity ratio and the smallest film.
     """
-    from crankfilm.bearing_loads import M3S_TO_CM3H
     from crankfilm.cli.bearing import _table
     from crankfilm.cli.progress import cycle_progress
-    from crankfilm.diagnose import check_summary, explained
-    from crankfilm.outputs import prepare_out_dir, write_atomic
-    from crankfilm.piston import run_piston
+    from crankfilm.dynamics.piston import run_piston
+    from crankfilm.film.loads import M3S_TO_CM3H
+    from crankfilm.results.diagnose import check_summary, explained
+    from crankfilm.results.files import prepare_out_dir, write_atomic
 
     c = load_cli_case(case, sets)
     if out is not None:
@@ -54,8 +54,8 @@ def piston(
     }
     check_summary(summary)
     if out is not None:
-        from crankfilm.plots import piston_orbits
-        from crankfilm.results import piston_dataset
+        from crankfilm.results.datasets import piston_dataset
+        from crankfilm.results.plots import piston_orbits
 
         ds = piston_dataset(run, c)
         write_atomic(out / "piston.nc", ds.to_netcdf)

@@ -25,8 +25,8 @@ def reproduce(
     """Run the paper's studies (BASELINE.md) and write fig03.png … fig12.png, table2.csv and
     report.html, with each of the paper's findings marked holds / does not hold."""
     from crankfilm.errors import InputError
-    from crankfilm.outputs import prepare_out_dir
-    from crankfilm.reproduce import reproduce as run
+    from crankfilm.results.files import prepare_out_dir
+    from crankfilm.studies.reproduce import reproduce as run
 
     if workers < 1:
         raise InputError("--workers", workers, "must be at least 1")

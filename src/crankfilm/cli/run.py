@@ -28,17 +28,17 @@ def run(
     over the converged cycle) and the figures piston_orbits.png, bearing_orbits.png and
     loads.png.
     """
-    from crankfilm.bearing import MODELS
     from crankfilm.cli.bearing import _table
     from crankfilm.cli.progress import cycle_progress
     from crankfilm.errors import InputError
-    from crankfilm.plots import bearing_orbits, piston_orbits, run_loads
-    from crankfilm.simulation import simulate
+    from crankfilm.film.bearing import MODELS
+    from crankfilm.results.plots import bearing_orbits, piston_orbits, run_loads
+    from crankfilm.runs import simulate
 
     if bearing_model is not None and bearing_model not in MODELS:
         raise InputError("--bearing-model", bearing_model, f"must be one of {', '.join(MODELS)}")
-    from crankfilm.diagnose import check_summary, explained
-    from crankfilm.outputs import prepare_out_dir, write_atomic
+    from crankfilm.results.diagnose import check_summary, explained
+    from crankfilm.results.files import prepare_out_dir, write_atomic
 
     c = load_cli_case(case, sets)
     prepare_out_dir(out)  # before the run, not after it

@@ -23,7 +23,7 @@ class JobName(StrEnum):
 
 @contextmanager
 def sweep_progress(label: str, enabled: bool = True):
-    """Yield ``progress(done, total, outcome)`` for :func:`crankfilm.sweeps.run_sweep`.
+    """Yield ``progress(done, total, outcome)`` for :func:`crankfilm.studies.sweeps.run_sweep`.
 
     A rich bar on stderr counting finished cases, with the ok / failed counts.
     """
@@ -69,11 +69,11 @@ def _report(title: str, rows: list[tuple[str, str]]) -> None:
 
 def _job(name: JobName):
     if name is JobName.piston:
-        from crankfilm.sweeps import piston_job
+        from crankfilm.studies.sweeps import piston_job
 
         return piston_job
     try:  # imported here: the coupled model is heavy and only `--job run` needs it
-        from crankfilm.simulation import run_case
+        from crankfilm.runs import run_case
     except ImportError as exc:
         raise InputError("--job", name.value, f"the coupled run is not available ({exc}); "
                          "use --job piston") from None
@@ -107,9 +107,9 @@ def sweep(
     Each finished case is written at once. A case that fails is recorded with its error
     and the sweep goes on; the exit status is 0 when the sweep ran, failed cases and all.
     """
-    from crankfilm.outputs import prepare_out_dir
-    from crankfilm.sweep_faults import SweepInterrupted, check_scheduler_address
-    from crankfilm.sweeps import load_sweep, run_sweep
+    from crankfilm.results.files import prepare_out_dir
+    from crankfilm.studies.faults import SweepInterrupted, check_scheduler_address
+    from crankfilm.studies.sweeps import load_sweep, run_sweep
 
     if workers is not None and scheduler is not None:
         raise InputError("--workers", workers, "applies to local processes; with --scheduler "

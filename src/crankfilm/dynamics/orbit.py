@@ -1,0 +1,275 @@
+"""Journal orbit of one dynamically loaded, aligned journal bearing (2 DOF).
+
+The classic engine-bearing problem: a load W(t) = (W_X, W_Y) [N], periodic in the crank
+angle φ = ω t, acts on the journal; the film force F balances it. Massless by default, as
+in the mobility method: at every instant ``F(q, q̇) + W(t) = 0``, solved implicitly for
+the journal velocity (BDF2, Newton with the film's exact damping; see
+:mod:`crankfilm.dynamics.journal`). With a journal mass m the equation is
+``m q̈ = F(q, q̇) + W(t)``.
+
+The load table is a CSV file with the columns ``crank_angle_deg``, ``F_x_N``, ``F_y_N``
+covering one revolution, interpolated periodically (linear in φ).
+"""
+
+from __future__ import annotations
+
+import csv
+import dataclasses
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from crankfilm.dynamics.journal import (
+    BodyState,
+    FilmBody,
+    FilmOptions,
+    Support,
+    check_speed,
+    extrapolate_start,
+    step,
+)
+from crankfilm.dynamics.periodic import PeriodicRun, march_to_periodic
+from crankfilm.errors import InputError
+from crankfilm.film.journal import Grid, JournalBearing
+
+__all__ = ["LOAD_COLUMNS", "LoadTable", "OrbitResult", "read_load_table", "solve_orbit"]
+
+#: Columns a load table must have (others are ignored).
+LOAD_COLUMNS = ("crank_angle_deg", "F_x_N", "F_y_N")
+
+#: Journal state (x, y, α, β) per unit of the two coordinates (x, y): aligned journal.
+_ALIGNED = np.array([[1.0, 0.0], [0.0, 1.0], [0.0, 0.0], [0.0, 0.0]])
+
+
+@dataclass(frozen=True, eq=False)
+class LoadTable:
+    """Periodic load on the journal.
+
+    Attributes
+    ----------
+    crank_angle_deg : ndarray, shape (n,)
+        Strictly increasing crank angles spanning less than one revolution [deg].
+    force : ndarray, shape (n, 2)
+        (W_X, W_Y) on the journal [N].
+    """
+
+    crank_angle_deg: np.ndarray
+    force: np.ndarray
+
+    def __call__(self, phi: np.ndarray) -> np.ndarray:
+        """Load at crank angles ``phi`` [rad], shape (len(phi), 2) [N] (periodic, linear)."""
+        d = np.degrees(np.asarray(phi, dtype=float))
+        a = self.crank_angle_deg
+        return np.stack([np.interp(d, a, self.force[:, k], period=360.0) for k in (0, 1)],
+                        axis=-1)
+
+    @classmethod
+    def constant(cls, force: tuple[float, float]) -> LoadTable:
+        """A load that does not change over the revolution [N]."""
+        return cls(np.array([0.0, 180.0]), np.array([force, force], dtype=float))
+
+
+def read_load_table(path: str | Path) -> LoadTable:
+    """Read a load table (CSV with a header; ``#`` lines are comments).
+
+    Raises
+    ------
+    InputError
+        Naming the file or the column, the offending value and what is allowed.
+    """
+    from crankfilm.textfiles import read_text
+
+    p = Path(path)
+    text = read_text(p, "LOADS", "file (a CSV with columns " + ", ".join(LOAD_COLUMNS) + ")")
+    lines = [ln for ln in text.splitlines() if ln.strip() and not ln.lstrip().startswith("#")]
+    rows = list(csv.reader(lines))
+    if not rows:
+        raise InputError("LOADS", str(path), "is empty; needs a header "
+                         + ",".join(LOAD_COLUMNS) + " and at least 2 rows")
+    header = [h.strip() for h in rows[0]]
+    for col in LOAD_COLUMNS:
+        if col not in header:
+            raise InputError(col, "<missing>", f"column required in {p.name} (have "
+                             f"{', '.join(header) or 'none'})")
+    idx = [header.index(c) for c in LOAD_COLUMNS]
+    data = np.empty((len(rows) - 1, 3))
+    for r, row in enumerate(rows[1:], start=2):
+        for k, (col, i) in enumerate(zip(LOAD_COLUMNS, idx, strict=True)):
+            text = row[i].strip() if i < len(row) else ""
+            try:
+                v = float(text)
+            except ValueError:
+                v = np.nan
+            if not np.isfinite(v):
+                raise InputError(col, text or "<empty>",
+                                 f"row {r} of {p.name}: must be a finite number")
+            data[r - 2, k] = v
+    if data.shape[0] < 2:
+        raise InputError("LOADS", str(path), f"has {data.shape[0]} data row(s); needs at least 2")
+    deg, force = data[:, 0], data[:, 1:]
+    if np.any(np.diff(deg) <= 0.0):
+        r = int(np.flatnonzero(np.diff(deg) <= 0.0)[0]) + 3
+        raise InputError("crank_angle_deg", f"{deg[r - 2]:g}",
+                         f"row {r} of {p.name}: crank angles must increase strictly")
+    span = deg[-1] - deg[0]
+    if np.isclose(span, 360.0, rtol=0.0, atol=1e-9):
+        # A closing row at first + 360 deg repeats the first: it must agree with it.
+        if not np.allclose(force[-1], force[0], rtol=1e-6, atol=1e-9):
+            raise InputError("F_x_N, F_y_N", f"{force[-1, 0]:g}, {force[-1, 1]:g}",
+                             f"the row at {deg[-1]:g} deg closes the cycle and must equal the "
+                             f"row at {deg[0]:g} deg ({force[0, 0]:g}, {force[0, 1]:g})")
+        deg, force = deg[:-1], force[:-1]
+    elif span > 360.0:
+        raise InputError("crank_angle_deg", f"{deg[0]:g} to {deg[-1]:g}",
+                         "must span one revolution at most (360 deg)")
+    return LoadTable(deg.copy(), force.copy())
+
+
+@dataclass(frozen=True, eq=False)
+class OrbitResult:
+    """Periodic journal orbit over one revolution (arrays have a leading step axis).
+
+    Attributes
+    ----------
+    crank_angle_deg : ndarray, shape (N,)
+        Crank angle at the end of each step [deg], in (0, 360].
+    position : ndarray, shape (N, 2)
+        Journal centre (x, y) [m].
+    force : ndarray, shape (N, 2)
+        Film force on the journal [N].
+    load : ndarray, shape (N, 2)
+        Applied load on the journal [N].
+    power, leakage, min_film, max_pressure : ndarray, shape (N,)
+        Friction power [W], side leakage [m³/s], smallest film [m], peak pressure [Pa].
+    iterations : ndarray, shape (N,)
+        Newton iterations per step.
+    periodic : PeriodicRun
+        Cycles, convergence, every cycle's orbit (x/C, y/C).
+    clearance : float
+        Radial clearance [m].
+    """
+
+    crank_angle_deg: np.ndarray
+    position: np.ndarray
+    force: np.ndarray
+    load: np.ndarray
+    power: np.ndarray
+    leakage: np.ndarray
+    min_film: np.ndarray
+    max_pressure: np.ndarray
+    iterations: np.ndarray
+    periodic: PeriodicRun
+    clearance: float
+
+    @property
+    def eccentricity(self) -> np.ndarray:
+        """Eccentricity ratio e/C per step [-]."""
+        return np.hypot(self.position[:, 0], self.position[:, 1]) / self.clearance
+
+    def summary(self) -> dict[str, float]:
+        """The headline numbers: the keys of ``crankfilm orbit --json``."""
+        i = int(np.argmin(self.min_film))
+        return {
+            "min_film_um": float(self.min_film[i] * 1e6),
+            "min_film_crank_angle_deg": float(self.crank_angle_deg[i] % 360.0),
+            "max_pressure_MPa": float(self.max_pressure.max() * 1e-6),
+            "power_W": float(self.power.mean()),
+            "max_eccentricity_ratio": float(self.eccentricity.max()),
+        }
+
+
+def solve_orbit(bearing: JournalBearing, omega: float, viscosity: float,
+                load: Callable[[np.ndarray], np.ndarray], model: str = "finite",
+                cavitation: str = "reynolds", feed: str = "none", grid: Grid | None = None,
+                steps: int = 360, mass: float = 0.0, tol: float = 1e-3, max_cycles: int = 30,
+                collapse_fraction: float = 0.02, scheme: str = "bdf2", newton_tol: float = 1e-5,
+                on_cycle: Callable[[int, float], None] | None = None,
+                accelerate: bool = True) -> OrbitResult:
+    """March the journal, from concentric at rest, to its periodic orbit.
+
+    Parameters
+    ----------
+    bearing
+        Radius, length, clearance [m].
+    omega : float
+        Shaft speed [rad/s].
+    viscosity : float
+        μ [Pa s].
+    load
+        Load on the journal, ``phi [rad] (N,) -> (N, 2) [N]`` (e.g. a :class:`LoadTable`).
+    model, cavitation, feed, grid
+        Film model (see :func:`crankfilm.film.bearing.solve_bearing`).
+    steps : int
+        Time steps per revolution.
+    mass : float
+        Journal mass [kg]; 0 for the massless (mobility-type) balance.
+    tol : float
+        Periodicity tolerance [fraction of the clearance].
+    max_cycles : int
+    collapse_fraction : float
+        h_min / C that counts as film collapse.
+    scheme : {"bdf2", "euler"}
+    newton_tol : float
+        Newton tolerance [fraction of the clearance].
+    on_cycle
+        Called with (cycle, change) after each cycle.
+    accelerate : bool
+        Extrapolate the start state when one slow mode dominates (Aitken; see
+        :func:`crankfilm.dynamics.journal.extrapolate_start`).
+
+    Returns
+    -------
+    OrbitResult
+        ``periodic.converged`` says whether the orbit repeated within ``tol``.
+
+    Raises
+    ------
+    FilmCollapseError
+        If the film collapses (names the crank angle and h_min).
+    SolverError
+        If a step's Newton iteration fails.
+    """
+    check_speed(omega)
+    if isinstance(steps, bool) or not isinstance(steps, int | np.integer) or steps < 36:
+        raise InputError("steps", steps, "must be a whole number of at least 36 per revolution")
+    if not np.isfinite(mass) or mass < 0.0:
+        raise InputError("mass", mass, "must be zero (massless journal) or positive [kg]")
+    opts = FilmOptions(viscosity, model, cavitation, feed, grid or Grid(), collapse_fraction,
+                       newton_tol, scheme=scheme)
+    body = FilmBody(mass * np.eye(2), np.zeros((2, 2)),
+                    (Support("journal bearing", bearing, _ALIGNED),), omega, opts)
+    n = int(steps)
+    phi = 2.0 * np.pi * np.arange(1, n + 1) / n
+    loads = np.asarray(load(phi), dtype=float)
+    if loads.shape != (n, 2) or not np.all(np.isfinite(loads)):
+        raise InputError("load", f"array of shape {loads.shape}",
+                         f"must give finite (W_X, W_Y) [N] of shape ({n}, 2)")
+    dt = 2.0 * np.pi / (omega * n)
+    C = bearing.clearance
+
+    def one_cycle(carry):
+        state, warm = carry
+        state = dataclasses.replace(state, t=0.0)  # same crank angles every cycle
+        pos = np.empty((n, 2))
+        force = np.empty((n, 2))
+        scal = np.empty((4, n))
+        iters = np.empty(n, dtype=int)
+        for i in range(n):
+            state, res, warm = step(body, state, dt, loads[i], warm)
+            ld = res.films[0].loads
+            pos[i] = state.q
+            force[i] = res.loads[0, :2]
+            scal[:, i] = (ld.power, ld.leakage, res.min_film[0], ld.max_pressure)
+            iters[i] = res.iterations
+        return (state, warm), pos / C, (pos, force, scal, iters)
+
+    run = march_to_periodic(one_cycle, (BodyState.at_rest(2), None), tol=tol,
+                            max_cycles=max_cycles, on_cycle=on_cycle,
+                            extrapolate=(lambda s: extrapolate_start(body, s)) if accelerate
+                            else None)
+    pos, force, scal, iters = run.extra
+    deg = 360.0 * np.arange(1, n + 1) / n  # exact: no round-off in the reported angles
+    return OrbitResult(deg, pos, force, loads, scal[0], scal[1], scal[2], scal[3], iters, run,
+                       C)

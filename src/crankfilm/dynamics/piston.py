@@ -1,0 +1,376 @@
+"""Secondary motion of the ringless piston on its oil film (DESIGN.md §4, §8).
+
+Coordinates on the skirt: θ from +Y around the piston, x′ from the piston top
+downwards. The two degrees of freedom are the Y displacements of the skirt axis at the
+top (e_t) and at the bottom (e_b); the film is ``h = C_p - e(x′) cos θ`` over the
+engaged length ``0 ≤ x′ ≤ l_p(φ)``.
+
+The film is solved by the same Reynolds kernel as the journal bearings (axial
+direction = x′, edge pressures p_cyl - p_case at the top and 0 at the bottom), with the
+sliding (Couette) term of the bore wall moving at +V_p along x′.
+
+Sign conventions of the outputs:
+
+* ``friction`` F_f,X: axial viscous force on the piston, +X towards the head;
+* power ``W = -F_f,X V_p`` ≥ 0;
+* ``q_top``, ``q_bottom``: volume flow along +x′ (from the cylinder towards the
+  crankcase) through the top edge and through the skirt boundary x′ = l_p. The leakage
+  reported is the cycle mean of ``q_top``: oil carried past the piston top from the
+  cylinder side towards the crankcase (positive), equal to minus the flow *into the
+  cylinder*.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from crankfilm.errors import SolverError
+from crankfilm.film.journal import Grid
+from crankfilm.film.reynolds import FilmSolution
+from crankfilm.film.skirt import (
+    PistonFilm,
+    PistonParams,
+    eccentricity_at,
+    skirt_film,
+    with_stiffness,
+)
+
+__all__ = ["CycleInputs", "PistonFilm", "PistonParams", "PistonRun", "PistonState",
+           "PistonStep", "cycle_inputs", "eccentricity_at", "params_from_case",
+           "piston_cycle", "run_piston", "skirt_film", "step_piston", "step_tangent"]
+
+
+@dataclass(frozen=True)
+class CycleInputs:
+    """Everything the piston needs per time step that does not depend on its own motion.
+
+    Arrays over the steps of one cycle (crank angles ``phi``, at the end of each step).
+    ``T = T0 + F_f,X * dT`` because the mechanism loads are linear in the friction force.
+    """
+
+    phi: np.ndarray
+    v_p: np.ndarray
+    l_p: np.ndarray
+    p_top: np.ndarray
+    T0: np.ndarray
+    dT: np.ndarray
+    S0: np.ndarray
+    dS: np.ndarray
+
+
+@dataclass(frozen=True)
+class PistonState:
+    """Position (e_t, e_b) [m] and velocity [m/s] of the skirt axis.
+
+    ``dv`` is the velocity change of the last step, used only to predict the next one.
+    """
+
+    q: np.ndarray
+    v: np.ndarray
+    dv: np.ndarray | None = None
+
+    @classmethod
+    def at_rest(cls) -> PistonState:
+        """Concentric and at rest (the start of the paper's procedure)."""
+        return cls(np.zeros(2), np.zeros(2))
+
+
+@dataclass(frozen=True)
+class PistonStep:
+    """Outputs of one time step (at its end)."""
+
+    film: PistonFilm
+    T: np.ndarray
+    S: np.ndarray
+    newton_iterations: int
+
+
+def step_piston(par: PistonParams, state: PistonState, k: int, inputs: CycleInputs, dt: float,
+                warm: FilmSolution | None, newton_tol: float = 1e-7,
+                max_newton: int = 25,
+                guess: np.ndarray | None = None) -> tuple[PistonState, PistonStep]:
+    """Advance the piston over one step to ``inputs.phi[k]`` by backward Euler.
+
+    Newton on the end velocities ``v``: ``M (v - v_n)/dt = G(q_n + dt v, v)``, with the
+    film damping ∂G/∂v from the unit-velocity pressure fields (exact for the cavitation
+    set) and the film stiffness neglected in the Newton matrix (``dt K`` is of order
+    1e-2 of the damping at one degree per step). The friction force is fed back into
+    the pin force at every iteration. ``guess`` replaces the linear predictor of the end
+    velocities (e.g. a neighbouring revolution's, moved along its tangent).
+    """
+    M = par.mass_matrix
+    lever = par.pin - par.com
+    phi = inputs.phi[k]
+    where = f"piston at crank angle {np.degrees(phi) % 360:.1f} deg"
+    # Linear predictor: the quasi-static piston's velocity changes smoothly step to step.
+    if guess is not None:
+        v = np.array(guess, dtype=float)
+    else:
+        v = state.v + state.dv if state.dv is not None else state.v.copy()
+    # Fallback for a step that reaches the wall: halve back towards the last admissible
+    # iterate (standing still, q = q_n, is admissible to begin with).
+    v_prev = np.zeros(2)
+    film = None
+    for it in range(1, max_newton + 1):  # noqa: B007 (it is reported)
+        q = state.q + dt * v
+        # A Newton step that would push the skirt through the wall is shortened.
+        film = _film_or_none(par, q, v, inputs, k, warm, where)
+        back = 0
+        while film is None:
+            back += 1
+            if back > 30:
+                raise SolverError(f"{where}: piston film collapse (no admissible position "
+                                  f"found, |e| -> C_p)")
+            v = 0.5 * (v + v_prev)
+            q = state.q + dt * v
+            film = _film_or_none(par, q, v, inputs, k, warm, where)
+        warm = film.solution
+        T = inputs.T0[k] + film.friction * inputs.dT[k]
+        G = np.array([film.force + T[1], film.moment + lever * T[1]])
+        r = M @ (v - state.v) / dt - G
+        # Relative to the loads in play (the pin force), so a nearly unloaded piston at
+        # rest converges too.
+        scale = np.abs(G).max() + np.abs(T).max() + np.abs(M @ (v - state.v) / dt).max()
+        if np.abs(r).max() <= newton_tol * scale:
+            break
+        J = M / dt - film.jacobian
+        v_prev = v
+        v = v - np.linalg.solve(J, r)
+    else:
+        raise SolverError(f"{where}: Newton on the piston velocities did not converge "
+                          f"(residual {np.abs(r).max():.3g} N)")
+    if film.min_film <= par.collapse_fraction * par.clearance:
+        raise SolverError(f"{where}: piston film collapse, h_min = {film.min_film * 1e6:.3f} um")
+    S = inputs.S0[k] + film.friction * inputs.dS[k]
+    return PistonState(q, v, v - state.v), PistonStep(film, T, S, it)
+
+
+def step_tangent(par: PistonParams, step: PistonStep, k: int, inputs: CycleInputs,
+                 dt: float) -> np.ndarray:
+    """∂(q, v)_{n+1}/∂(q, v)_n of an accepted backward-Euler step, shape (4, 4).
+
+    Differentiating ``M (v' - v)/dt = G(q + dt v', v')`` (friction feedback included)
+    gives ``J dv' = G_q dq + (M/dt) dv`` with ``J = M/dt - G_v - dt G_q``, and
+    ``dq' = dq + dt dv'``. G_q and G_v are the exact film derivatives on the step's
+    cavitation set, at the step's accepted film ``step.film``.
+    """
+    M = par.mass_matrix
+    lever = par.pin - par.com
+    where = f"piston at crank angle {np.degrees(inputs.phi[k]) % 360:.1f} deg"
+    film = with_stiffness(par, step.film, inputs.v_p[k], where)
+    arm = inputs.dT[k][1] * np.array([1.0, lever])  # ∂G/∂F_f through T_y
+    g_v = film.jacobian + np.outer(arm, film.friction_v)
+    g_q = film.stiffness + np.outer(arm, film.friction_q)
+    J = M / dt - g_v - dt * g_q
+    b = np.linalg.solve(J, np.hstack([g_q, M / dt]))  # dv' per (dq, dv)
+    a = np.zeros((4, 4))
+    a[2:] = b
+    a[:2] = dt * b
+    a[:2, :2] += np.eye(2)
+    return a
+
+
+def _film_or_none(par, q, v, inputs, k, warm, where):
+    lp = inputs.l_p[k]
+    e = np.abs(eccentricity_at(q, np.array([0.0, lp]), par.skirt_length))
+    if e.max() >= (1.0 - par.collapse_fraction) * par.clearance:
+        return None
+    return skirt_film(par, q, v, inputs.v_p[k], lp, inputs.p_top[k], warm, where)
+
+
+def cycle_inputs(case, steps: int) -> CycleInputs:
+    """Per-step kinematics, gas pressure and friction-free pin loads for one cycle."""
+    from crankfilm.mechanism import kinematics
+    from crankfilm.mechanism.gas import cylinder_pressure
+    from crankfilm.mechanism.loads import mechanism_loads
+
+    phi = 2 * np.pi * np.arange(1, steps + 1) / steps
+    mo = kinematics.motion(phi, case)
+    p_cyl = cylinder_pressure(case).p(phi)
+    l0 = mechanism_loads(phi, p_cyl, case, 0.0, mo)
+    l1 = mechanism_loads(phi, p_cyl, case, 1.0, mo)
+    T0 = np.stack([l0.T_x, l0.T_y], axis=-1)
+    S0 = np.stack([l0.S_x, l0.S_y], axis=-1)
+    return CycleInputs(
+        phi=phi, v_p=mo.v_P, l_p=kinematics.engaged_length(phi, case),
+        p_top=p_cyl - case.operating.case_pressure,
+        T0=T0, dT=np.stack([l1.T_x, l1.T_y], axis=-1) - T0,
+        S0=S0, dS=np.stack([l1.S_x, l1.S_y], axis=-1) - S0,
+    )
+
+
+def params_from_case(case) -> PistonParams:
+    """:class:`PistonParams` of a :class:`crankfilm.config.case.Case`."""
+    p, n = case.piston, case.numerics
+    return PistonParams(
+        radius=p.radius, skirt_length=p.skirt_length, clearance=p.clearance, mass=p.mass,
+        inertia=p.inertia, com=p.com_below_top, pin=p.pin_below_top,
+        viscosity=case.oil.viscosity, omega=case.operating.speed,
+        grid=Grid(*n.piston_grid), cavitation=n.cavitation,
+        collapse_fraction=n.collapse_fraction,
+    )
+
+
+#: Names of the per-step outputs collected over a cycle.
+OUTPUTS = ("e_top", "e_pin", "e_boundary", "e_bottom", "e_t_dot", "e_b_dot", "min_film",
+           "min_film_at", "friction", "power", "q_top", "q_bottom", "force", "moment",
+           "max_pressure", "T_x", "T_y", "S_x", "S_y", "l_p", "v_p", "p_top")
+
+
+@dataclass(frozen=True)
+class PistonRun:
+    """A periodic piston run: the orbit's outputs, its stability and how it was found.
+
+    Attributes
+    ----------
+    phi : ndarray
+        Crank angles of the steps [rad].
+    outputs : dict
+        Per-step outputs over the periodic orbit (names in :data:`OUTPUTS`).
+    history : ndarray, shape (steps x revolutions, 2)
+        (e_top, e_bottom) / C_p over every revolution integrated: the first from rest,
+        then one per Newton iterate.
+    cycles : int
+        Revolutions integrated.
+    converged : bool
+        An attracting periodic orbit was found.
+    change : float
+        ``max |P(x) - x|`` of the reported orbit [C_p; velocities / (ω C_p)].
+    params : PistonParams
+    restarts : tuple of int
+        Revolutions after which the solver set a new start (Newton steps).
+    multipliers : ndarray of complex
+        Floquet multipliers of the reported orbit, largest magnitude first.
+    monodromy : ndarray, shape (4, 4)
+        ∂P/∂x over the state (e_t, e_b)/C_p, (ė_t, ė_b)/(ω C_p).
+    repelling : tuple of float
+        Largest multiplier magnitude of each repelling periodic orbit passed on the way.
+    message : str
+        How the orbit was found.
+    """
+
+    phi: np.ndarray
+    outputs: dict
+    history: np.ndarray
+    cycles: int
+    converged: bool
+    change: float
+    params: PistonParams
+    restarts: tuple = ()
+    multipliers: np.ndarray = field(default_factory=lambda: np.full(4, np.nan))
+    monodromy: np.ndarray = field(default_factory=lambda: np.full((4, 4), np.nan))
+    repelling: tuple = ()
+    message: str = ""
+
+    @property
+    def max_multiplier(self) -> float:
+        """Largest Floquet multiplier magnitude (below 1: the orbit attracts)."""
+        return float(np.abs(self.multipliers[0]))
+
+    @property
+    def power(self) -> float:
+        """Cycle-mean friction power [W]."""
+        return float(np.mean(self.outputs["power"]))
+
+    @property
+    def leakage(self) -> float:
+        """Cycle-mean flow past the top edge, cylinder → crankcase [m³/s]."""
+        return float(np.mean(self.outputs["q_top"]))
+
+    @property
+    def max_eccentricity_ratio(self) -> float:
+        """Largest |e| / C_p over the skirt (top and bottom) in the converged cycle."""
+        o = self.outputs
+        return float(max(np.abs(o["e_top"]).max(), np.abs(o["e_bottom"]).max())
+                     / self.params.clearance)
+
+    @property
+    def min_film(self) -> float:
+        """Smallest film over the converged cycle [m]."""
+        return float(np.min(self.outputs["min_film"]))
+
+
+def piston_cycle(par: PistonParams, inputs: CycleInputs, state: PistonState,
+                 warm: FilmSolution | None = None, tangent: bool = False,
+                 guess: np.ndarray | None = None):
+    """Integrate one revolution.
+
+    ``guess`` (steps, 2), if given, is each step's predicted end velocity [m/s].
+
+    Returns
+    -------
+    carry : tuple
+        (state, warm) at the end, to start the next revolution from.
+    orbit : ndarray, shape (steps, 2)
+        (e_top, e_bottom) / C_p.
+    out : dict
+        Per-step outputs (names in :data:`OUTPUTS`); with ``tangent``, also
+        ``"monodromy"``, ∂(end state)/∂(start state) in :func:`piston_vector` units, and
+        ``"tangents"`` (steps, 4, 4), ∂(state after step k)/∂(start state), SI.
+    """
+    n = inputs.phi.size
+    dt = 2 * np.pi / par.omega / n
+    out = {k: np.empty(n) for k in OUTPUTS}
+    phi_t = np.eye(4)
+    tangents = np.empty((n, 4, 4)) if tangent else None
+    for k in range(n):
+        start = state
+        state, st = step_piston(par, start, k, inputs, dt, warm,
+                                guess=None if guess is None else guess[k])
+        warm = st.film.solution
+        record_step(out, k, par, inputs, state, st)
+        if tangent:
+            phi_t = step_tangent(par, st, k, inputs, dt) @ phi_t
+            tangents[k] = phi_t
+    if tangent:
+        out["tangents"] = tangents
+        d = np.r_[1.0, 1.0, 1.0 / par.omega, 1.0 / par.omega]
+        out["monodromy"] = (d[:, None] * phi_t) / d[None, :]
+    orbit = np.stack([out["e_top"], out["e_bottom"]], axis=-1) / par.clearance
+    return (state, warm), orbit, out
+
+
+def record_step(out: dict, k: int, par: PistonParams, inputs: CycleInputs, state: PistonState,
+                st: PistonStep) -> None:
+    """Write the outputs of step ``k`` (names in :data:`OUTPUTS`) into ``out``."""
+    lp = inputs.l_p[k]
+    e = eccentricity_at(state.q, np.array([0.0, par.pin, lp, par.skirt_length]),
+                        par.skirt_length)
+    f = st.film
+    vals = (e[0], e[1], e[2], e[3], state.v[0], state.v[1], f.min_film, f.min_film_at,
+            f.friction, -f.friction * inputs.v_p[k], f.q_top, f.q_bottom, f.force,
+            f.moment, f.max_pressure, st.T[0], st.T[1], st.S[0], st.S[1], lp,
+            inputs.v_p[k], inputs.p_top[k])
+    for name, val in zip(OUTPUTS, vals, strict=True):
+        out[name][k] = val
+
+
+def piston_vector(par: PistonParams, st: PistonState) -> np.ndarray:
+    """Piston state as fractions of C_p (velocities divided by ω)."""
+    return np.concatenate([st.q, st.v / par.omega]) / par.clearance
+
+
+def piston_from_vector(par: PistonParams, x: np.ndarray) -> PistonState:
+    """Inverse of :func:`piston_vector` (no predictor history)."""
+    x = x * par.clearance
+    return PistonState(x[:2], x[2:] * par.omega)
+
+
+def run_piston(case, progress=None) -> PistonRun:
+    """The piston alone on the mechanism of ``case``, on its attracting periodic orbit.
+
+    Parameters
+    ----------
+    case : crankfilm.config.case.Case
+    progress : callable, optional
+        ``progress(revolution, residual)`` after each revolution.
+    """
+    from crankfilm.dynamics.piston_orbit import periodic_piston, piston_run
+
+    par = params_from_case(case)
+    n = case.numerics
+    inputs = cycle_inputs(case, n.steps_per_cycle)
+    result, revs = periodic_piston(par, inputs, n.orbit_tolerance, n.max_cycles, progress)
+    return piston_run(par, inputs, result, revs)

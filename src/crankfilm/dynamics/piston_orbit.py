@@ -1,0 +1,128 @@
+"""The piston's attracting periodic orbit: its cycle map for Newton shooting, and the run.
+
+The cycle map acts on the scaled state ``x = ((e_t, e_b)/C_p, (ė_t, ė_b)/(ω C_p))`` at
+φ = 0; each revolution with tangent also gives the monodromy matrix (see
+:func:`crankfilm.dynamics.piston.step_tangent`). The search runs on a coarse level first
+(:func:`coarse_level`), then Newton on the case's numerics starts from that orbit.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from crankfilm.dynamics.piston import (
+    CycleInputs,
+    PistonParams,
+    PistonRun,
+    PistonState,
+    piston_cycle,
+    piston_from_vector,
+    piston_vector,
+)
+from crankfilm.dynamics.shooting import CycleEval, ShootingResult, attracting_orbit
+from crankfilm.film.journal import Grid
+
+
+def piston_cycle_map(par: PistonParams, inputs: CycleInputs):
+    """The piston's cycle map ``(x, tangent) -> CycleEval`` for the shooting solver.
+
+    The last film solution is kept between calls to start each revolution's active set,
+    and the last revolution with tangent predicts each step's velocity for the next one:
+    ``v_k(x) ≈ v_k(x_0) + (Φ_k (x - x_0))_v``, exact to first order, so Newton within the
+    steps mostly stops at its first check.
+    """
+    warm: list = [None]
+    last: dict = {}
+    unit = par.clearance * np.r_[1.0, 1.0, par.omega, par.omega]  # SI per vector unit
+
+    def cycle(x: np.ndarray, tangent: bool) -> CycleEval:
+        x = np.asarray(x, dtype=float)
+        guess = None
+        if last:
+            guess = last["v"] + (last["tangents"][:, 2:] @ ((x - last["x"]) * unit))
+        (state, warm[0]), orbit, out = piston_cycle(par, inputs, piston_from_vector(par, x),
+                                                    warm[0], tangent, guess)
+        tangents = out.pop("tangents", None)
+        if tangents is not None:
+            last.update(x=x, tangents=tangents,
+                        v=np.stack([out["e_t_dot"], out["e_b_dot"]], axis=-1))
+        return CycleEval(x, piston_vector(par, state), orbit, out.pop("monodromy", None), out)
+
+    return cycle
+
+
+def coarse_level(par: PistonParams, inputs: CycleInputs
+                 ) -> tuple[PistonParams, CycleInputs] | None:
+    """The same piston on half the grid and half the steps, or None when that is too coarse.
+
+    The coarse orbit is only a start for Newton on the case's own numerics, which then
+    needs two or three revolutions instead of a dozen.
+    """
+    g, n = par.grid, inputs.phi.size
+    if n % 2 or n // 2 < 90 or g.n_theta < 24 or g.n_axial < 12:
+        return None
+    grid = Grid(2 * ((g.n_theta + 2) // 4), g.n_axial // 2)
+    # Steps end at φ = 2π k/n: every other one is the half-step grid.
+    sub = CycleInputs(*(getattr(inputs, f.name)[1::2] for f in dataclasses.fields(inputs)))
+    return dataclasses.replace(par, grid=grid), sub
+
+
+def periodic_piston(par: PistonParams, inputs: CycleInputs, tol: float = 1e-4,
+                    max_total: int = 30, progress=None,
+                    coarsen: bool = True) -> tuple[ShootingResult, list]:
+    """Attracting periodic orbit of the piston from the paper's start.
+
+    One plain revolution from concentric at rest takes out the fast transient; its end
+    is the start of Newton shooting, and the side a repelling orbit is left on. With
+    ``coarsen``, that search runs on :func:`coarse_level` first (recursively), and Newton
+    on the case's numerics starts from the coarse orbit.
+
+    Returns
+    -------
+    result : ShootingResult
+        Its ``message`` says how the orbit was found (and on which levels).
+    revolutions : list of CycleEval
+        Every revolution integrated on the case's numerics, in order.
+    """
+    cycle = piston_cycle_map(par, inputs)
+    revs: list[CycleEval] = []
+
+    def logged(x, tangent):
+        ev = cycle(x, tangent)
+        revs.append(ev)
+        return ev
+
+    def on_cycle(n, res):
+        if progress is not None:
+            progress(len(revs), res)
+
+    level = coarse_level(par, inputs) if coarsen else None
+    coarse = periodic_piston(*level, 10.0 * tol, max_total)[0] if level else None
+    if coarse is not None and coarse.converged:
+        result = attracting_orbit(logged, coarse.orbit.state, tol=tol, max_total=max_total,
+                                  on_cycle=on_cycle)
+        g = level[0].grid
+        note = (f"; started from the attracting orbit on {g.n_theta}x{g.n_axial}, "
+                f"{level[1].phi.size} steps ({coarse.cycles} revolutions there: "
+                f"{coarse.message})")
+        return dataclasses.replace(result, message=result.message + note), revs
+    first = logged(piston_vector(par, PistonState.at_rest()), False)
+    on_cycle(1, first.residual)
+    result = attracting_orbit(logged, first.end, tol=tol, max_total=max_total - 1,
+                              on_cycle=on_cycle)
+    return result, revs
+
+
+def piston_run(par: PistonParams, inputs: CycleInputs, result: ShootingResult,
+               revs: list) -> PistonRun:
+    """:class:`PistonRun` of a shooting result (the orbit, or the last revolution)."""
+    orb = result.orbit
+    ev = orb.cycle if orb is not None else revs[-1]
+    hist = np.concatenate([r.orbit for r in revs], axis=0)
+    mult = orb.multipliers if orb is not None else np.full(4, np.nan)
+    mono = ev.monodromy if ev.monodromy is not None else np.full((4, 4), np.nan)
+    return PistonRun(inputs.phi, ev.extra, hist, len(revs), result.converged, result.residual,
+                     par, tuple(range(1, len(revs))), mult, mono,
+                     tuple(o.max_multiplier for o in result.repelling), result.message)

@@ -1,0 +1,320 @@
+"""The crankshaft's periodic orbit under a prescribed pin force, and its stability.
+
+The shaft is marched by BDF2 (:mod:`crankfilm.dynamics.journal`), whose state after a
+step is the position and velocity together with the previous step's (the history the
+scheme needs). The cycle map acts on all of it: ``x = (q, v, q_prev, v_prev)``, scaled so
+that one unit is one clearance of bearing-edge motion (velocities also divided by ω).
+Its monodromy matrix is the product of the steps' tangents, each exact for the films'
+cavitation sets: with ``ŷ = a y_n - b y_{n-1}``,
+
+    J dv' = K (a dq - b dq_prev) + (M/(γΔt)) (a dv - b dv_prev),   dq' = dq̂ + γΔt dv',
+
+``J = M/(γΔt) + G - Σ Tᵀ(D + γΔt K_f) T`` and ``K = Σ Tᵀ K_f T`` from each film's damping
+D (unit-velocity fields) and stiffness K_f (:func:`crankfilm.film.bearing.position_jacobian`).
+
+The run starts from the quasi-static position at φ = 0 (the films at rest carrying the
+load of that instant), not from the concentric position at rest.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from crankfilm.dynamics import crankshaft as cs
+from crankfilm.dynamics.journal import BodyState, StepResult, bdf_coefficients
+from crankfilm.dynamics.shooting import CycleEval, ShootingResult, attracting_orbit
+from crankfilm.errors import InputError
+from crankfilm.film.bearing import position_jacobian
+from crankfilm.film.journal import Grid, JournalState
+
+
+def _local(sup, q, v) -> JournalState:
+    xl, vl = sup.kinematics @ q, sup.kinematics @ v
+    return JournalState(*xl, *vl)
+
+
+def film_stiffness(body, sup, film, q, v) -> np.ndarray:
+    """Stiffness of one support's film in body coordinates, ``Tᵀ K_f T`` [N/m ...]."""
+    opt = body.options
+    st = _local(sup, q, v)
+    kf = position_jacobian(sup.bearing, opt.grid, st, body.omega, opt.viscosity, film,
+                           opt.model, opt.cavitation, opt.feed)
+    return sup.kinematics.T @ kf @ sup.kinematics
+
+
+def step_tangent(body, before: BodyState, after: BodyState, result: StepResult,
+                 dt: float) -> np.ndarray:
+    """∂y_{n+1}/∂y_n of an accepted step over ``y = (q, v, q_prev, v_prev)``, (4n, 4n)."""
+    n = body.n
+    gamma, a, b, _ = bdf_coefficients(body.options.scheme, before, dt)
+    gdt = gamma * dt
+    m_gdt = body.mass / gdt
+    k_tot = np.zeros((n, n))
+    d_tot = np.zeros((n, n))
+    for sup, film in zip(body.supports, result.films, strict=True):
+        T = sup.kinematics
+        k_tot += film_stiffness(body, sup, film, after.q, after.v)
+        d_tot += T.T @ film.loads.jacobian @ T
+    J = m_gdt + body.gyro - d_tot - gdt * k_tot
+    bq = np.linalg.solve(J, k_tot)
+    bv = np.linalg.solve(J, m_gdt)
+    out = np.zeros((4 * n, 4 * n))
+    i_q, i_v, i_qp, i_vp = (slice(k * n, (k + 1) * n) for k in range(4))
+    # dv' = bq dq̂ + bv dv̂ with dq̂ = a dq - b dq_prev, dv̂ = a dv - b dv_prev
+    out[i_v, i_q], out[i_v, i_qp] = a * bq, -b * bq
+    out[i_v, i_v], out[i_v, i_vp] = a * bv, -b * bv
+    eye = np.eye(n)
+    out[i_q] = gdt * out[i_v]
+    out[i_q, i_q] += a * eye
+    out[i_q, i_qp] += -b * eye
+    out[i_qp, i_q] = eye
+    out[i_vp, i_v] = eye
+    return out
+
+
+def state_scale(body) -> np.ndarray:
+    """Scale of ``(q, v, q_prev, v_prev)``: units per unit of the shooting vector."""
+    c = 1.0 / np.sqrt(body.metric)  # one clearance of bearing-edge motion
+    return np.concatenate([c, c * body.omega, c, c * body.omega])
+
+
+def to_vector(body, st: BodyState) -> np.ndarray:
+    """Shooting vector of a shaft state (history from a backward-Euler start if none)."""
+    qp = st.q_prev if st.q_prev is not None else st.q
+    vp = st.v_prev if st.v_prev is not None else st.v
+    return np.concatenate([st.q, st.v, qp, vp]) / state_scale(body)
+
+
+def from_vector(body, x: np.ndarray, dt: float) -> BodyState:
+    """Shaft state at t = 0 of a shooting vector, with its BDF2 history."""
+    y = x * state_scale(body)
+    n = body.n
+    return BodyState(0.0, y[:n], y[n:2 * n], y[2 * n:3 * n], y[3 * n:], dt)
+
+
+def quasi_static_start(params, pin_force: np.ndarray, max_iter: int = 40) -> BodyState:
+    """The shaft at rest where its films carry the load at φ = 0 (Newton on position).
+
+    Parameters
+    ----------
+    params : crankfilm.dynamics.crankshaft.CrankshaftParams
+    pin_force : ndarray, shape (2,)
+        Crank-pin force at φ = 0 [N].
+    """
+    from crankfilm.film.bearing import solve_bearing
+
+    body = params.body
+    opt = body.options
+    q_ext = params.pin_load(pin_force) + params.unbalance_load(0.0)
+    scale = 1.0 / np.sqrt(body.metric)
+    zero = np.zeros(body.n)
+    rest = BodyState(0.0, zero.copy(), zero.copy())
+    if not np.any(np.abs(q_ext) > 1e-12 * (np.abs(q_ext).max() + 1.0)):
+        return rest  # nothing to carry: concentric
+    # Start a little off centre along the load, where a film at rest has pressure.
+    q = -1e-2 * scale * np.sign(q_ext)
+    for _ in range(max_iter):
+        res, K = q_ext.copy(), np.zeros((body.n, body.n))
+        for sup in body.supports:
+            st = _local(sup, q, zero)
+            film = solve_bearing(sup.bearing, opt.grid, st, body.omega, opt.viscosity,
+                                 opt.model, opt.cavitation, opt.feed, where=sup.name)
+            res += sup.kinematics.T @ np.r_[film.loads.force, film.loads.moment]
+            K += film_stiffness(body, sup, film, q, zero)
+        dq = np.linalg.lstsq(K, -res, rcond=None)[0]
+        # Every trial stays well inside the bearings: at most a tenth of a clearance of
+        # bearing-edge motion per step, and no edge beyond 0.9 of the clearance.
+        size = float(np.max(np.abs(dq / scale)))
+        if size > 0.1:
+            dq *= 0.1 / size
+        if size < 1e-9:
+            return BodyState(0.0, q, zero.copy())
+        q = q + dq
+        if max(np.hypot(*(s.edges @ q).reshape(2, 2).T).max() for s in body.supports) > 0.9:
+            break
+    return rest  # no quasi-static position found: the paper's start instead
+
+
+def shaft_cycle_map(params, pins: np.ndarray, cycle_fn):
+    """``(x, tangent) -> CycleEval`` of the shaft under the pin forces ``pins`` (n, 2).
+
+    ``cycle_fn(carry, tangent)`` integrates one revolution (see
+    :func:`crankfilm.dynamics.crankshaft.shaft_cycle`) and returns ``((state, warm), orbit, cycle,
+    monodromy)``.
+    """
+    body = params.body
+    n = pins.shape[0]
+    dt = 2.0 * np.pi / (params.omega * n)
+    warm: list = [None]
+    sc = state_scale(body)
+
+    def cycle(x: np.ndarray, tangent: bool) -> CycleEval:
+        (state, warm[0]), orbit, cyc, mono = cycle_fn((from_vector(body, x, dt), warm[0]),
+                                                      tangent)
+        if mono is not None:
+            mono = (mono * sc[None, :]) / sc[:, None]
+        end = to_vector(body, dataclasses.replace(state, t=0.0))
+        return CycleEval(np.asarray(x, dtype=float), end, orbit, mono, cyc)
+
+    return cycle, dt
+
+
+def periodic_shaft(params, pins: np.ndarray, cycle_fn, tol: float = 1e-4,
+                   max_total: int = 30, progress=None,
+                   start: np.ndarray | None = None) -> tuple[ShootingResult, list]:
+    """Attracting periodic orbit of the shaft from its quasi-static start.
+
+    ``start``, a shooting vector (e.g. the orbit on a coarser level), replaces the
+    quasi-static start.
+
+    Returns
+    -------
+    result : ShootingResult
+    revolutions : list of CycleEval
+        Every revolution integrated, in order.
+    """
+    cycle, dt = shaft_cycle_map(params, pins, cycle_fn)
+    revs: list[CycleEval] = []
+
+    def logged(x, tangent):
+        ev = cycle(x, tangent)
+        revs.append(ev)
+        return ev
+
+    if start is None:
+        qs = quasi_static_start(params, pins[-1])
+        x0 = to_vector(params.body, dataclasses.replace(qs, q_prev=qs.q, v_prev=qs.v))
+    else:
+        x0 = np.asarray(start, dtype=float)
+    result = attracting_orbit(logged, x0, tol=tol, max_total=max_total, on_cycle=progress,
+                              max_step=1.0)
+    return result, revs
+
+
+def refine_start(x: np.ndarray, n: int) -> np.ndarray:
+    """A shooting vector of a run with half the step, from one with the step doubled.
+
+    The history (the state one step earlier) is halved towards the current state.
+    """
+    out = np.array(x, dtype=float)
+    out[2 * n:] = 0.5 * (x[:2 * n] + x[2 * n:])
+    return out
+
+
+@dataclass(frozen=True, eq=False)
+class CrankshaftRun:
+    """Periodic orbit of the crankshaft under a prescribed pin force.
+
+    Attributes
+    ----------
+    params : CrankshaftParams
+    result : ShootingResult
+        How the orbit was found, its Floquet multipliers and monodromy matrix (over
+        ``(q, v, q_prev, v_prev)`` scaled per :func:`crankfilm.dynamics.shaft_orbit.state_scale`).
+    cycle : ShaftCycle
+        Outputs over the orbit (or over the last revolution if none was found).
+    revolutions : int
+        Revolutions integrated.
+    """
+
+    params: cs.CrankshaftParams
+    result: ShootingResult
+    cycle: cs.ShaftCycle
+    revolutions: int
+
+    @property
+    def cycles(self) -> int:
+        """Revolutions integrated."""
+        return self.revolutions
+
+    @property
+    def converged(self) -> bool:
+        """Whether an attracting periodic orbit was found."""
+        return self.result.converged
+
+    @property
+    def multipliers(self) -> np.ndarray:
+        """Floquet multipliers of the orbit, largest magnitude first (NaN if none)."""
+        orb = self.result.orbit
+        return orb.multipliers if orb is not None else np.full(16, np.nan)
+
+    @property
+    def max_multiplier(self) -> float:
+        """Largest multiplier magnitude (below 1: the orbit attracts)."""
+        return float(np.abs(self.multipliers[0]))
+
+    @property
+    def monodromy(self) -> np.ndarray:
+        """Monodromy matrix of the orbit (NaN if none)."""
+        orb = self.result.orbit
+        return orb.cycle.monodromy if orb is not None else np.full((16, 16), np.nan)
+
+
+def run_crankshaft(params: cs.CrankshaftParams,
+                   pin_force: Callable[[np.ndarray], np.ndarray] | np.ndarray | None = None,
+                   steps: int = 360, tol: float = 1e-4, max_cycles: int = 30,
+                   on_cycle: Callable[[int, float], None] | None = None,
+                   coarsen: bool = True) -> CrankshaftRun:
+    """The shaft alone on its attracting periodic orbit under a prescribed pin force.
+
+    Parameters
+    ----------
+    params
+        Shaft, bearings and options.
+    pin_force
+        Crank-pin force on the shaft, ``phi [rad] (N,) -> (N, 2) [N]`` or an array of
+        shape (steps, 2) at the ends of the steps; None for no pin load.
+    steps : int
+        Time steps per revolution.
+    tol : float
+        Distance to the periodic orbit at which Newton stops [clearances of bearing-edge
+        motion; velocities divided by ω].
+    max_cycles : int
+        Revolutions allowed.
+    on_cycle
+        Called with (revolution, residual) after every revolution.
+    coarsen
+        Find the orbit first on half the grid and half the steps (when both allow it),
+        and start Newton from there.
+
+    Returns
+    -------
+    CrankshaftRun
+    """
+    if isinstance(steps, bool) or not isinstance(steps, int | np.integer) or steps < 36:
+        raise InputError("steps", steps, "must be a whole number of at least 36 per revolution")
+    n = int(steps)
+    phi = 2.0 * np.pi * np.arange(1, n + 1) / n  # end of each step
+    if pin_force is None:
+        pins = np.zeros((n, 2))
+    elif callable(pin_force):
+        pins = np.asarray(pin_force(phi), dtype=float)
+    else:
+        pins = np.asarray(pin_force, dtype=float)
+    if pins.shape != (n, 2) or not np.all(np.isfinite(pins)):
+        raise InputError("pin_force", f"array of shape {pins.shape}",
+                         f"must be finite (S_x, S_y) [N] of shape ({n}, 2)")
+
+    def cycle_fn(carry, tangent):
+        return cs.shaft_cycle(params, pins, carry, tangent)
+
+    start, note = None, ""
+    g = params.films.grid
+    if coarsen and n % 2 == 0 and n // 2 >= 90 and g.n_theta >= 24 and g.n_axial >= 8:
+        grid = Grid(2 * ((g.n_theta + 2) // 4), g.n_axial // 2)
+        coarse_par = dataclasses.replace(
+            params, films=dataclasses.replace(params.films, grid=grid))
+        coarse = run_crankshaft(coarse_par, pins[1::2], n // 2, 10.0 * tol, max_cycles)
+        if coarse.converged:
+            start = refine_start(coarse.result.orbit.state, params.body.n)
+            note = (f"; started from the attracting orbit on {grid.n_theta}x{grid.n_axial}, "
+                    f"{n // 2} steps ({coarse.cycles} revolutions there)")
+    result, revs = periodic_shaft(params, pins, cycle_fn, tol=tol, max_total=max_cycles,
+                                  progress=on_cycle, start=start)
+    result = dataclasses.replace(result, message=result.message + note)
+    ev = result.orbit.cycle if result.orbit is not None else revs[-1]
+    return CrankshaftRun(params, result, ev.extra, len(revs))

@@ -1,0 +1,405 @@
+"""Compiled kernels of the Reynolds solvers (numba), kept in one place.
+
+Every kernel works on the discrete film problem of :mod:`crankfilm.film.reynolds`:
+
+* nodes ``(i, j)``: ``i`` runs around the periodic circumferential direction
+  (``n_t`` nodes), ``j`` along the axial direction (``n_a + 1`` nodes, ``j = 0`` and
+  ``j = n_a`` carry prescribed edge pressures);
+* ``gt[i, j]`` is the conductance of the circumferential face between ``i`` and
+  ``i + 1`` (mod ``n_t``) at axial node ``j``; ``ga[i, j]`` that of the axial face
+  between ``j`` and ``j + 1`` at circumferential node ``i``;
+* the equation at a free interior node is ``sum_faces g (p_nb - p) = f``.
+
+The pure-numpy twin that the tests compare against lives in
+:func:`crankfilm.film.reynolds.solve_reference`.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from crankfilm.film._short_kernels import short_columns  # noqa: F401 (kept importable from here)
+
+# Status codes returned by the kernels.
+OK = 0
+NOT_CONVERGED = 1
+
+
+@njit(cache=True)
+def _ring_order(blocked_col: np.ndarray) -> np.ndarray:
+    """Order in which the circumferential columns are numbered.
+
+    If a column is entirely blocked (held or cavitated) the ring is cut there and the
+    columns are numbered consecutively after it (band = one column); otherwise they
+    are numbered zig-zag (0, 1, n-1, 2, n-2, ...) so ring neighbours are at most two
+    columns apart (band = two columns).
+    """
+    n = blocked_col.shape[0]
+    order = np.empty(n, dtype=np.int64)
+    cut = -1
+    for i in range(n):
+        if blocked_col[i]:
+            cut = i
+            break
+    if cut >= 0:
+        for k in range(n):
+            order[k] = (cut + 1 + k) % n
+    else:
+        order[0] = 0
+        k = 1
+        lo = 1
+        hi = n - 1
+        while lo <= hi:
+            order[k] = lo
+            k += 1
+            if hi != lo:
+                order[k] = hi
+                k += 1
+            lo += 1
+            hi -= 1
+    return order
+
+
+@njit(cache=True)
+def _number_free(free: np.ndarray, order: np.ndarray) -> tuple[np.ndarray, int, int]:
+    """Number the free interior nodes column by column; return positions, count, band."""
+    n_t, n_j = free.shape
+    pos = -np.ones((n_t, n_j), dtype=np.int64)
+    count = 0
+    for k in range(n_t):
+        i = order[k]
+        for j in range(n_j):
+            if free[i, j]:
+                pos[i, j] = count
+                count += 1
+    band = 0
+    for i in range(n_t):
+        ip = (i + 1) % n_t
+        for j in range(n_j):
+            p = pos[i, j]
+            if p < 0:
+                continue
+            q = pos[ip, j]
+            if q >= 0:
+                d = abs(q - p)
+                if d > band:
+                    band = d
+            if j + 1 < n_j:
+                q = pos[i, j + 1]
+                if q >= 0 and q - p > band:
+                    band = q - p
+    return pos, count, band
+
+
+@njit(cache=True)
+def _assemble(gt, ga, pos, count, band):
+    """Upper band storage ``a[r, k] = A[r, r + k]`` of the system on the free nodes."""
+    n_t = gt.shape[0]
+    n_j = pos.shape[1]
+    a = np.zeros((count, band + 1))
+    for i in range(n_t):
+        im = (i - 1) % n_t
+        ip = (i + 1) % n_t
+        for jj in range(n_j):
+            p = pos[i, jj]
+            if p < 0:
+                continue
+            j = jj + 1  # axial node index including the edge node j = 0
+            a[p, 0] = gt[i, j] + gt[im, j] + ga[i, j] + ga[i, j - 1]
+            q = pos[ip, jj]
+            if q >= 0:
+                if q > p:
+                    a[p, q - p] -= gt[i, j]
+                else:
+                    a[q, p - q] -= gt[i, j]
+            if jj + 1 < n_j:
+                q = pos[i, jj + 1]
+                if q >= 0:
+                    if q > p:
+                        a[p, q - p] -= ga[i, j]
+                    else:
+                        a[q, p - q] -= ga[i, j]
+    return a
+
+
+@njit(cache=True, fastmath=True)
+def _cholesky_band(a, band):
+    """In-place banded Cholesky ``A = U^T U`` (``a[r, k] = U[r, r + k]``); False if not SPD."""
+    n = a.shape[0]
+    for r in range(n):
+        s = a[r, 0]
+        if s <= 0.0:
+            return False
+        d = np.sqrt(s)
+        a[r, 0] = d
+        inv = 1.0 / d
+        mmax = min(band, n - 1 - r)
+        for m in range(1, mmax + 1):
+            a[r, m] *= inv
+        for p in range(1, mmax + 1):
+            u = a[r, p]
+            if u != 0.0:
+                for q in range(p, mmax + 1):
+                    a[r + p, q - p] -= u * a[r, q]
+    return True
+
+
+@njit(cache=True, fastmath=True)
+def _solve_band(a, band, x):
+    """Solve ``U^T U y = x`` in place for each row of ``x`` (shape (nrhs, n))."""
+    n = a.shape[0]
+    for c in range(x.shape[0]):
+        xc = x[c]
+        for r in range(n):
+            v = xc[r] / a[r, 0]
+            xc[r] = v
+            mmax = min(band, n - 1 - r)
+            for m in range(1, mmax + 1):
+                xc[r + m] -= a[r, m] * v
+        for r in range(n - 1, -1, -1):
+            mmax = min(band, n - 1 - r)
+            s = xc[r]
+            for m in range(1, mmax + 1):
+                s -= a[r, m] * xc[r + m]
+            xc[r] = s / a[r, 0]
+
+
+@njit(cache=True, fastmath=True)
+def solve_band_columns(a, band, x):
+    """:func:`_solve_band` for many right-hand sides stored as columns, ``x`` (n, nrhs).
+
+    Each factor entry is read once for all right-hand sides (the inner loop runs over
+    them, contiguous), about 3x faster than one sweep per right-hand side.
+    """
+    n = a.shape[0]
+    m = x.shape[1]
+    for r in range(n):
+        d = a[r, 0]
+        for c in range(m):
+            x[r, c] /= d
+        for k in range(1, min(band, n - 1 - r) + 1):
+            f = a[r, k]
+            if f != 0.0:
+                for c in range(m):
+                    x[r + k, c] -= f * x[r, c]
+    for r in range(n - 1, -1, -1):
+        for k in range(1, min(band, n - 1 - r) + 1):
+            f = a[r, k]
+            if f != 0.0:
+                for c in range(m):
+                    x[r, c] -= f * x[r + k, c]
+        d = a[r, 0]
+        for c in range(m):
+            x[r, c] /= d
+
+
+@njit(cache=True)
+def _rhs(gt, ga, f, p_lo, p_hi, pos, count, fields):
+    """Right-hand sides on the free nodes; edge pressures enter field 0 only."""
+    n_t = gt.shape[0]
+    n_j = pos.shape[1]
+    n_a = n_j + 1
+    b = np.zeros((fields.shape[0], count))
+    for i in range(n_t):
+        for jj in range(n_j):
+            p = pos[i, jj]
+            if p < 0:
+                continue
+            j = jj + 1
+            for c in range(fields.shape[0]):
+                k = fields[c]
+                b[c, p] = -f[k, i, j]
+                if k == 0:
+                    if j == 1:
+                        b[c, p] += ga[i, 0] * p_lo[i]
+                    if j == n_a - 1:
+                        b[c, p] += ga[i, n_a - 1] * p_hi[i]
+    return b
+
+
+@njit(cache=True)
+def _scatter(x, pos, out, k, c):
+    n_t, n_j = pos.shape
+    for i in range(n_t):
+        for jj in range(n_j):
+            p = pos[i, jj]
+            out[k, i, jj + 1] = x[c, p] if p >= 0 else 0.0
+
+
+@njit(cache=True)
+def _multiplier(gt, ga, f0, p_lo, p_hi, p, i, j):
+    """Residual ``(A p - b)`` of the unconstrained equation at node (i, j), edges included."""
+    n_t = gt.shape[0]
+    im = (i - 1) % n_t
+    ip = (i + 1) % n_t
+    s = (
+        gt[i, j] * (p[ip, j] - p[i, j])
+        + gt[im, j] * (p[im, j] - p[i, j])
+        + ga[i, j] * (p[i, j + 1] - p[i, j])
+        + ga[i, j - 1] * (p[i, j - 1] - p[i, j])
+    )
+    return f0[i, j] - s
+
+
+@njit(cache=True)
+def solve_film(gt, ga, f, p_lo, p_hi, held, cav, complementarity, max_iter):
+    """Solve the discrete film problem: :func:`active_set` without its factorisation."""
+    out, it, status, _, _, _ = active_set(gt, ga, f, p_lo, p_hi, held, cav, complementarity,
+                                          max_iter)
+    return out, it, status
+
+
+@njit(cache=True)
+def active_set(gt, ga, f, p_lo, p_hi, held, cav, complementarity, max_iter):
+    """Solve the discrete film problem with the active-set (primal-dual) method.
+
+    Parameters
+    ----------
+    gt, ga : ndarray
+        Face conductances, shapes ``(n_t, n_a + 1)`` and ``(n_t, n_a)``.
+    f : ndarray
+        Source fields ``(n_f, n_t, n_a + 1)``; field 0 is the actual state, fields
+        1.. are unit responses solved on the final cavitation set.
+    p_lo, p_hi : ndarray
+        Edge pressures at ``j = 0`` and ``j = n_a`` (field 0 only), shape ``(n_t,)``.
+    held : ndarray of bool
+        Interior nodes held at zero pressure (oil feed line), ``(n_t, n_a - 1)``.
+    cav : ndarray of bool
+        Initial cavitation set (warm start), ``(n_t, n_a - 1)``; updated in place.
+    complementarity : bool
+        True: exact LCP ``p >= 0, A p - b >= 0``; False: linear solve on the given set.
+    max_iter : int
+        Limit on active-set iterations.
+
+    Returns
+    -------
+    p : ndarray
+        Pressures ``(n_f, n_t, n_a + 1)`` including the edge nodes.
+    iterations : int
+    status : int
+        ``OK`` or ``NOT_CONVERGED``.
+    a, pos, band
+        The final factorisation, node numbering and band (for more right-hand sides).
+    """
+    n_f, n_t, n_nodes = f.shape
+    n_a = n_nodes - 1
+    n_j = n_a - 1
+    out = np.zeros((n_f, n_t, n_nodes))
+    for i in range(n_t):
+        out[0, i, 0] = p_lo[i]
+        out[0, i, n_a] = p_hi[i]
+    blocked_col = np.empty(n_t, dtype=np.bool_)
+    first = np.zeros(1, dtype=np.int64)
+    status = NOT_CONVERGED
+    it = 0
+    for it in range(1, max_iter + 1):
+        for i in range(n_t):
+            allb = True
+            for jj in range(n_j):
+                if not (held[i, jj] or cav[i, jj]):
+                    allb = False
+                    break
+            blocked_col[i] = allb
+        free = ~(held | cav)
+        order = _ring_order(blocked_col)
+        pos, count, band = _number_free(free, order)
+        a = _assemble(gt, ga, pos, count, band)
+        if not _cholesky_band(a, band):
+            return out, it, NOT_CONVERGED, a, pos, band
+        x = _rhs(gt, ga, f, p_lo, p_hi, pos, count, first)
+        _solve_band(a, band, x)
+        _scatter(x, pos, out, 0, 0)
+        if not complementarity:
+            status = OK
+            break
+        # Primal-dual update: free nodes with p < 0 cavitate, cavitated nodes whose
+        # multiplier is negative (they would draw oil in) re-fill.
+        changed = False
+        pscale = 0.0
+        for i in range(n_t):
+            for j in range(n_nodes):
+                v = abs(out[0, i, j])
+                if v > pscale:
+                    pscale = v
+        tol = 1e-13 * pscale
+        lam_tol = 1e-12 * (np.abs(f[0]).max() + (gt.max() + ga.max()) * pscale)
+        p0 = out[0]
+        for i in range(n_t):
+            for jj in range(n_j):
+                if held[i, jj]:
+                    continue
+                if cav[i, jj]:
+                    lam = _multiplier(gt, ga, f[0], p_lo, p_hi, p0, i, jj + 1)
+                    if lam < -lam_tol:
+                        cav[i, jj] = False
+                        changed = True
+                elif p0[i, jj + 1] < -tol:
+                    cav[i, jj] = True
+                    changed = True
+        if not changed:
+            status = OK
+            break
+    if status == OK and n_f > 1:
+        # The unit-velocity fields on the final set, with the final factorisation.
+        fields = np.arange(1, n_f)
+        xt = np.ascontiguousarray(_rhs(gt, ga, f, p_lo, p_hi, pos, count, fields).T)
+        solve_band_columns(a, band, xt)
+        x = xt.T
+        for c in range(n_f - 1):
+            _scatter(x, pos, out, c + 1, c)
+    if complementarity:
+        for i in range(n_t):
+            for jj in range(n_j):
+                if out[0, i, jj + 1] < 0.0:
+                    out[0, i, jj + 1] = 0.0
+    return out, it, status, a, pos, band
+
+
+@njit(cache=True)
+def sor_film(gt, ga, f0, p_lo, p_hi, held, complementarity, omega, tol, max_sweeps, p):
+    """Projected successive over-relaxation on the same discrete problem (field 0 only).
+
+    ``p`` (``(n_t, n_a + 1)``, edges set) is the start and is overwritten. Convergence:
+    the largest change in a sweep below ``tol`` times the largest pressure.
+
+    Returns
+    -------
+    sweeps : int
+    status : int
+    """
+    n_t, n_nodes = p.shape
+    n_a = n_nodes - 1
+    for i in range(n_t):
+        p[i, 0] = p_lo[i]
+        p[i, n_a] = p_hi[i]
+    for sweep in range(1, max_sweeps + 1):
+        dmax = 0.0
+        pmax = 0.0
+        for i in range(n_t):
+            im = (i - 1) % n_t
+            ip = (i + 1) % n_t
+            for j in range(1, n_a):
+                if held[i, j - 1]:
+                    p[i, j] = 0.0
+                    continue
+                d = gt[i, j] + gt[im, j] + ga[i, j] + ga[i, j - 1]
+                s = (
+                    gt[i, j] * p[ip, j]
+                    + gt[im, j] * p[im, j]
+                    + ga[i, j] * p[i, j + 1]
+                    + ga[i, j - 1] * p[i, j - 1]
+                    - f0[i, j]
+                )
+                new = p[i, j] + omega * (s / d - p[i, j])
+                if complementarity and new < 0.0:
+                    new = 0.0
+                ch = abs(new - p[i, j])
+                if ch > dmax:
+                    dmax = ch
+                p[i, j] = new
+                if abs(new) > pmax:
+                    pmax = abs(new)
+        if dmax <= tol * max(pmax, 1e-300):
+            return sweep, OK
+    return max_sweeps, NOT_CONVERGED

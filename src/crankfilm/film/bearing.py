@@ -1,0 +1,190 @@
+"""One journal-bearing film at one instant, by either model: the entry point of the dynamics."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+from typing import Literal
+
+import numpy as np
+
+from crankfilm.errors import InputError
+from crankfilm.film import reynolds
+from crankfilm.film.journal import Grid, JournalBearing, JournalState, journal_problem
+from crankfilm.film.loads import BearingLoads, bearing_loads
+from crankfilm.film.reynolds import FilmSolution
+from crankfilm.film.short_bearing import solve_short
+
+BearingModel = Literal["finite", "short"]
+MODELS = ("finite", "short")
+
+
+@dataclass(frozen=True)
+class BearingFilm:
+    """Solved film: pressure fields, film thickness and loads."""
+
+    solution: FilmSolution
+    h: np.ndarray
+    loads: BearingLoads
+
+
+def solve_bearing(
+    bearing: JournalBearing,
+    grid: Grid,
+    state: JournalState,
+    omega: float,
+    viscosity: float,
+    model: BearingModel = "finite",
+    cavitation: reynolds.Cavitation = "reynolds",
+    feed="none",
+    method: reynolds.Method = "direct",
+    warm: FilmSolution | None = None,
+    where: str = "bearing",
+    sor_tol: float = 1e-9,
+) -> BearingFilm:
+    """Pressure, loads and damping of a journal bearing.
+
+    Parameters
+    ----------
+    bearing, grid, state
+        Geometry [m], grid and journal state [m, rad, m/s, rad/s].
+    omega : float
+        Journal speed [rad/s].
+    viscosity : float
+        μ [Pa s].
+    model : {"finite", "short"}
+        2-D Reynolds equation, or the short-bearing approximation on the same grid.
+    cavitation : {"reynolds", "gumbel", "jfo"}
+        ``"jfo"``: mass-conserving (:mod:`crankfilm.film.jfo`), finite model, steady form (the
+        squeeze term carries the film fraction; no history).
+    feed : {"none", "hmax"} or crankfilm.film.feed.Feed
+        ``"hmax"``: p = 0 along the line of maximum film; a Feed also gives an axial
+        groove and a supply pressure (finite model only; the short model has no
+        circumferential flow for a feed to act on).
+    method : {"direct", "sor"}
+        Finite model only.
+    warm
+        Previous solution to start from.
+    where
+        Label for error messages (bearing name and crank angle).
+    sor_tol
+        Convergence tolerance of the SOR reference (relative change per sweep).
+    """
+    if model not in MODELS:
+        raise InputError("model", model, f"must be one of {', '.join(MODELS)}")
+    if not viscosity > 0.0:
+        raise InputError("viscosity", viscosity, "must be positive")
+    if cavitation == "jfo":
+        if model != "finite" or method != "direct":
+            raise InputError("cavitation", cavitation, "needs the finite model, direct method")
+        from crankfilm.film.jfo import solve_jfo
+        from crankfilm.film.journal import journal_jfo_terms
+
+        problem, h = journal_problem(bearing, grid, state, omega, viscosity, feed)
+        if warm is None:  # the Reynolds split is the natural start
+            warm = reynolds.solve(replace(problem, f=problem.f[:1]), "reynolds", where=where)
+        terms = journal_jfo_terms(bearing, grid, state, omega, viscosity, problem.p_held)
+        sol = solve_jfo(problem, terms, warm, where=where)
+    elif model == "finite":
+        problem, h = journal_problem(bearing, grid, state, omega, viscosity, feed)
+        sol = reynolds.solve(problem, cavitation, method, warm, where=where, sor_tol=sor_tol)
+    else:
+        sol, h = solve_short(bearing, grid, state, omega, viscosity, cavitation)
+    return BearingFilm(sol, h, bearing_loads(sol, h, bearing, grid, state, omega, viscosity))
+
+
+def position_jacobian(bearing: JournalBearing, grid: Grid, state: JournalState, omega: float,
+                      viscosity: float, film: BearingFilm, model: BearingModel = "finite",
+                      cavitation: reynolds.Cavitation = "reynolds",
+                      feed: str = "none") -> np.ndarray:
+    """∂(F_X, F_Y, M_X, M_Y)/∂(x, y, alpha, beta) of a solved film, exact on its cavitation set.
+
+    The finite model differentiates the discrete problem (one more back-substitution per
+    coordinate, :func:`crankfilm.film.reynolds.position_derivative`); the short model by a
+    complex step through its column quadrature (exact to rounding). The feed line and the
+    cavitation set stay where ``film`` has them.
+
+    Parameters
+    ----------
+    bearing, grid, state, omega, viscosity, model, cavitation, feed
+        As given to :func:`solve_bearing` for ``film``.
+    film
+        The solved film.
+
+    Returns
+    -------
+    ndarray, shape (4, 4)
+        Columns per (x, y, alpha, beta) [N/m, N/m, N/rad, N/rad; N m/m, ..., N m/rad];
+        minus the stiffness matrix.
+    """
+    from crankfilm.film.journal import journal_position_fields
+    from crankfilm.film.loads import pressure_resultants
+
+    if model == "finite" and cavitation == "jfo":
+        from crankfilm.film import jfo
+        from crankfilm.film.journal import couette_position_fields, journal_jfo_terms
+
+        problem, _ = journal_problem(bearing, grid, state, omega, viscosity, feed)
+        dgt, dga, _ = journal_position_fields(bearing, grid, state, omega, viscosity)
+        dc = couette_position_fields(bearing, grid, omega, viscosity)
+        terms = journal_jfo_terms(bearing, grid, state, omega, viscosity, problem.p_held)
+        dp = jfo.position_derivative(problem, terms, film.solution, dgt, dga, dc)
+    elif model == "finite":
+        problem, _ = journal_problem(bearing, grid, state, omega, viscosity, feed)
+        dgt, dga, df = journal_position_fields(bearing, grid, state, omega, viscosity)
+        dp = reynolds.position_derivative(problem, film.solution, dgt, dga, df, cavitation)
+    else:
+        from crankfilm.film.short_bearing import position_derivative_short
+
+        dp = position_derivative_short(bearing, grid, state, omega, viscosity, film.solution)
+    return pressure_resultants(dp, bearing, grid).T
+
+
+def supply_flow(bearing: JournalBearing, grid: Grid, state: JournalState, omega: float,
+                viscosity: float, film: BearingFilm, model: BearingModel = "finite",
+                feed: str = "none") -> float:
+    """Oil flow entering the film through the feed [m³/s] (finite model).
+
+    The feed nodes are held at the supply pressure; what their control volumes pass on
+    to the film is the residual of their equation, ``(f - sum_faces g (p_nb - p)) / 12μ``
+    times the cell area (Couette, pressure and squeeze flows together). With no feed the
+    result is 0. The short model has no circumferential flow to feed: it takes in
+    whatever leaks, so its supply is its side leakage.
+    """
+    if model != "finite":
+        return float(film.loads.leakage)
+    area = bearing.radius * grid.dtheta * bearing.length / grid.n_axial
+    if getattr(film.solution, "supply", None) is not None:  # JFO: its own balance
+        return float(film.solution.supply.sum() * area / (12.0 * viscosity))
+    problem, _ = journal_problem(bearing, grid, state, omega, viscosity, feed)
+    if not problem.held.any():
+        return 0.0
+    p = film.solution.p
+    gt, ga = problem.gt, problem.ga
+    flux = (gt * (np.roll(p, -1, axis=0) - p) + np.roll(gt, 1, axis=0) * (np.roll(p, 1, axis=0) - p)
+            )[:, 1:-1] + ga[:, 1:] * (p[:, 2:] - p[:, 1:-1]) + ga[:, :-1] * (p[:, :-2] - p[:, 1:-1])
+    resid = problem.f[0][:, 1:-1] - flux
+    return float(resid[problem.held].sum() * area / (12.0 * viscosity))
+
+
+def cavitated_fraction(film: BearingFilm) -> float:
+    """Share of the film area that is cavitated [-] (interior cells; the edges run full)."""
+    cav = film.solution.cavitated
+    return float(cav.sum() / (cav.shape[0] * (cav.shape[1] + 1)))
+
+
+def side_outflow(bearing: JournalBearing, grid: Grid, state: JournalState, omega: float,
+                 viscosity: float, film: BearingFilm, feed="none") -> float:
+    """Side leakage as the finite volumes see it: the pressure flow through the two rows of
+    axial faces next to the edges [m³/s] (finite model).
+
+    This is the leakage the discrete balance conserves: in a steady JFO film it equals
+    :func:`supply_flow` to rounding (and over a cycle, supply = outflow + the change of
+    the film's content). ``BearingLoads.leakage`` takes the edge gradient to second
+    order instead; the two converge to the same value, this one at first order (5.5 %
+    apart at 72x24, 2.9 % at 144x48 on the baseline main bearing).
+    """
+    problem, _ = journal_problem(bearing, grid, state, omega, viscosity, feed)
+    p = film.solution.p
+    face = (problem.ga[:, 0] * (p[:, 1] - p[:, 0]) + problem.ga[:, -1] * (p[:, -2] - p[:, -1]))
+    area = bearing.radius * grid.dtheta * bearing.length / grid.n_axial
+    return float(face.sum() * area / (12.0 * viscosity))

@@ -1,0 +1,391 @@
+"""Mass-conserving cavitation (JFO / Elrod–Adams) as a complementarity problem in p and θ.
+
+Unknowns at every interior node: the pressure p [Pa] and the film fraction θ [-] (the
+share of the gap filled with oil), with
+
+    p >= 0,   0 <= θ <= 1,   p (1 - θ) = 0.
+
+Mass balance of the control volume of node (i, j), in the units of the Reynolds
+problem (:mod:`crankfilm.film.reynolds`, flows times 12 μ per unit area):
+
+    sum_faces g (p_nb - p) = c_i θ_i - c_{i-1} θ_{i-1} + s_i θ_i + s0_i,
+
+with the Couette flux through face i+1/2 upwinded (``c_i = 6 μ ω h_{i+1/2} / Δθ``
+carries the content θ_i of the node upstream), ``s θ + s0`` the squeeze or time-step
+term (steady: ``s = 12 μ ∂h/∂t``, ``s0 = 0``; a step of an implicit time march:
+``s = 12 μ h / Δt``, ``s0 = -12 μ (h θ)_old / Δt``). With θ = 1 everywhere it is the
+Reynolds problem's equation, source ``f = c_i - c_{i-1} + s``.
+
+Solution: a primal-dual active set on the complementarity function ``min(p, 1 - θ)``
+(semi-smooth Newton). Each node is either full (unknown p, θ = 1) or cavitated
+(unknown θ, p = 0); on a given split the balance is linear in the unknowns and is
+solved by sparse LU (the matrix is not symmetric: the Couette flux is upwinded). Full
+nodes with p < 0 cavitate, cavitated nodes with θ > 1 fill, until the split settles.
+No bulk modulus, no penalty. Feed nodes (``held``) are at the supply pressure and full;
+the edges at their pressures and full.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from crankfilm.errors import SolverError
+from crankfilm.film.reynolds import FilmProblem, FilmSolution
+
+
+@dataclass(frozen=True)
+class JFOTerms:
+    """The mass-balance terms beyond the Reynolds problem's conductances.
+
+    Attributes
+    ----------
+    couette : ndarray, shape (n_t, n_a + 1)
+        ``c_i``: Couette coefficient of the face between i and i+1 (flow carried
+        downstream per unit content of node i).
+    squeeze : ndarray, shape (n_t, n_a + 1)
+        ``s``: coefficient of θ in the squeeze or time-step term.
+    constant : ndarray, shape (n_t, n_a + 1)
+        ``s0``: the part without θ (zero in a steady solve).
+    unit : ndarray, shape (n_v, n_t, n_a + 1)
+        ∂s/∂v per unit of each velocity (12 μ ∂h/∂t per unit velocity); the damping
+        fields solve with these.
+    p_supply : float
+        Pressure at the feed nodes [Pa].
+    direction : {"theta", "+axial", "-axial"}
+        Where the Couette flow runs: round the film (``i`` increasing, a journal; then
+        ``couette`` is the coefficient of face i+1/2), or along ``j`` increasing or
+        decreasing (a sliding skirt; ``couette`` of face j+1/2, resp. j-1/2: always the
+        face a node's content leaves by).
+    theta_edge : float
+        Film fraction of the oil entering through the upstream edge (axial only): the
+        oil layer left on the bore wall over the gap there, 1 = flooded.
+    """
+
+    couette: np.ndarray
+    squeeze: np.ndarray
+    constant: np.ndarray
+    unit: np.ndarray
+    p_supply: float = 0.0
+    direction: str = "theta"
+    theta_edge: float = 1.0
+
+
+def upstream(a: np.ndarray, direction: str, fill=0.0) -> np.ndarray:
+    """Each node's upstream neighbour's value (last two axes (n_t, n)); ``fill`` where the
+    upstream neighbour is off the array (the inflow edge of an axial flow)."""
+    if direction == "theta":
+        return np.roll(a, 1, axis=-2)
+    out = np.empty_like(a)
+    if direction == "+axial":
+        out[..., 1:] = a[..., :-1]
+        out[..., 0] = fill
+    else:
+        out[..., :-1] = a[..., 1:]
+        out[..., -1] = fill
+    return out
+
+
+def _edge_theta(terms: JFOTerms, theta: np.ndarray) -> np.ndarray:
+    """θ on all nodes (n_t, n_a + 1) with the inflow edge at its content (axial flow)."""
+    th = np.array(theta, dtype=float)
+    if terms.direction == "+axial":
+        th[:, 0] = terms.theta_edge
+    elif terms.direction == "-axial":
+        th[:, -1] = terms.theta_edge
+    return th
+
+
+DIRECTIONS = {"theta": 0, "+axial": 1, "-axial": 2}
+
+
+@dataclass(frozen=True)
+class JFOSolution(FilmSolution):
+    """A :class:`~crankfilm.film.reynolds.FilmSolution` with the film fraction and the feed flow.
+
+    Attributes
+    ----------
+    theta : ndarray, shape (n_t, n_a + 1)
+        Film fraction θ [-] (1 on the edges and the feed).
+    supply : ndarray, shape (n_t, n_a - 1)
+        Mass-balance residual of each feed node: what it passes to the film, in the
+        problem's units (multiply by the cell area over 12 μ for m³/s); 0 elsewhere.
+    """
+
+    theta: np.ndarray = None  # type: ignore[assignment]
+    supply: np.ndarray = None  # type: ignore[assignment]
+
+
+def _index(n_t: int, n_j: int) -> np.ndarray:
+    return np.arange(n_t * n_j).reshape(n_t, n_j)
+
+
+def _system(problem: FilmProblem, terms: JFOTerms, cav: np.ndarray):
+    """Sparse matrix and right-hand side of the balance on the split ``cav`` (interior)."""
+    import scipy.sparse as sp
+
+    gt, ga = problem.gt, problem.ga
+    n_t, n_nodes = gt.shape
+    n_j = n_nodes - 2
+    idx = _index(n_t, n_j)
+    held = problem.held
+    jj = np.arange(1, n_j + 1)
+    full = ~cav & ~held  # unknown p
+    g_e, g_w = gt[:, jj], np.roll(gt, 1, axis=0)[:, jj]
+    g_n, g_s = ga[:, jj], ga[:, jj - 1]
+    c = terms.couette[:, jj]
+    c_up = upstream(terms.couette, terms.direction)[:, jj]
+    th_up = upstream(np.ones((n_t, n_j)), terms.direction, terms.theta_edge)
+    s = terms.squeeze[:, jj]
+    # Equation (sign flipped so full rows have a positive diagonal):
+    #   sum g (p - p_nb) + c θ - c_up θ_up + s θ = -s0
+    rows, cols, vals = [], [], []
+    rhs = -terms.constant[:, jj].copy()
+    ps = terms.p_supply
+    p_known = np.where(held, ps, 0.0)  # pressure of a node that is not an unknown
+    rows.append(idx[full])
+    cols.append(idx[full])
+    vals.append((g_e + g_w + g_n + g_s)[full])
+    rhs -= np.where(full, 0.0, g_e + g_w + g_n + g_s) * p_known
+    for shift, g in ((-1, g_e), (1, g_w)):
+        nb_full = np.roll(full, shift, axis=0)
+        nb = np.roll(idx, shift, axis=0)
+        rows.append(idx[nb_full])
+        cols.append(nb[nb_full])
+        vals.append(-g[nb_full])
+        rhs += g * np.roll(p_known, shift, axis=0)
+    for d, g in ((1, g_n), (-1, g_s)):
+        nb_full = np.zeros_like(full)
+        nb_known = np.zeros((n_t, n_j))
+        sl_to = slice(0, n_j - 1) if d == 1 else slice(1, n_j)
+        sl_from = slice(1, n_j) if d == 1 else slice(0, n_j - 1)
+        nb_full[:, sl_to] = full[:, sl_from]
+        nb_known[:, sl_to] = p_known[:, sl_from]
+        edge = n_j - 1 if d == 1 else 0
+        nb_known[:, edge] = problem.p_hi if d == 1 else problem.p_lo
+        nb = np.zeros_like(idx)
+        nb[:, sl_to] = idx[:, sl_from]
+        rows.append(idx[nb_full])
+        cols.append(nb[nb_full])
+        vals.append(-g[nb_full])
+        rhs += g * nb_known
+    # θ terms: own content (unknown where cavitated, 1 otherwise), upstream content.
+    rows.append(idx[cav])
+    cols.append(idx[cav])
+    vals.append((c + s)[cav])
+    rhs -= np.where(cav, 0.0, c + s)
+    up_cav = upstream(cav, terms.direction, False)
+    rows.append(idx[up_cav])
+    cols.append(upstream(idx, terms.direction, -1)[up_cav])
+    vals.append(-c_up[up_cav])
+    rhs += np.where(up_cav, 0.0, c_up * th_up)
+    n = n_t * n_j
+    unknown = (full | cav).ravel()
+    A = sp.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
+                      shape=(n, n))
+    keep = np.flatnonzero(unknown)
+    return A[keep][:, keep].tocsc(), rhs.ravel()[keep], keep
+
+
+def _fields(problem: FilmProblem, x: np.ndarray, keep: np.ndarray, cav: np.ndarray,
+            p_supply: float):
+    n_t, n_nodes = problem.gt.shape
+    n_j = n_nodes - 2
+    v = np.zeros(n_t * n_j)
+    v[keep] = x
+    v = v.reshape(n_t, n_j)
+    p = np.zeros((n_t, n_nodes))
+    p[:, 0], p[:, -1] = problem.p_lo, problem.p_hi
+    p[:, 1:-1] = np.where(cav, 0.0, np.where(problem.held, p_supply, v))
+    th = np.ones((n_t, n_nodes))
+    th[:, 1:-1] = np.where(cav, v, 1.0)
+    return p, th
+
+
+def residual(problem: FilmProblem, terms: JFOTerms, p: np.ndarray,
+             theta: np.ndarray) -> np.ndarray:
+    """Mass-balance residual of every interior node (problem units), nodes not held at 0.
+
+    ``sum g (p_nb - p) - (c θ - c_up θ_up + s θ + s0)``: zero at every free node of a
+    solution; at a feed node it is minus the flow the feed passes to the film.
+    """
+    gt, ga = problem.gt, problem.ga
+    flux = (gt * (np.roll(p, -1, axis=0) - p)
+            + np.roll(gt, 1, axis=0) * (np.roll(p, 1, axis=0) - p))[:, 1:-1]
+    flux += ga[:, 1:] * (p[:, 2:] - p[:, 1:-1]) + ga[:, :-1] * (p[:, :-2] - p[:, 1:-1])
+    c = terms.couette
+    th = _edge_theta(terms, theta)
+    content = c * th - upstream(c * th, terms.direction) + terms.squeeze * th + terms.constant
+    return flux - content[:, 1:-1]
+
+
+def _known_flow(problem: FilmProblem, p_supply: float) -> np.ndarray:
+    """Pressure flow into every interior node from the nodes of known pressure (feed, edges)."""
+    gt, ga = problem.gt, problem.ga
+    n_j = gt.shape[1] - 2
+    jj = np.arange(1, n_j + 1)
+    pk = np.where(problem.held, p_supply, 0.0)
+    out = gt[:, jj] * np.roll(pk, -1, axis=0) + np.roll(gt, 1, axis=0)[:, jj] * np.roll(pk, 1,
+                                                                                        axis=0)
+    out[:, :-1] += ga[:, jj[:-1]] * pk[:, 1:]
+    out[:, 1:] += ga[:, jj[1:] - 1] * pk[:, :-1]
+    out[:, 0] += ga[:, 0] * problem.p_lo
+    out[:, -1] += ga[:, -1] * problem.p_hi
+    return out
+
+
+def _split_rhs(problem: FilmProblem, terms: JFOTerms, cav: np.ndarray):
+    """Right-hand sides of the full and the cavitated rows (:mod:`crankfilm.film.jfo_split`)."""
+    jj = np.arange(1, problem.gt.shape[1] - 1)
+    known = _known_flow(problem, terms.p_supply)
+    th_up = upstream(np.ones(cav.shape), terms.direction, terms.theta_edge)
+    inflow = np.where(upstream(cav, terms.direction, False), 0.0,
+                      upstream(terms.couette, terms.direction)[:, jj] * th_up)
+    base = known + inflow - terms.constant[:, jj]
+    return base - (terms.couette + terms.squeeze)[:, jj], base
+
+
+def solve_jfo(problem: FilmProblem, terms: JFOTerms, warm: FilmSolution | None = None,
+              max_iter: int = 80, where: str = "film", method: str = "split") -> JFOSolution:
+    """Solve the mass-conserving film (steady, or one implicit time step).
+
+    Parameters
+    ----------
+    problem
+        The Reynolds problem of the film (its conductances, edges and feed nodes; its
+        sources are not used: ``terms`` carries them split by θ).
+    terms
+        Couette, squeeze and time-step terms, and the supply pressure.
+    warm
+        A previous solution on the grid (its cavitated nodes start the split), e.g. the
+        Reynolds solution or the previous time step.
+    where
+        Label for error messages.
+    method
+        ``"split"``: each split on the Reynolds solver's banded factorisation with a
+        low-rank correction (:mod:`crankfilm.film.jfo_split`); ``"lu"``: the whole balance by
+        sparse LU (slower; the tests' twin).
+
+    Returns
+    -------
+    JFOSolution
+        ``p``, ``theta``, the damping fields ``dp`` (per unit of each velocity in
+        ``terms.unit``, on the final split), ``cavitated`` (θ < 1), the feed flow.
+
+    Raises
+    ------
+    SolverError
+        If the split does not settle in ``max_iter`` iterations.
+    """
+    import scipy.sparse.linalg as sla
+
+    n_t, n_nodes = problem.gt.shape
+    shape = (n_t, n_nodes - 2)
+    held = problem.held
+    if warm is not None and warm.cavitated.shape == shape:
+        cav = warm.cavitated & ~held
+    else:
+        cav = (terms.couette - upstream(terms.couette, terms.direction)
+               + terms.squeeze)[:, 1:-1] > 0
+        cav &= ~held
+    g_max = max(problem.gt.max(), problem.ga.max(), 1e-300)
+    p_ref = max(float(np.abs(problem.f[0]).max() / g_max), 1e-300)  # a pressure scale
+    for it in range(1, max_iter + 1):  # noqa: B007 (it is reported)
+        if method == "split":
+            from crankfilm.film.jfo_split import SplitSolver
+
+            lu = SplitSolver(problem.gt, problem.ga, held, cav, terms.couette, terms.squeeze,
+                             terms.direction)
+            r_full, r_cav = _split_rhs(problem, terms, cav)
+            x_p, x_t = lu.solve(r_full[None], r_cav[None])
+            p, th = _split_fields(problem, x_p[0], x_t[0], cav, terms.p_supply)
+        else:
+            A, b, keep = _system(problem, terms, cav)
+            lu = sla.splu(A)
+            p, th = _fields(problem, lu.solve(b), keep, cav, terms.p_supply)
+        pin, tin = p[:, 1:-1], th[:, 1:-1]
+        to_cav = ~cav & ~held & (pin < -1e-12 * p_ref)
+        to_full = cav & (tin > 1.0 + 1e-12)
+        if not (to_cav.any() or to_full.any()):
+            break
+        cav = (cav | to_cav) & ~to_full
+    else:
+        raise SolverError(f"{where}: JFO cavitation split still changing after {max_iter} "
+                          "iterations")
+    p[:, 1:-1] = np.maximum(pin, 0.0)
+    th[:, 1:-1] = np.clip(tin, 0.0, 1.0)
+    th = _edge_theta(terms, th)
+    if method == "split":
+        unit = terms.unit[:, :, 1:-1]
+        dp_full, _ = lu.solve(-unit, -unit * th[None, :, 1:-1])
+        dp = np.zeros((unit.shape[0],) + p.shape)
+        dp[:, :, 1:-1] = np.where(lu.full, dp_full, 0.0)
+    else:
+        dp = _damping_fields(problem, terms, cav, lu, keep, th)
+    supply = np.where(held, -residual(problem, terms, p, th), 0.0)
+    return JFOSolution(p=p, dp=dp, cavitated=cav, iterations=it, theta=th, supply=supply)
+
+
+def _split_fields(problem, x_p, x_t, cav, p_supply):
+    n_t, n_nodes = problem.gt.shape
+    p = np.zeros((n_t, n_nodes))
+    p[:, 0], p[:, -1] = problem.p_lo, problem.p_hi
+    p[:, 1:-1] = np.where(cav, 0.0, np.where(problem.held, p_supply, x_p))
+    th = np.ones((n_t, n_nodes))
+    th[:, 1:-1] = np.where(cav, x_t, 1.0)
+    return p, th
+
+
+def _damping_fields(problem, terms, cav, lu, keep, th):
+    """Pressure per unit velocity on the final split (same LU): ∂s/∂v moves θ s to the rhs."""
+    n_t, n_nodes = problem.gt.shape
+    out = np.zeros((terms.unit.shape[0], n_t, n_nodes))
+    for k in range(terms.unit.shape[0]):
+        rhs = (-terms.unit[k] * th)[:, 1:-1].ravel()[keep]
+        x = np.zeros(n_t * (n_nodes - 2))
+        x[keep] = lu.solve(rhs)
+        out[k, :, 1:-1] = np.where(cav | problem.held, 0.0, x.reshape(n_t, -1))
+    return out
+
+
+def position_derivative(problem: FilmProblem, terms: JFOTerms, solution: JFOSolution,
+                        dgt: np.ndarray, dga: np.ndarray, dcouette: np.ndarray,
+                        dsqueeze: np.ndarray | None = None) -> np.ndarray:
+    """∂p/∂q of a JFO solution on its split (full/cavitated held fixed), per parameter.
+
+    The balance on a fixed split, ``A(q) x = b(q)``, is linear in the coefficients
+    (conductances, Couette, squeeze), so ``A dx = -(A' x - b')`` with ``A', b'`` the same
+    assembly from the coefficient derivatives. ``dgt``, ``dga``, ``dcouette`` have a
+    leading axis per parameter (shapes as in
+    :func:`crankfilm.film.journal.journal_position_fields`). ``dsqueeze``: ∂s/∂q, needed in a
+    time step (``s = 12 μ h/Δt``, :func:`crankfilm.film.journal.squeeze_position_fields`); in a
+    steady solve s does not depend on the position (None). Returns shape
+    (n_q, n_t, n_a + 1), zero off the full nodes: with ``dsqueeze`` this is the Jacobian
+    an implicit step's Newton needs (the step's velocity is (x - x_old)/Δt).
+    """
+    from dataclasses import replace
+
+    import scipy.sparse.linalg as sla
+
+    cav = solution.cavitated
+    A, b, keep = _system(problem, terms, cav)
+    lu = sla.splu(A)
+    n_t, n_nodes = problem.gt.shape
+    x = np.zeros(n_t * (n_nodes - 2))
+    x[~(cav | problem.held).ravel()] = solution.p[:, 1:-1][~(cav | problem.held)]
+    x[cav.ravel()] = solution.theta[:, 1:-1][cav]
+    x = x[keep]
+    out = np.zeros((dgt.shape[0], n_t, n_nodes))
+    zero = np.zeros_like(terms.couette)
+    for k in range(dgt.shape[0]):
+        dprob = replace(problem, gt=dgt[k], ga=dga[k])
+        ds = zero if dsqueeze is None else dsqueeze[k]
+        dterms = JFOTerms(couette=dcouette[k], squeeze=ds, constant=zero, unit=terms.unit[:0],
+                          p_supply=terms.p_supply, direction=terms.direction,
+                          theta_edge=terms.theta_edge)
+        Ad, bd, _ = _system(dprob, dterms, cav)
+        dx = np.zeros(n_t * (n_nodes - 2))
+        dx[keep] = lu.solve(-(Ad @ x - bd))
+        out[k, :, 1:-1] = np.where(cav | problem.held, 0.0, dx.reshape(n_t, -1))
+    return out

@@ -1,0 +1,160 @@
+"""Loads of a journal-bearing film, one integration routine for both models (DESIGN.md §5).
+
+Sign conventions (on the journal, fixed frame):
+
+* ``F_X = -∬ p cos θ R dθ dζ``, ``F_Y = -∬ p sin θ R dθ dζ``,
+  ``M_X = ∬ ζ p sin θ R dθ dζ``, ``M_Y = -∬ ζ p cos θ R dθ dζ``;
+* friction torque ``T_f = ∬ τ R² dθ dζ`` with ``τ = μ ω R / h + (h / 2R) ∂p/∂θ``, taken
+  over the whole circumference: in the cavitated zone the Couette term acts on the full
+  gap (the pressure term vanishes there), which is Petroff's value as ε → 0;
+* side leakage ``Q`` [m³/s] = outward flow ``-h³/(12 μ) ∂p/∂ζ`` through both ends,
+  summed over the full-film region (zero where the film is cavitated).
+
+Quadrature: rectangle rule around θ (spectral for periodic integrands), trapezoid in ζ.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from crankfilm.film.journal import (
+    Grid,
+    JournalBearing,
+    JournalState,
+    min_film_thickness,
+    zeta_nodes,
+)
+from crankfilm.film.reynolds import FilmSolution
+
+#: 1 m³/s in cm³/h.
+M3S_TO_CM3H = 3.6e9
+
+
+@dataclass(frozen=True)
+class BearingLoads:
+    """Film loads on the journal at one instant.
+
+    Attributes
+    ----------
+    force : ndarray, shape (2,)
+        (F_X, F_Y) [N].
+    moment : ndarray, shape (2,)
+        (M_X, M_Y) about the bearing centre [N m].
+    jacobian : ndarray, shape (4, 4)
+        ∂(F_X, F_Y, M_X, M_Y)/∂(dx, dy, dalpha, dbeta): minus the damping matrix
+        [N s/m, N s, N m s/m, N m s].
+    friction_torque : float
+        Viscous torque resisting the rotation [N m].
+    power : float
+        Friction power ``T_f ω`` [W].
+    leakage : float
+        Side leakage through both ends, outward positive [m³/s].
+    max_pressure : float
+        Peak film pressure [Pa] (parabolic interpolation about the peak node).
+    min_film : float
+        Smallest film thickness [m].
+    """
+
+    force: np.ndarray
+    moment: np.ndarray
+    jacobian: np.ndarray
+    friction_torque: float
+    power: float
+    leakage: float
+    max_pressure: float
+    min_film: float
+
+
+def _weights(grid: Grid, bearing: JournalBearing) -> tuple[float, np.ndarray]:
+    dz = bearing.length / grid.n_axial
+    w = np.full(grid.n_axial + 1, dz)
+    w[0] = w[-1] = 0.5 * dz
+    return grid.dtheta, w
+
+
+def pressure_resultants(p: np.ndarray, bearing: JournalBearing, grid: Grid) -> np.ndarray:
+    """(F_X, F_Y, M_X, M_Y) of pressure fields ``p`` (..., n_θ, n_ζ) [N, N m]."""
+    dth, wz = _weights(grid, bearing)
+    R = bearing.radius
+    z = zeta_nodes(bearing, grid)
+    c, s = np.cos(grid.theta), np.sin(grid.theta)
+    col = p @ wz  # ∫ p dζ per θ
+    colz = p @ (wz * z)  # ∫ ζ p dζ per θ
+    fx = -R * dth * (col @ c)
+    fy = -R * dth * (col @ s)
+    mx = R * dth * (colz @ s)
+    my = -R * dth * (colz @ c)
+    return np.stack([fx, fy, mx, my], axis=-1)
+
+
+def peak_pressure(p: np.ndarray) -> float:
+    """Largest pressure [Pa], refined by a parabola through the peak node and its θ-neighbours."""
+    i, j = np.unravel_index(np.argmax(p), p.shape)
+    pm = p[i, j]
+    if pm <= 0.0:
+        return 0.0
+    a, b = p[(i - 1) % p.shape[0], j], p[(i + 1) % p.shape[0], j]
+    curv = a - 2.0 * pm + b
+    if curv < 0.0:
+        pm = pm - 0.125 * (b - a) ** 2 / curv
+    return float(pm)
+
+
+def bearing_loads(sol: FilmSolution, h: np.ndarray, bearing: JournalBearing, grid: Grid,
+                  state: JournalState, omega: float, viscosity: float) -> BearingLoads:
+    """Integrate a solved film into loads, friction, leakage and extremes.
+
+    Parameters
+    ----------
+    sol
+        Solution of either model on ``grid``.
+    h
+        Film thickness at the nodes [m], shape (n_θ, n_axial + 1).
+    bearing, grid, state
+        As used to build the film.
+    omega : float
+        Journal speed [rad/s].
+    viscosity : float
+        μ [Pa s].
+    """
+    R = bearing.radius
+    dth, wz = _weights(grid, bearing)
+    both = pressure_resultants(np.concatenate([sol.p[None], sol.dp]), bearing, grid)
+    res, jac = both[0], both[1:].T  # jacobian columns: velocity components
+    dp_dth = (np.roll(sol.p, -1, axis=0) - np.roll(sol.p, 1, axis=0)) / (2.0 * dth)
+    # Couette shear acts on the oil: under JFO the film fraction θ of the gap.
+    theta = getattr(sol, "theta", None)
+    couette = viscosity * omega * R / h if theta is None else viscosity * omega * R * theta / h
+    tau = couette + h / (2.0 * R) * dp_dth
+    torque = float(R**2 * dth * (tau @ wz).sum())
+    dz = bearing.length / grid.n_axial
+    p = sol.p
+    # Second-order one-sided gradients at the two ends, outward positive.
+    g_hi = (3.0 * p[:, -1] - 4.0 * p[:, -2] + p[:, -3]) / (2.0 * dz)
+    g_lo = -(-3.0 * p[:, 0] + 4.0 * p[:, 1] - p[:, 2]) / (2.0 * dz)
+    q_out = -(h[:, -1] ** 3 * g_hi + h[:, 0] ** 3 * g_lo) / (12.0 * viscosity)
+    leak = float(R * dth * np.sum(q_out))
+    return BearingLoads(
+        force=res[:2], moment=res[2:], jacobian=jac, friction_torque=torque,
+        power=torque * omega, leakage=leak, max_pressure=peak_pressure(sol.p),
+        min_film=min_film_thickness(bearing, state),
+    )
+
+
+def circumferential_flow(sol: FilmSolution, h: np.ndarray, bearing: JournalBearing, grid: Grid,
+                         omega: float, viscosity: float, i: int,
+                         pressure_flow: bool = True) -> float:
+    """Volume flow [m³/s] in the direction of rotation across the face between nodes i, i+1.
+
+    ``pressure_flow=False`` keeps the Couette part only, as the short-bearing model
+    (which neglects circumferential pressure flow) must.
+    """
+    R = bearing.radius
+    dth, wz = _weights(grid, bearing)
+    ip = (i + 1) % grid.n_theta
+    hf = 0.5 * (h[i] + h[ip])
+    dp = (sol.p[ip] - sol.p[i]) / dth
+    q = omega * R * hf / 2.0 - (hf**3 / (12.0 * viscosity * R) * dp if pressure_flow else 0.0)
+    return float(q @ wz)

@@ -1,0 +1,336 @@
+"""The finite (2-D) Reynolds solver, shared by the journal bearings and the piston skirt.
+
+The discrete problem on a grid periodic in the circumferential direction and bounded
+axially (edge pressures prescribed) is, at every free interior node,
+
+    sum over the four faces of g (p_neighbour - p) = f,
+
+a finite-volume form of ``div(h^3 grad p) = 6 mu U dh/dx + 12 mu dh/dt`` scaled by the
+cell area. The caller (``crankfilm.film.journal`` for bearings, the piston model for the skirt)
+supplies the face conductances ``g`` and one or more source fields ``f``: field 0 is
+the film at its actual state, the others the responses to unit velocities, which are
+solved on field 0's final cavitation set with the same factorisation (DESIGN.md §8).
+
+Cavitation (DESIGN.md §6): ``"reynolds"`` solves the linear complementarity problem
+``p >= 0, A p - b >= 0, p (A p - b) = 0`` exactly by a primal-dual active-set method on
+a banded Cholesky factorisation; ``"gumbel"`` solves without constraint and clips
+``p < 0`` to 0. Pressures are gauge, cavitation at 0.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+
+from crankfilm.errors import InputError, SolverError
+from crankfilm.film import _kernels
+
+Cavitation = Literal["reynolds", "gumbel"]
+Method = Literal["direct", "sor"]
+CAVITATION_MODELS = ("reynolds", "gumbel")
+#: Models of the steady bearing calculator: these and the mass-conserving one
+#: (:mod:`crankfilm.film.jfo`; in the dynamics it needs the film fraction as state).
+STEADY_CAVITATION_MODELS = (*CAVITATION_MODELS, "jfo")
+METHODS = ("direct", "sor")
+
+
+@dataclass(frozen=True)
+class FilmProblem:
+    """One discrete film problem (all arrays SI, read-only by convention).
+
+    Attributes
+    ----------
+    gt : ndarray, shape (n_t, n_a + 1)
+        Conductance of the circumferential face between ``i`` and ``i + 1``
+        [m^3 / (Pa s) per unit area scaling, consistent with ``f``].
+    ga : ndarray, shape (n_t, n_a)
+        Conductance of the axial face between ``j`` and ``j + 1``.
+    f : ndarray, shape (n_f, n_t, n_a + 1)
+        Source fields at the nodes [Pa * conductance units].
+    p_lo, p_hi : ndarray, shape (n_t,)
+        Edge pressures at ``j = 0`` and ``j = n_a`` [Pa], field 0 only.
+    held : ndarray of bool, shape (n_t, n_a - 1)
+        Interior nodes held at the supply pressure (oil feed).
+    p_held : float
+        The supply pressure of the held nodes [Pa] (default 0).
+    """
+
+    gt: np.ndarray
+    ga: np.ndarray
+    f: np.ndarray
+    p_lo: np.ndarray
+    p_hi: np.ndarray
+    held: np.ndarray
+    p_held: float = 0.0
+
+
+@dataclass(frozen=True)
+class FilmSolution:
+    """Pressure fields of a solved film.
+
+    Attributes
+    ----------
+    p : ndarray, shape (n_t, n_a + 1)
+        Pressure of the actual state [Pa], edges included.
+    dp : ndarray, shape (n_f - 1, n_t, n_a + 1)
+        Pressure per unit of each velocity component on the same cavitation set.
+    cavitated : ndarray of bool, shape (n_t, n_a - 1)
+        Interior nodes where ``p`` is at the cavitation pressure (not held).
+    iterations : int
+        Active-set iterations (``direct``) or sweeps (``sor``).
+    """
+
+    p: np.ndarray
+    dp: np.ndarray
+    cavitated: np.ndarray
+    iterations: int
+
+
+def solve_with_position_derivative(
+    problem: FilmProblem, dgt: np.ndarray, dga: np.ndarray, df: np.ndarray,
+    cavitation: Cavitation = "reynolds", warm: FilmSolution | None = None, *,
+    max_iter: int = 60, where: str = "film",
+) -> tuple[FilmSolution, np.ndarray]:
+    """:func:`solve` (``direct``) and :func:`position_derivative` with one factorisation.
+
+    The derivative fields reuse the active set's final factorisation: each parameter
+    costs one more back-substitution. Arguments as for those two functions.
+
+    Returns
+    -------
+    solution : FilmSolution
+    dp : ndarray, shape (n_q, n_t, n_a + 1)
+    """
+    from crankfilm.film._deriv_kernels import derivative_from_factor
+
+    out, it, cav = _direct(problem, cavitation, warm, max_iter, where, factor=True)
+    a, pos, band = it[1]
+    p_lin = out[0].copy()
+    sol = _finish(problem, cavitation, out, it[0], cav)
+    dp = derivative_from_factor(a, pos, band, np.ascontiguousarray(dgt),
+                                np.ascontiguousarray(dga), np.ascontiguousarray(df),
+                                sol.p if cavitation == "reynolds" else p_lin)
+    if cavitation == "gumbel":
+        dp *= gumbel_weight(p_lin)
+    return sol, dp
+
+
+def check_options(cavitation: str, method: str = "direct") -> None:
+    """Raise :class:`InputError` for an unknown cavitation model or method."""
+    if cavitation not in CAVITATION_MODELS:
+        raise InputError("cavitation", cavitation, f"must be one of {', '.join(CAVITATION_MODELS)}")
+    if method not in METHODS:
+        raise InputError("method", method, f"must be one of {', '.join(METHODS)}")
+
+
+def solve(
+    problem: FilmProblem,
+    cavitation: Cavitation = "reynolds",
+    method: Method = "direct",
+    warm: FilmSolution | None = None,
+    *,
+    max_iter: int = 60,
+    sor_omega: float = 1.9,
+    sor_tol: float = 1e-9,
+    sor_max_sweeps: int = 200_000,
+    where: str = "film",
+) -> FilmSolution:
+    """Solve a film problem.
+
+    Parameters
+    ----------
+    problem
+        The discrete problem.
+    cavitation
+        ``"reynolds"`` (exact complementarity) or ``"gumbel"`` (half-Sommerfeld).
+    method
+        ``"direct"`` (active set on a banded Cholesky factorisation) or ``"sor"``
+        (projected SOR, the paper's method; slow, for cross-checks only).
+    warm
+        A previous solution on the same grid: its cavitation set (``direct``) or its
+        pressure (``sor``) is the starting point.
+    where
+        Text naming the film and the instant, used in error messages.
+
+    Returns
+    -------
+    FilmSolution
+
+    Raises
+    ------
+    SolverError
+        If the active set does not settle or the matrix is not positive definite.
+    """
+    check_options(cavitation, method)
+    if method == "sor":
+        sol = _solve_sor(_fold_held(problem) if problem.p_held else problem,
+                         cavitation == "reynolds", warm, sor_omega, sor_tol, sor_max_sweeps,
+                         where)
+        sol.p[:, 1:-1][problem.held] = problem.p_held
+        return sol
+    out, it, cav = _direct(problem, cavitation, warm, max_iter, where)
+    return _finish(problem, cavitation, out, it, cav)
+
+
+def _fold_held(problem: FilmProblem) -> FilmProblem:
+    """Held nodes at a supply pressure: their known flow into the neighbours moves to the
+    neighbours' sources (``f - g p_s``), so the kernels can hold them at 0."""
+    from dataclasses import replace
+
+    ps = np.where(problem.held, problem.p_held, 0.0)
+    pk = np.zeros(problem.f.shape[1:])
+    pk[:, 1:-1] = ps
+    gt, ga = problem.gt, problem.ga
+    known = gt * np.roll(pk, -1, axis=0) + np.roll(gt, 1, axis=0) * np.roll(pk, 1, axis=0)
+    known[:, 1:-1] += ga[:, 1:] * pk[:, 2:] + ga[:, :-1] * pk[:, :-2]
+    f = problem.f.copy()
+    f[0] -= known
+    return replace(problem, f=f, p_held=0.0)
+
+
+def _direct(problem, cavitation, warm, max_iter, where, factor=False):
+    """Active set (Reynolds) or one linear solve (Gümbel, unclipped); optionally the factor."""
+    if problem.p_held != 0.0:
+        out, it, cav = _direct(_fold_held(problem), cavitation, warm, max_iter, where, factor)
+        out[0, :, 1:-1][problem.held] = problem.p_held
+        return out, it, cav
+    n_f, n_t, n_nodes = problem.f.shape
+    shape_int = (n_t, n_nodes - 2)
+    if cavitation == "reynolds":
+        if warm is not None and warm.cavitated.shape == shape_int:
+            cav = warm.cavitated.copy()
+        else:
+            # Cold start: the set of the same film on coarser grids (crankfilm.film.multilevel),
+            # or, where the grid does not halve, where the film generates suction.
+            from crankfilm.film.multilevel import coarse_start
+
+            cav = coarse_start(problem.gt, problem.ga, problem.f[0], problem.p_lo,
+                               problem.p_hi, problem.held, max_iter)
+            if cav is None:
+                cav = problem.f[0, :, 1:-1] > 0.0
+        cav &= ~problem.held
+        res = _kernels.active_set(problem.gt, problem.ga, problem.f, problem.p_lo,
+                                  problem.p_hi, problem.held, cav, True, max_iter)
+    else:
+        cav = np.zeros(shape_int, dtype=bool)
+        res = _kernels.active_set(problem.gt, problem.ga, problem.f, problem.p_lo,
+                                  problem.p_hi, problem.held, cav, False, 1)
+    out, it, status = res[:3]
+    if status != _kernels.OK:
+        raise SolverError(
+            f"{where}: Reynolds solver did not converge (cavitation set still changing after "
+            f"{it} active-set iterations, or the film matrix lost positive definiteness)"
+        )
+    return out, ((it, res[3:]) if factor else it), cav
+
+
+def _finish(problem, cavitation, out, it, cav) -> FilmSolution:
+    if cavitation == "gumbel":
+        # Half-Sommerfeld: p = max(p_lin, 0) of the unconstrained linear solution, so every
+        # field comes from one factorisation and the unit fields are weighted to p > 0.
+        positive = out[0] > 0.0
+        out[1:] *= gumbel_weight(out[0])
+        out[0] = np.where(positive, out[0], 0.0)
+        cav = ~positive[:, 1:-1]
+    return FilmSolution(p=out[0], dp=out[1:], cavitated=cav & ~problem.held, iterations=int(it))
+
+
+def position_derivative(problem: FilmProblem, solution: FilmSolution, dgt: np.ndarray,
+                        dga: np.ndarray, df: np.ndarray,
+                        cavitation: Cavitation = "reynolds") -> np.ndarray:
+    """Derivative of the film pressure with respect to parameters q (e.g. position coordinates).
+
+    Exact derivative of the discrete solution on its cavitation set: the set is held
+    fixed (its boundary moves, but the pressure and its flux vanish there, so to first
+    order the film force does not see it), which makes ``dp/dq`` the solution of the same
+    film matrix with the right-hand side ``df/dq - sum_faces (dg/dq)(p_nb - p)``. One
+    factorisation, one back-substitution per parameter. Edge pressures are taken as
+    independent of q.
+
+    Parameters
+    ----------
+    problem
+        The problem that ``solution`` solves.
+    solution
+        Its solution by :func:`solve` (either method) with the same ``cavitation``.
+    dgt : ndarray, shape (n_q, n_t, n_a + 1)
+        ∂gt/∂q_k [conductance units per unit of q_k].
+    dga : ndarray, shape (n_q, n_t, n_a)
+        ∂ga/∂q_k.
+    df : ndarray, shape (n_q, n_t, n_a + 1)
+        ∂f_0/∂q_k, the derivative of the source of field 0 (the actual state).
+    cavitation
+        ``"reynolds"``: derivative on the solution's cavitation set; ``"gumbel"``: of the
+        unconstrained solution, masked to ``p > 0`` like the pressure itself.
+
+    Returns
+    -------
+    ndarray, shape (n_q, n_t, n_a + 1)
+        ∂p/∂q_k [Pa per unit of q_k], zero on held, cavitated and edge nodes.
+
+    Raises
+    ------
+    SolverError
+        If the film matrix on the set is not positive definite.
+    """
+    from crankfilm.film._deriv_kernels import derivative_fields
+
+    check_options(cavitation)
+    if cavitation == "reynolds":
+        fixed = problem.held | solution.cavitated
+    else:
+        fixed = problem.held.copy()
+    p = np.array(solution.p, dtype=float)
+    dp, status = derivative_fields(problem.gt, problem.ga, problem.f[0], problem.p_lo,
+                                   problem.p_hi, fixed, p, np.ascontiguousarray(dgt),
+                                   np.ascontiguousarray(dga), np.ascontiguousarray(df),
+                                   cavitation == "gumbel")
+    if status != _kernels.OK:
+        raise SolverError("film position derivative: the film matrix is not positive definite")
+    if cavitation == "gumbel":
+        dp *= gumbel_weight(p)
+    return dp
+
+
+def gumbel_weight(p_lin: np.ndarray) -> np.ndarray:
+    """Weight of a node in the derivatives of a clipped (Gümbel) pressure ``max(p_lin, 0)``.
+
+    1 where ``p_lin > 0``, 0 where it is negative, and 1/2 at a node that lies on the
+    boundary itself (``|p_lin|`` at rounding level, as on a symmetry line): there the
+    clipped pressure has a kink, and the mean of its one-sided derivatives is what a
+    central difference sees.
+    """
+    tol = 1e-10 * np.abs(p_lin).max()
+    return np.where(p_lin > tol, 1.0, np.where(p_lin >= -tol, 0.5, 0.0))
+
+
+def _solve_sor(problem, complementarity, warm, omega, tol, max_sweeps, where) -> FilmSolution:
+    n_f, n_t, n_nodes = problem.f.shape
+    p = (warm.p.copy() if warm is not None and warm.p.shape == (n_t, n_nodes)
+         else np.zeros((n_t, n_nodes)))
+    sweeps, status = _kernels.sor_film(problem.gt, problem.ga, problem.f[0], problem.p_lo,
+                                       problem.p_hi, problem.held, complementarity, omega, tol,
+                                       max_sweeps, p)
+    if status != _kernels.OK:
+        raise SolverError(f"{where}: SOR did not converge in {sweeps} sweeps")
+    if not complementarity:
+        p = np.maximum(p, 0.0)
+    cav = (p[:, 1:-1] <= 0.0) & ~problem.held
+    dp = np.zeros((n_f - 1, n_t, n_nodes))
+    # Unit fields: on the cavitation set (Reynolds), or unconstrained then masked (Gümbel).
+    held_k = problem.held | cav if complementarity else problem.held
+    for k in range(1, n_f):
+        pk = np.zeros((n_t, n_nodes))
+        zero = np.zeros(n_t)
+        _, st = _kernels.sor_film(problem.gt, problem.ga, problem.f[k], zero, zero, held_k,
+                                  False, omega, tol, max_sweeps, pk)
+        if st != _kernels.OK:
+            raise SolverError(f"{where}: SOR did not converge for unit field {k}")
+        dp[k - 1] = pk if complementarity else pk * (p > 0.0)
+    return FilmSolution(p=p, dp=dp, cavitated=cav, iterations=int(sweeps))
+
+
+# The pure-numpy twin (scipy.sparse) the tests compare the kernels with.
+from crankfilm.film._reynolds_twin import assemble_sparse, solve_reference  # noqa: E402,F401

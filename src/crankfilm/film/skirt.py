@@ -1,0 +1,312 @@
+"""The oil film between the piston skirt and the bore (DESIGN.md §4).
+
+Coordinates on the skirt: θ from +Y around the piston, x′ from the piston top downwards.
+The skirt axis is displaced laterally by ``e(x′) = e_t + (e_b - e_t) x′/L_p`` and the film
+is ``h = C_p - e(x′) cos θ`` over the engaged length ``0 ≤ x′ ≤ l_p(φ)``.
+
+The film is solved by the same Reynolds kernel as the journal bearings (axial direction
+= x′, edge pressures p_cyl - p_case at the top and 0 at the bottom), with the sliding
+(Couette) term of the bore wall moving at +V_p along x′. Besides the loads, a solve gives
+their exact derivatives on its cavitation set: per unit of the velocities (ė_t, ė_b) from
+the unit fields of the same factorisation, and, on request, per unit of the positions
+(e_t, e_b) from :func:`crankfilm.film.reynolds.position_derivative`.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+
+from crankfilm.errors import SolverError
+from crankfilm.film import reynolds
+from crankfilm.film.journal import Grid
+from crankfilm.film.reynolds import FilmProblem, FilmSolution
+
+
+@dataclass(frozen=True)
+class PistonParams:
+    """Constants of the piston model for one case, SI.
+
+    Attributes
+    ----------
+    radius, skirt_length, clearance : float
+        R_p, L_p, C_p [m].
+    mass, inertia : float
+        m_p [kg], I_p about the centre of mass [kg m²].
+    com, pin : float
+        a_g, a_pin below the top [m].
+    viscosity : float
+        μ [Pa s].
+    omega : float
+        Shaft speed [rad/s].
+    grid : Grid
+        Skirt grid (circumferential x axial intervals over the engaged length).
+    cavitation : str
+        ``"reynolds"`` or ``"gumbel"``.
+    collapse_fraction : float
+        h_min / C_p at which the run stops with film collapse.
+    """
+
+    radius: float
+    skirt_length: float
+    clearance: float
+    mass: float
+    inertia: float
+    com: float
+    pin: float
+    viscosity: float
+    omega: float
+    grid: Grid
+    cavitation: str = "reynolds"
+    collapse_fraction: float = 0.02
+
+    @property
+    def mass_matrix(self) -> np.ndarray:
+        """M in ``M (ë_t, ë_b) = (F_lateral, M_tilt)`` [kg, kg m]."""
+        L, a = self.skirt_length, self.com
+        return np.array([[self.mass * (1 - a / L), self.mass * a / L],
+                         [-self.inertia / L, self.inertia / L]])
+
+
+@dataclass(frozen=True)
+class _Geometry:
+    """Film thickness at nodes and faces of one skirt position, and its q-derivatives."""
+
+    x: np.ndarray
+    dx: float
+    h: np.ndarray
+    h_tf: np.ndarray
+    h_af: np.ndarray
+    shape_n: np.ndarray  # ∂h/∂(e_t, e_b) at the nodes, (2, n_t, n_x)
+    shape_tf: np.ndarray
+    shape_af: np.ndarray
+
+
+@dataclass(frozen=True)
+class PistonFilm:
+    """Film of the skirt at one instant and its loads on the piston.
+
+    Attributes
+    ----------
+    solution : FilmSolution
+    force : float
+        Lateral film force F_h [N].
+    moment : float
+        Film moment about the centre of mass, pressure M_h plus friction M_f [N m].
+    jacobian : ndarray, shape (2, 2)
+        ∂(F_h, M_h + M_f)/∂(ė_t, ė_b) on the fixed cavitation set [N s/m, N s].
+    friction : float
+        F_f,X [N].
+    friction_v : ndarray, shape (2,)
+        ∂F_f,X/∂(ė_t, ė_b) [N s/m].
+    q_top, q_bottom : float
+        Flows along +x′ at x′ = 0 and x′ = l_p [m³/s].
+    min_film : float
+        Smallest film over the engaged length [m].
+    min_film_at : float
+        x′ of that minimum [m].
+    max_pressure : float
+        Peak film pressure (gauge) [Pa].
+    stiffness : ndarray, shape (2, 2) or None
+        ∂(F_h, M_h + M_f)/∂(e_t, e_b) on the fixed cavitation set [N/m, N] (only when
+        asked for).
+    friction_q : ndarray, shape (2,) or None
+        ∂F_f,X/∂(e_t, e_b) [N/m] (only when asked for).
+    """
+
+    solution: FilmSolution
+    force: float
+    moment: float
+    jacobian: np.ndarray
+    friction: float
+    friction_v: np.ndarray
+    q_top: float
+    q_bottom: float
+    min_film: float
+    min_film_at: float
+    max_pressure: float
+    stiffness: np.ndarray | None = None
+    friction_q: np.ndarray | None = None
+    problem: FilmProblem | None = None
+    geometry: _Geometry | None = None
+
+
+def eccentricity_at(q: np.ndarray, x: float | np.ndarray, skirt_length: float):
+    """Skirt-axis displacement e(x′) = e_t + (e_b - e_t) x′/L_p [m]."""
+    return q[..., 0] + (q[..., 1] - q[..., 0]) * np.asarray(x) / skirt_length
+
+
+@lru_cache(maxsize=2048)
+def _shapes(grid: Grid, skirt_length: float, l_p: float) -> tuple[np.ndarray, ...]:
+    """x′ nodes and ∂h/∂(e_t, e_b) at nodes, θ-faces and x′-faces of one engaged length.
+
+    Cached: the same few hundred engaged lengths recur every revolution and every Newton
+    iteration.
+    """
+    L = skirt_length
+    x = grid.s * l_p
+    xf = grid.s_face * l_p
+    cos_n, cos_f = np.cos(grid.theta)[:, None], np.cos(grid.theta_face)[:, None]
+
+    def shapes(xs, cos):
+        # h = C - [(1 - x/L) e_t + (x/L) e_b] cos θ
+        return np.stack([-(1.0 - xs / L)[None, :] * cos, -(xs / L)[None, :] * cos])
+
+    out = (x, shapes(x, cos_n), shapes(x, cos_f), shapes(xf, cos_n))
+    for a in out:
+        a.flags.writeable = False
+    return out
+
+
+def _geometry(par: PistonParams, q: np.ndarray, l_p: float) -> _Geometry:
+    x, s_n, s_tf, s_af = _shapes(par.grid, par.skirt_length, float(l_p))
+    C = par.clearance
+    return _Geometry(x=x, dx=l_p / par.grid.n_axial,
+                     h=C + q[0] * s_n[0] + q[1] * s_n[1],
+                     h_tf=C + q[0] * s_tf[0] + q[1] * s_tf[1],
+                     h_af=C + q[0] * s_af[0] + q[1] * s_af[1],
+                     shape_n=s_n, shape_tf=s_tf, shape_af=s_af)
+
+
+def skirt_film(par: PistonParams, q: np.ndarray, v: np.ndarray, v_p: float, l_p: float,
+               p_top: float, warm: FilmSolution | None = None,
+               where: str = "piston") -> PistonFilm:
+    """Solve the skirt film and integrate its loads.
+
+    Parameters
+    ----------
+    par
+        Piston constants.
+    q, v : ndarray, shape (2,)
+        (e_t, e_b) [m] and their rates [m/s].
+    v_p : float
+        Piston axial velocity V_p [m/s].
+    l_p : float
+        Engaged length [m].
+    p_top : float
+        Gauge pressure at the top edge, p_cyl - p_case [Pa].
+    warm
+        A previous solution to start the active set from.
+    where
+        Text naming the instant, for error messages.
+
+    Raises
+    ------
+    SolverError
+        If the film is thinner than ``collapse_fraction`` of C_p anywhere.
+    """
+    g = par.grid
+    R, L, C, mu = par.radius, par.skirt_length, par.clearance, par.viscosity
+    geo = _geometry(par, q, l_p)
+    h_min = float(geo.h.min())
+    if h_min <= par.collapse_fraction * C:
+        i, j = np.unravel_index(np.argmin(geo.h), geo.h.shape)
+        raise SolverError(
+            f"{where}: piston film collapse, h_min = {h_min * 1e6:.3f} um at x' = "
+            f"{geo.x[j] * 1e3:.2f} mm below the top, theta = {np.degrees(g.theta[i]):.0f} deg "
+            f"from +Y (limit {par.collapse_fraction:g} C_p)")
+    cos_n = np.cos(g.theta)[:, None]
+    gt = geo.h_tf**3 / (R * g.dtheta) ** 2
+    ga = geo.h_af**3 / geo.dx**2
+    # Field k + 1 is the source per unit ė_k: 12 μ ∂h/∂ė_k.
+    f = np.empty((3, g.n_theta, g.n_axial + 1))
+    f[1:] = 12.0 * mu * geo.shape_n
+    tilt = (q[1] - q[0]) / L
+    f[0] = 6.0 * mu * v_p * (-tilt * cos_n) + v[0] * f[1] + v[1] * f[2]
+    n_t = g.n_theta
+    prob = FilmProblem(gt=gt, ga=ga, f=f, p_lo=np.full(n_t, p_top), p_hi=np.zeros(n_t),
+                       held=np.zeros((n_t, g.n_axial - 1), dtype=bool))
+    sol = reynolds.solve(prob, par.cavitation, warm=warm, where=where)
+    fields = np.concatenate([sol.p[None], sol.dp])
+    film = _skirt_loads(par, sol, geo, fields, v_p, h_min)
+    film = dataclasses.replace(film, problem=prob, geometry=geo)
+    return film
+
+
+def with_stiffness(par: PistonParams, film: PistonFilm, v_p: float,
+                   where: str = "piston") -> PistonFilm:
+    """``film`` with its position derivatives (one more solve with its own matrix).
+
+    Parameters
+    ----------
+    par
+        Piston constants.
+    film
+        A film returned by :func:`skirt_film`.
+    v_p : float
+        Piston axial velocity V_p of that film [m/s].
+    where
+        Text naming the instant, for error messages.
+    """
+    g, geo, prob, sol = par.grid, film.geometry, film.problem, film.solution
+    R, L, mu = par.radius, par.skirt_length, par.viscosity
+    cos_n = np.cos(g.theta)[:, None]
+    dgt = 3.0 * geo.h_tf**2 * geo.shape_tf / (R * g.dtheta) ** 2
+    dga = 3.0 * geo.h_af**2 * geo.shape_af / geo.dx**2
+    # Couette source 6 μ V_p ∂h/∂x′ = -6 μ V_p (e_b - e_t)/L cos θ.
+    df = np.broadcast_to(np.stack([6.0 * mu * v_p / L * cos_n, -6.0 * mu * v_p / L * cos_n]),
+                         (2, g.n_theta, g.n_axial + 1))
+    dq = reynolds.position_derivative(prob, sol, dgt, dga, np.ascontiguousarray(df),
+                                      par.cavitation)
+    force, moment, fr_p = _field_integrals(par, geo, dq)
+    # The shear also changes through h itself (Couette μ V_p/h, Poiseuille lever h/2).
+    dth, w = g.dtheta, _weights(geo)
+    dpdx0 = np.gradient(sol.p, geo.dx, axis=1)
+    dtau = (-mu * v_p / geo.h[None] ** 2 - 0.5 * dpdx0[None]) * geo.shape_n
+    fr_geo = -R * dth * (dtau @ w).sum(axis=1)
+    mf_geo = -R**2 * dth * ((dtau @ w) @ np.cos(g.theta))
+    return dataclasses.replace(film, stiffness=np.array([force, moment + mf_geo]),
+                               friction_q=fr_p + fr_geo)
+
+
+def _weights(geo: _Geometry) -> np.ndarray:
+    """Trapezoid weights along x′ [m]."""
+    w = np.full(geo.x.size, geo.dx)
+    w[0] = w[-1] = 0.5 * geo.dx
+    return w
+
+
+def _field_integrals(par: PistonParams, geo: _Geometry, fields: np.ndarray):
+    """Lateral force, moment (pressure + its shear) and axial shear force of pressure fields.
+
+    Linear in the fields, so the same integrals give the loads of the actual pressure and
+    their derivatives from the unit and position fields. Returns arrays over the fields
+    [N, N m, N].
+    """
+    R, a_g = par.radius, par.com
+    dth = par.grid.dtheta
+    cos_n = np.cos(par.grid.theta)
+    w = _weights(geo)
+    force = -R * dth * ((fields @ w) @ cos_n)
+    m_h = -R * dth * ((fields @ (w * (geo.x - a_g))) @ cos_n)
+    # τ = μ V_p / h - (h/2) ∂p/∂x′ along +x′: the pressure part, per field.
+    tau_w = (-0.5 * geo.h[None] * np.gradient(fields, geo.dx, axis=2)) @ w
+    fr_p = -R * dth * tau_w.sum(axis=1)
+    m_f_p = -R**2 * dth * (tau_w @ cos_n)
+    return force, m_h + m_f_p, fr_p
+
+
+def _skirt_loads(par: PistonParams, sol: FilmSolution, geo: _Geometry, fields: np.ndarray,
+                 v_p: float, h_min: float) -> PistonFilm:
+    """Loads of field 0 and their velocity derivatives from the unit fields."""
+    R, mu = par.radius, par.viscosity
+    dth = par.grid.dtheta
+    cos_n = np.cos(par.grid.theta)
+    h, x = geo.h, geo.x
+    w = _weights(geo)
+    force, moment, fr_p = _field_integrals(par, geo, fields)
+    couette = mu * v_p / h
+    friction = float(-R * dth * (couette @ w).sum() + fr_p[0])
+    moment[0] += float(-R**2 * dth * ((couette @ w) @ cos_n))
+    flux = v_p * h / 2.0 - h**3 / (12.0 * mu) * np.gradient(sol.p, geo.dx, axis=1)
+    q_edges = R * dth * flux.sum(axis=0)
+    j = int(np.argmin(h.min(axis=0)))
+    return PistonFilm(
+        solution=sol, force=float(force[0]), moment=float(moment[0]),
+        jacobian=np.array([force[1:3], moment[1:3]]), friction=friction,
+        friction_v=fr_p[1:3], q_top=float(q_edges[0]), q_bottom=float(q_edges[-1]),
+        min_film=h_min, min_film_at=float(x[j]), max_pressure=float(sol.p.max()),
+    )

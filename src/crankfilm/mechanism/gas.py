@@ -1,0 +1,259 @@
+"""Cylinder gas pressure p_cyl(φ) with instantaneous valves (DESIGN.md §3).
+
+The swept volume is V(φ) = V_c + A_p s(φ) with V_c = c_v A_p × stroke. The cycle,
+starting at TDC: re-expansion of the clearance gas from p_d until p falls to p_s,
+suction at p_s to BDC, compression of the suction gas until p reaches p_d, discharge
+at p_d to TDC.
+
+The `polytropic` and `real-gas` models share one description: on compression and on
+re-expansion a fixed mass of gas follows a curve p(ρ) from the suction state ρ_s to the
+discharge state ρ_d. For `polytropic` it is p = p_s (ρ/ρ_s)^n; for `real-gas` it is the
+refrigerant's isentrope through the suction state (p_s, T_s), tabulated once with
+CoolProp when the :class:`CylinderPressure` is built. The `table` model interpolates a
+measured p–φ curve periodically.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from crankfilm.errors import InputError
+from crankfilm.mechanism import kinematics
+
+if TYPE_CHECKING:
+    from crankfilm.config.case import Case
+
+__all__ = [
+    "MODELS",
+    "CylinderPressure",
+    "cylinder_pressure",
+    "indicated_work",
+    "read_pressure_table",
+]
+
+MODELS = ("polytropic", "real-gas", "table")
+
+#: Points of the tabulated isentrope; the log–log spline through them reproduces
+#: CoolProp's isentrope to ~1e-10 relative in pressure.
+_ISENTROPE_POINTS = 129
+
+
+@dataclass(frozen=True)
+class CylinderPressure:
+    """Cylinder pressure and volume of one case; build with :func:`cylinder_pressure`.
+
+    Attributes
+    ----------
+    model
+        ``"polytropic"``, ``"real-gas"`` or ``"table"``.
+    area
+        Piston area A_p [m²].
+    clearance_volume, max_volume
+        V_c and V at BDC [m³].
+    suction_pressure, discharge_pressure
+        p_s, p_d [Pa].
+    phi_tdc, phi_bdc
+        Crank angles of TDC and BDC [rad].
+    effective_exponent
+        n with p_d/p_s = (ρ_d/ρ_s)^n for the polytropic and real-gas curves (for
+        `polytropic`, the given n); None for `table`.
+    """
+
+    model: str
+    area: float
+    clearance_volume: float
+    max_volume: float
+    suction_pressure: float
+    discharge_pressure: float
+    phi_tdc: float
+    phi_bdc: float
+    effective_exponent: float | None
+    _geometry: tuple[float, float, float] = field(repr=False)
+    #: p(ρ/ρ_s) on [1, ρ_d/ρ_s] (polytropic, real-gas) or p(φ) (table).
+    _curve: Callable[[NDArray], NDArray] = field(repr=False)
+    _density_ratio: float = field(repr=False, default=np.nan)
+
+    def volume(self, phi: ArrayLike) -> NDArray:
+        """Cylinder volume V(φ) = V_c + A_p s(φ) [m³] at crank angle ``phi`` [rad]."""
+        return self.clearance_volume + self.area * kinematics.stroke_position(
+            phi, *self._geometry
+        )
+
+    def p(self, phi: ArrayLike) -> NDArray:
+        """Cylinder pressure p_cyl(φ) [Pa] (absolute) at crank angle ``phi`` [rad]."""
+        phi = np.asarray(phi, dtype=float)
+        if self.model == "table":
+            return self._curve(phi)
+        v = self.volume(phi)
+        x_d = self._density_ratio
+        # Phase from TDC decides the branch: re-expansion/suction, then compression/discharge.
+        after_tdc = np.mod(phi - self.phi_tdc, 2 * np.pi)
+        expanding = after_tdc < (self.phi_bdc - self.phi_tdc)
+        # A fixed mass on each branch: clearance gas at ρ_d, or suction gas at ρ_s.
+        x = np.where(
+            expanding,
+            x_d * self.clearance_volume / v,
+            self.max_volume / v,
+        )
+        # Clipping to [1, x_d] is the valve action: p stays at p_s or p_d beyond it.
+        return self._curve(np.clip(x, 1.0, x_d))
+
+
+def read_pressure_table(path: str | Path, field_name: str = "gas.table") -> tuple[NDArray, NDArray]:
+    """Read a measured p–φ curve.
+
+    The CSV has a header naming the columns ``crank_angle_deg`` and ``p_cyl_Pa``
+    (absolute pressure; other columns are ignored), as written by ``crankfilm loads``.
+
+    Parameters
+    ----------
+    path
+        CSV file.
+    field_name
+        Field named in error messages.
+
+    Returns
+    -------
+    deg, p
+        Crank angles in [0, 360) sorted ascending [deg] and pressures [Pa].
+
+    Raises
+    ------
+    InputError
+        If the file is missing, unreadable or its values make no periodic curve.
+    """
+    from crankfilm.textfiles import check_readable
+
+    path = check_readable(path, field_name, "file")
+    try:
+        data = np.genfromtxt(path, delimiter=",", names=True, dtype=float, encoding="utf-8")
+    except (OSError, ValueError) as exc:
+        raise InputError(field_name, str(path), f"not a readable CSV ({exc})") from None
+    names = data.dtype.names or ()
+    for col in ("crank_angle_deg", "p_cyl_Pa"):
+        if col not in names:
+            raise InputError(
+                field_name, str(path), f"needs columns crank_angle_deg, p_cyl_Pa; has {names}"
+            )
+    deg = np.atleast_1d(data["crank_angle_deg"])
+    p = np.atleast_1d(data["p_cyl_Pa"])
+    if deg.size < 4:
+        raise InputError(field_name, str(path), f"needs at least 4 rows, has {deg.size}")
+    if not (np.all(np.isfinite(deg)) and np.all(np.isfinite(p))):
+        raise InputError(field_name, str(path), "has empty or non-numeric values")
+    if np.any(p <= 0):
+        raise InputError(field_name, str(path), "pressures must be positive (absolute, Pa)")
+    if np.any(deg < 0) or np.any(deg >= 360):
+        raise InputError(field_name, str(path), "crank angles must lie in [0, 360) deg")
+    order = np.argsort(deg)
+    deg, p = deg[order], p[order]
+    if np.any(np.diff(deg) <= 0):
+        raise InputError(field_name, str(path), "crank angles must be distinct")
+    return deg, p
+
+
+def _suction_state(case: Case) -> tuple[float, float]:
+    import CoolProp.CoolProp as CP
+
+    op, gas = case.operating, case.gas
+    rho = CP.PropsSI("D", "P", op.suction_pressure, "T", gas.suction_temperature, gas.refrigerant)
+    s = CP.PropsSI("S", "P", op.suction_pressure, "T", gas.suction_temperature, gas.refrigerant)
+    return float(rho), float(s)
+
+
+def _isentrope(case: Case) -> tuple[Callable[[NDArray], NDArray], float]:
+    """Tabulate p along the isentrope through the suction state, as p(ρ/ρ_s)."""
+    import CoolProp.CoolProp as CP
+    from scipy.interpolate import CubicSpline
+
+    op, gas = case.operating, case.gas
+    rho_s, s_1 = _suction_state(case)
+    p = np.geomspace(op.suction_pressure, op.discharge_pressure, _ISENTROPE_POINTS)
+    try:
+        rho = np.asarray(CP.PropsSI("D", "P", p, "S", s_1, gas.refrigerant), dtype=float)
+    except ValueError as exc:
+        raise InputError(
+            "gas.refrigerant", gas.refrigerant, f"CoolProp cannot follow the isentrope: {exc}"
+        ) from None
+    x = rho / rho_s
+    x[0] = 1.0  # the same state computed from (p, s) instead of (p, T): equal to ~1e-15
+    if np.any(np.diff(x) <= 0):
+        raise InputError("gas.refrigerant", gas.refrigerant, "isentrope is not monotone")
+    # ln p is nearly linear in ln ρ, so a spline in log–log space is very accurate.
+    spline = CubicSpline(np.log(x), np.log(p))
+
+    def curve(xx: NDArray) -> NDArray:
+        return np.exp(spline(np.log(xx)))
+
+    return curve, float(x[-1])
+
+
+def cylinder_pressure(case: Case) -> CylinderPressure:
+    """Build the cylinder-pressure model of ``case`` (tabulating CoolProp once if needed).
+
+    Parameters
+    ----------
+    case
+        A validated case; ``case.gas.model`` selects the model.
+
+    Returns
+    -------
+    CylinderPressure
+        Call ``.p(phi)`` and ``.volume(phi)`` with crank angles [rad].
+    """
+    op, gas = case.operating, case.gas
+    geom = (case.crank.radius, case.rod.length, case.crank.pin_offset)
+    area = case.piston.area
+    swept = area * kinematics.stroke(*geom)
+    v_c = gas.clearance_volume_ratio * swept
+    p_s, p_d = op.suction_pressure, op.discharge_pressure
+    if gas.model == "polytropic":
+        n = gas.polytropic_exponent
+
+        def curve(x: NDArray) -> NDArray:
+            return p_s * x**n
+
+        x_d, n_eff = (p_d / p_s) ** (1.0 / n), n
+    elif gas.model == "real-gas":
+        curve, x_d = _isentrope(case)
+        n_eff = float(np.log(p_d / p_s) / np.log(x_d))
+    elif gas.model == "table":
+        deg, p_tab = read_pressure_table(gas.table)
+
+        def curve(phi: NDArray) -> NDArray:
+            return np.interp(np.degrees(phi), deg, p_tab, period=360.0)
+
+        x_d, n_eff = np.nan, None
+    else:
+        raise InputError("gas.model", gas.model, f"must be one of {', '.join(MODELS)}")
+    return CylinderPressure(
+        model=gas.model,
+        area=area,
+        clearance_volume=v_c,
+        max_volume=v_c + swept,
+        suction_pressure=p_s,
+        discharge_pressure=p_d,
+        phi_tdc=kinematics.tdc_angle(*geom),
+        phi_bdc=kinematics.bdc_angle(*geom),
+        effective_exponent=n_eff,
+        _geometry=geom,
+        _curve=curve,
+        _density_ratio=x_d,
+    )
+
+
+def indicated_work(pressure: CylinderPressure, points: int = 7200) -> float:
+    """Indicated work per cycle W = −∮ p dV [J], positive for a compressor.
+
+    The loop is integrated as the area of the (V, p) polygon through ``points`` equally
+    spaced crank angles (trapezoidal in V).
+    """
+    phi = pressure.phi_tdc + np.linspace(0.0, 2 * np.pi, points + 1)
+    v, p = pressure.volume(phi), pressure.p(phi)
+    return float(-np.sum(0.5 * (p[1:] + p[:-1]) * np.diff(v)))

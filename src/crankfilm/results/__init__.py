@@ -1,0 +1,1 @@
+"""Results: summaries, datasets, netCDF and file output, plots, failure diagnosis."""

@@ -1,0 +1,1 @@
+"""Studies: sweeps (spec, store, executors, joins) and the paper's studies and report."""

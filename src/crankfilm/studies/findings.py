@@ -1,0 +1,225 @@
+"""The paper's findings (BASELINE.md "What the paper found"), judged on our results.
+
+Each finding is a :class:`Finding`: the paper's statement, what our runs give (with the
+numbers), and whether it holds. They are judged on attracting periodic orbits only: the
+report lists every run's largest Floquet multipliers beside them.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+import pandas as pd
+import xarray as xr
+
+if TYPE_CHECKING:
+    from crankfilm.studies.reproduce import StudyResult
+
+MODELS = ["finite", "short"]
+
+
+@dataclass(frozen=True)
+class Finding:
+    """One finding of the paper beside our result."""
+
+    text: str
+    ours: str
+    holds: bool
+
+
+def _orbit_size(ds: xr.Dataset, name: str) -> float:
+    """Largest journal-centre offset over the cycle [fraction of clearance]."""
+    c = float(ds[f"{name}_clearance"])
+    return float(np.hypot(ds[f"{name}_X_centre"].values, ds[f"{name}_Y_centre"].values).max() / c)
+
+
+def _piston_swing(ds: xr.Dataset) -> float:
+    """Peak-to-peak lateral motion of the piston top and bottom over the cycle [µm]."""
+    return 1e6 * max(float(np.ptp(ds["piston_e_top"].values)),
+                     float(np.ptp(ds["piston_e_bottom"].values)))
+
+
+def _monotone(values, sign: int) -> bool:
+    d = np.diff(np.asarray(values, dtype=float))
+    return bool(np.all(sign * d > 0))
+
+
+def _fmt(values, unit="") -> str:
+    return ", ".join(f"{v:.4g}" for v in values) + (f" {unit}" if unit else "")
+
+
+def findings(results: dict[str, StudyResult]) -> list[Finding]:
+    """Each finding of BASELINE.md "What the paper found", judged on our results."""
+    out: list[Finding] = []
+    bearings = ("main_bearing", "sub_bearing")
+    # Finite vs short at every study point.
+    pairs = []
+    for res in results.values():
+        t = res.table[res.table["status"] == "ok"]
+        fin = t[t["bearing_model"] == "finite"].set_index(res.field() or "bearing_model")
+        sho = t[t["bearing_model"] == "short"].set_index(res.field() or "bearing_model")
+        if res.field() is None:
+            fin.index, sho.index = [0], [0]
+        for k in fin.index.intersection(sho.index):
+            pairs.append((fin.loc[k], sho.loc[k]))
+    for what, col, sign, word in (
+        ("larger crankshaft orbits", "max_eccentricity_ratio", 1, "orbit"),
+        ("higher bearing friction power", "power_W", 1, "power"),
+        ("lower side leakage", "leakage_cm3_per_h", -1, "leakage"),
+    ):
+        ok = [all(sign * (f[f"{b}.{col}"] - s[f"{b}.{col}"]) > 0 for b in bearings)
+              for f, s in pairs]
+        base_f, base_s = pairs[0]
+        ours = (f"finite {what.split()[0]} at {sum(ok)} of {len(ok)} study points (both "
+                f"bearings); baseline main/sub {word}: finite "
+                f"{base_f['main_bearing.' + col]:.4g}/{base_f['sub_bearing.' + col]:.4g}, short "
+                f"{base_s['main_bearing.' + col]:.4g}/{base_s['sub_bearing.' + col]:.4g}")
+        out.append(Finding(f"Finite model: {what} than the short model.", ours, all(ok)))
+
+    out += _piston_findings(results)
+    out += _bearing_findings(results)
+    out += _mass_findings(results)
+    return out
+
+
+def _piston_findings(results: dict[str, StudyResult]) -> list[Finding]:
+    """Fig. 3, and the piston against C_p and μ (finite-model runs)."""
+    out: list[Finding] = []
+    out.append(_fig3_finding(results["baseline"]))
+    pc = results["piston_clearance"].rows("finite")
+    cps = pc["piston.clearance"].to_numpy() * 1e6
+    swing = [_piston_swing(results["piston_clearance"].dataset(c)) for c in pc["case_id"]]
+    out.append(Finding("Piston: a smaller C_p damps the orbit.",
+                       f"piston swing at C_p = {_fmt(cps, 'µm')}: {_fmt(swing, 'µm')}",
+                       _monotone(swing, 1)))
+    p, q = pc["piston.power_W"].to_numpy(), pc["piston.leakage_cm3_per_h"].to_numpy()
+    out.append(Finding("Piston: friction power falls and leakage rises as C_p grows.",
+                       f"power {_fmt(p, 'W')}; leakage {_fmt(q, 'cm³/h')}",
+                       _monotone(p, -1) and _monotone(q, 1)))
+    vi = results["viscosity"].rows("finite")
+    mu = vi["oil.viscosity"].to_numpy()
+    p, q = vi["piston.power_W"].to_numpy(), vi["piston.leakage_cm3_per_h"].to_numpy()
+    lin = p / mu
+    inv = q * mu
+    out.append(Finding("Piston: power rises about linearly with μ.",
+                       f"power {_fmt(p, 'W')} at μ = {_fmt(mu * 1e3, 'mPa·s')}; power/μ varies "
+                       f"by {np.ptp(lin) / lin.mean():.1%}",
+                       _monotone(p, 1) and np.ptp(lin) / lin.mean() < 0.15))
+    out.append(Finding("Piston: leakage falls about as 1/μ.",
+                       f"leakage {_fmt(q, 'cm³/h')}; leakage·μ varies by "
+                       f"{np.ptp(inv) / inv.mean():.1%}",
+                       _monotone(q, -1) and np.ptp(inv) / inv.mean() < 0.15))
+
+    return out
+
+
+def _bearing_findings(results: dict[str, StudyResult]) -> list[Finding]:
+    """The bearings against clearance and μ, and the finite-short gaps."""
+    out: list[Finding] = []
+    bearings = ("main_bearing", "sub_bearing")
+    bc = results["bearing_clearance"]
+    for model in MODELS:
+        r = bc.rows(model)
+        c = r["main_bearing.clearance"].to_numpy() * 1e6
+        size = [[_orbit_size(bc.dataset(cid), b) * C for cid, C in zip(
+            r["case_id"], r[f"{b}.clearance"].to_numpy() * 1e6, strict=True)] for b in bearings]
+        pw = [r[f"{b}.power_W"].to_numpy() for b in bearings]
+        lk = [r[f"{b}.leakage_cm3_per_h"].to_numpy() for b in bearings]
+        holds = (all(_monotone(s, 1) for s in size) and all(_monotone(x, -1) for x in pw)
+                 and all(_monotone(x, 1) for x in lk))
+        out.append(Finding(
+            f"Bearings ({model} model): a larger clearance gives a larger orbit, lower power, "
+            "more leakage.",
+            f"C = {_fmt(c, 'µm')}: main orbit {_fmt(size[0], 'µm')}, power {_fmt(pw[0], 'W')}, "
+            f"leakage {_fmt(lk[0], 'cm³/h')}; sub orbit {_fmt(size[1], 'µm')}, power "
+            f"{_fmt(pw[1], 'W')}, leakage {_fmt(lk[1], 'cm³/h')}", holds))
+    vres = results["viscosity"]
+    for model in MODELS:
+        r = vres.rows(model)
+        size = [[_orbit_size(vres.dataset(cid), b) for cid in r["case_id"]] for b in bearings]
+        pw = [r[f"{b}.power_W"].to_numpy() for b in bearings]
+        lk = [r[f"{b}.leakage_cm3_per_h"].to_numpy() for b in bearings]
+        holds = (all(_monotone(s, -1) for s in size) and all(_monotone(x, 1) for x in pw)
+                 and all(_monotone(x, -1) for x in lk))
+        out.append(Finding(
+            f"Bearings ({model} model): a higher μ gives a smaller orbit, more power, less "
+            "leakage.",
+            f"μ = {_fmt(r['oil.viscosity'].to_numpy() * 1e3, 'mPa·s')}: main ε_max "
+            f"{_fmt(size[0])}, power {_fmt(pw[0], 'W')}, leakage {_fmt(lk[0], 'cm³/h')}; sub "
+            f"ε_max {_fmt(size[1])}, power {_fmt(pw[1], 'W')}, leakage {_fmt(lk[1], 'cm³/h')}",
+            holds))
+    # Finite–short gaps along the clearance: power and leakage relative, orbit in µm.
+    f, s = bc.rows("finite"), bc.rows("short")
+    c = f["main_bearing.clearance"].to_numpy() * 1e6
+    gaps, parts = [], []
+    for b in bearings:
+        for col, name in (("power_W", "power"), ("leakage_cm3_per_h", "leakage")):
+            a, z = f[f"{b}.{col}"].to_numpy(), s[f"{b}.{col}"].to_numpy()
+            gaps.append(100 * np.abs(a - z) / np.abs(z))
+            parts.append(f"{b.split('_')[0]} {name} {_fmt(gaps[-1], '%')}")
+        orb = [abs(_orbit_size(bc.dataset(i), b) - _orbit_size(bc.dataset(j), b)) * cc
+               for i, j, cc in zip(f["case_id"], s["case_id"], c, strict=True)]
+        gaps.append(np.asarray(orb))
+        parts.append(f"{b.split('_')[0]} orbit {_fmt(orb, 'µm')}")
+    out.append(Finding("Bearings: the finite–short differences shrink as the clearance "
+                       "shrinks.",
+                       f"finite–short gap at C = {_fmt(c, 'µm')}: " + "; ".join(parts),
+                       all(_monotone(g, 1) for g in gaps)))
+    return out
+
+
+def _mass_findings(results: dict[str, StudyResult]) -> list[Finding]:
+    """Lighter piston and rod: the piston and the crankshaft orbits."""
+    out: list[Finding] = []
+    bearings = ("main_bearing", "sub_bearing")
+    ms = results["masses"]
+    r = ms.rows("finite")
+    swing = [_piston_swing(ms.dataset(c)) for c in r["case_id"]]
+    out.append(Finding("Lighter piston and rod: the piston orbit is calmer.",
+                       f"piston swing at mass ×0.7, ×1, ×1.3: {_fmt(swing, 'µm')}",
+                       _monotone(swing, 1)))
+    for model in MODELS:
+        r = ms.rows(model)
+        for b in bearings:
+            size = [_orbit_size(ms.dataset(c), b) for c in r["case_id"]]
+            out.append(Finding(
+                f"Lighter piston and rod: the crankshaft orbit is larger ({model} model, "
+                f"{b.replace('_', ' ')}).",
+                f"ε_max at mass ×0.7, ×1, ×1.3: {_fmt(size)}", _monotone(size, -1)))
+    return out
+
+
+def _fig3_finding(base: StudyResult) -> Finding:
+    """Fig. 3: the piston top runs close to the thrust side, the bottom near the axis.
+
+    The thrust side is the side the rod force pushes the piston to where that force is
+    largest (+Y when T_y > 0). "Close" is read as the top staying beyond half the
+    clearance on that side all cycle, "near the axis" as the bottom within a third of it.
+    """
+    ds = base.dataset(base.rows("finite").iloc[0]["case_id"])
+    c = float(ds.attrs["piston.clearance"])
+    t_y = ds["piston_T_y"].values
+    side = float(np.sign(t_y[np.argmax(np.abs(t_y))]))
+    top = side * ds["piston_e_top"].values / c
+    bottom = np.abs(ds["piston_e_bottom"].values) / c
+    return Finding(
+        "Fig. 3: the piston top runs close to the thrust side of the bore, the bottom near "
+        "the bore axis.",
+        f"top {top.min():.2f}…{top.max():.2f} C_p towards the thrust side "
+        f"({'+' if side > 0 else '-'}Y); bottom within {bottom.max():.2f} C_p of the axis",
+        bool(top.min() > 0.5 and bottom.max() < 1.0 / 3.0))
+
+
+def stability_table(results: dict[str, StudyResult]) -> pd.DataFrame:
+    """Each run's largest Floquet multipliers (below 1: the orbit reported attracts)."""
+    rows = []
+    for key, res in results.items():
+        for _, r in res.table.iterrows():
+            rows.append({"study": key, "case_id": r["case_id"],
+                         "bearing_model": r["bearing_model"], "status": r["status"],
+                         "piston |λ|max": r.get("stability.piston_max_multiplier", np.nan),
+                         "shaft |λ|max": r.get("stability.shaft_max_multiplier", np.nan),
+                         "revolutions": r["cycles"]})
+    return pd.DataFrame(rows)

@@ -1,0 +1,313 @@
+"""Every study of Kim & Han (2004) on the baseline, its figures, Table 2 and a report.
+
+Each study is a sweep (:mod:`crankfilm.studies.sweeps`) of coupled runs under both bearing
+models, written under ``DIR/studies/<study>/`` (so a rerun resumes). From the results
+come ``fig03.png`` … ``fig12.png``, ``table2.csv`` and ``report.html``, which sets each
+finding listed in BASELINE.md ("What the paper found") beside our numbers, marked
+*holds* or *does not hold*.
+"""
+
+from __future__ import annotations
+
+import html
+import threading
+from collections.abc import Callable
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass
+from pathlib import Path
+
+import pandas as pd
+import xarray as xr
+
+from crankfilm.results import plots
+from crankfilm.studies.findings import MODELS, Finding, findings, stability_table
+from crankfilm.studies.sweeps import NETCDF_LOCK, SweepSpec, parse_sweep, run_sweep
+
+#: Coarse numerics of ``--quick`` (a report in a few minutes, not for conclusions).
+QUICK_NUMERICS = {"numerics.bearing_grid": "36x12", "numerics.piston_grid": "18x8",
+                  "numerics.steps_per_cycle": 90, "numerics.max_cycles": 30}
+
+
+@dataclass(frozen=True)
+class Study:
+    """One study of the paper: what varies, and the figures it feeds."""
+
+    key: str
+    title: str
+    figures: tuple[str, ...]
+    vary: dict
+    vary_together: dict | None = None
+
+
+def _um(values) -> list[str]:
+    return [f"{v} um" for v in values]
+
+
+def studies(quick: bool = False) -> list[Study]:
+    """The paper's studies (BASELINE.md), with fewer points when ``quick``."""
+    cp = [3, 4, 5] if quick else [3, 3.5, 4, 4.5, 5]
+    mu = [3, 5, 10] if quick else [3, 4, 5, 6.5, 8, 10]
+    cb = [7, 11, 13] if quick else [7, 9, 11, 13]
+    scale = [0.7, 1.0, 1.3]
+    return [
+        Study("baseline", "baseline, finite vs short bearings", ("fig03", "fig04"), {}),
+        Study("piston_clearance", "piston clearance C_p", ("fig05", "fig06"),
+              {"piston.clearance": _um(cp)}),
+        Study("viscosity", "oil viscosity μ", ("fig07", "fig11"),
+              {"oil.viscosity": [f"{m} mPa*s" for m in mu]}),
+        Study("bearing_clearance", "both bearing clearances C₁ = C₂", ("fig08",), {},
+              {"main_bearing.clearance": _um(cb), "sub_bearing.clearance": _um(cb)}),
+        Study("main_clearance", "main-bearing clearance C₁", ("fig09",),
+              {"main_bearing.clearance": _um(cb)}),
+        Study("sub_clearance", "sub-bearing clearance C₂", ("fig10",),
+              {"sub_bearing.clearance": _um(cb)}),
+        Study("masses", "piston and rod mass and inertia ×0.7, ×1, ×1.3", ("fig12",), {},
+              {"piston.mass": [f"{35 * s:.4g} g" for s in scale],
+               "piston.inertia": [f"{2.2e-6 * s:.4g} kg*m^2" for s in scale],
+               "rod.mass": [f"{30 * s:.4g} g" for s in scale],
+               "rod.inertia": [f"{5.0e-6 * s:.4g} kg*m^2" for s in scale]}),
+    ]
+
+
+def _spec(study: Study, quick: bool) -> SweepSpec:
+    raw = {"base": "baseline", "bearing_models": MODELS, "vary": study.vary}
+    if study.vary_together:
+        raw["vary_together"] = study.vary_together
+    if quick:
+        raw["set"] = dict(QUICK_NUMERICS)
+    return parse_sweep(raw, name=study.key)
+
+
+@dataclass
+class StudyResult:
+    """A finished study: its table (one row per case) and the per-case datasets."""
+
+    study: Study
+    table: pd.DataFrame
+    datasets: dict[str, xr.Dataset]
+
+    def field(self) -> str | None:
+        """The dotted name of the study's first varied field (its x axis)."""
+        keys = [*self.study.vary, *(self.study.vary_together or {})]
+        return keys[0] if keys else None
+
+    def rows(self, model: str) -> pd.DataFrame:
+        """Ok rows of one model, sorted along the varied field."""
+        t = self.table[(self.table["bearing_model"] == model) & (self.table["status"] == "ok")]
+        f = self.field()
+        return t.sort_values(f) if f else t
+
+    def dataset(self, case_id: str) -> xr.Dataset:
+        return self.datasets[case_id]
+
+
+def run_studies(out_dir: Path, quick: bool = False, workers: int = 2,
+                progress: Callable[[int, int], None] | None = None) -> dict[str, StudyResult]:
+    """Run (or resume) every study; all share one pool of ``workers`` processes."""
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+
+    from crankfilm.runs import run_case
+
+    specs = {s.key: (s, _spec(s, quick)) for s in studies(quick)}
+    total = sum(len(sp.cases) for _, sp in specs.values())
+    lock = threading.Lock()
+    counts = {"done": 0}
+
+    def on_case(done, n, outcome):
+        if outcome is not None and progress is not None:
+            with lock:
+                counts["done"] += 1
+                progress(counts["done"], total)
+
+    pool = ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn"))
+    try:
+        # One thread per study keeps the shared pool full across study boundaries.
+        with ThreadPoolExecutor(max_workers=len(specs)) as threads:
+            futs = {key: threads.submit(run_sweep, sp, out_dir / "studies" / key, run_case,
+                                        executor=pool, progress=on_case)
+                    for key, (_, sp) in specs.items()}
+            results = {key: f.result() for key, f in futs.items()}
+    finally:
+        pool.shutdown(wait=True, cancel_futures=True)
+    out = {}
+    for key, (study, _) in specs.items():
+        res = results[key]
+        table = res.table
+        dsets = {}
+        for cid in table.loc[table["status"] == "ok", "case_id"]:
+            with NETCDF_LOCK, xr.open_dataset(res.out_dir / "cases" / cid / "result.nc") as ds:
+                dsets[cid] = ds.load()
+        out[key] = StudyResult(study, table, dsets)
+    return out
+
+
+# --------------------------------------------------------------------------------------
+# figures
+
+
+def _label(value: float, field: str) -> str:
+    if field.endswith("clearance"):
+        return f"{value * 1e6:g} µm"
+    if field.endswith("viscosity"):
+        return f"{value * 1e3:g} mPa·s"
+    if field.endswith("mass"):
+        return f"×{value / 0.035:.2g}" if field.startswith("piston") else f"{value * 1e3:g} g"
+    return f"{value:g}"
+
+
+def _by_point(res: StudyResult, model: str) -> dict[str, xr.Dataset]:
+    f = res.field()
+    return {(_label(r[f], f) if f else model): res.dataset(r["case_id"])
+            for _, r in res.rows(model).iterrows()}
+
+
+def figures(results: dict[str, StudyResult]) -> dict[str, object]:
+    """fig03 … fig12 as matplotlib figures."""
+    base = results["baseline"]
+    fin = base.rows("finite").iloc[0]["case_id"]
+    sho = base.rows("short").iloc[0]["case_id"]
+    figs = {
+        "fig03": plots.piston_orbits(base.dataset(fin),
+                                     title="Fig. 3: piston orbits at 4 locations, baseline "
+                                           "(C_p = 4 µm), attracting periodic orbit"),
+        "fig04": plots.bearing_orbits({"finite": base.dataset(fin), "short": base.dataset(sho)},
+                                      title="Fig. 4: crankshaft orbits, finite vs short bearing "
+                                            "model"),
+    }
+    pc = results["piston_clearance"]
+    figs["fig05"] = plots.piston_orbit_comparison(
+        _by_point(pc, "finite"), title="Fig. 5: piston orbits for C_p (converged cycle)")
+    figs["fig06"] = plots.trend_figure(
+        {m: pc.rows(m) for m in MODELS}, "piston.clearance", 1e6, "piston clearance C_p [µm]",
+        [("piston.power_W", "piston friction power [W]"),
+         ("piston.leakage_cm3_per_h", "piston oil leakage [cm³/h]")],
+        title="Fig. 6: piston friction power and leakage against C_p")
+    vi = results["viscosity"]
+    figs["fig07"] = plots.trend_figure(
+        {m: vi.rows(m) for m in MODELS}, "oil.viscosity", 1e3, "oil viscosity μ [mPa·s]",
+        [("piston.power_W", "piston friction power [W]"),
+         ("piston.leakage_cm3_per_h", "piston oil leakage [cm³/h]")],
+        title="Fig. 7: piston friction power and leakage against μ")
+    bc = results["bearing_clearance"]
+    figs["fig08"] = plots.bearing_orbits(
+        {f"{m}, C = {k}": d for m in MODELS for k, d in _by_point(bc, m).items()},
+        title="Fig. 8: crankshaft orbits for C₁ = C₂")
+    for key, fig, name, sym in (("main_clearance", "fig09", "main_bearing", "C₁"),
+                                ("sub_clearance", "fig10", "sub_bearing", "C₂")):
+        r = results[key]
+        figs[fig] = plots.trend_figure(
+            {m: r.rows(m) for m in MODELS}, f"{name}.clearance", 1e6,
+            f"{name.replace('_', ' ')} clearance {sym} [µm]",
+            [(f"{name}.power_W", f"{name.replace('_', ' ')} friction power [W]"),
+             (f"{name}.leakage_cm3_per_h", f"{name.replace('_', ' ')} side leakage [cm³/h]")],
+            title=f"Fig. {int(fig[3:])}: {name.replace('_', ' ')} power and leakage "
+                  f"against {sym}")
+    figs["fig11"] = plots.bearing_orbits(
+        {f"{m}, μ = {k}": d for m in MODELS for k, d in _by_point(vi, m).items()},
+        title="Fig. 11: crankshaft orbits for μ (C = 11 µm)")
+    ms = results["masses"]
+    figs["fig12"] = plots.bearing_orbits(
+        {f"{m}, mass {k}": d for m in MODELS for k, d in _by_point(ms, m).items()},
+        title="Fig. 12: crankshaft orbits, piston and rod mass and inertia ×0.7, ×1, ×1.3")
+    return figs
+
+
+# --------------------------------------------------------------------------------------
+# Table 2 and the findings
+
+
+def table2(results: dict[str, StudyResult]) -> pd.DataFrame:
+    """Bearing friction power and side leakage, finite vs short, for every study point."""
+    rows = []
+    for key, res in results.items():
+        f = res.field()
+        for model in MODELS:
+            for _, r in res.rows(model).iterrows():
+                rows.append({
+                    "study": key,
+                    "point": _label(r[f], f) if f else "baseline",
+                    "bearing_model": model,
+                    "main_bearing.power_W": r["main_bearing.power_W"],
+                    "main_bearing.leakage_cm3_per_h": r["main_bearing.leakage_cm3_per_h"],
+                    "sub_bearing.power_W": r["sub_bearing.power_W"],
+                    "sub_bearing.leakage_cm3_per_h": r["sub_bearing.leakage_cm3_per_h"],
+                    "converged": bool(r["converged"]),
+                })
+    return pd.DataFrame(rows)
+
+
+# --------------------------------------------------------------------------------------
+# the report
+
+
+def write_report(out_dir: Path, figs: dict, table: pd.DataFrame, found: list[Finding],
+                 quick: bool, results: dict[str, StudyResult]) -> Path:
+    """``report.html``: figures, Table 2 and the findings, side by side with the paper."""
+    n_conv = sum(int(r.table["converged"].fillna(False).astype(bool).sum())
+                 for r in results.values())
+    n_all = sum(len(r.table) for r in results.values())
+    n_failed = sum(int((r.table["status"] != "ok").sum()) for r in results.values())
+    rows = "\n".join(
+        f"<tr><td>{html.escape(f.text)}</td><td>{html.escape(f.ours)}</td>"
+        f"<td class='{'ok' if f.holds else 'no'}'>{'holds' if f.holds else 'does not hold'}"
+        "</td></tr>" for f in found)
+    lost = [f"{key} {r['case_id']} ({r['cycles']} revolutions)"
+            for key, res in results.items() for _, r in res.table.iterrows()
+            if r["status"] == "ok" and not bool(r["converged"])]
+    lost_html = ("<p>Runs that found no attracting periodic orbit within the revolution limit "
+                 "(their last revolution is used above): " + html.escape(", ".join(lost))
+                 + "</p>" if lost else
+                 "<p>Every run reached an attracting periodic orbit (all Floquet multipliers "
+                 "inside the unit circle, listed below).</p>")
+    stab = stability_table(results)
+    n_attract = int(((stab["piston |λ|max"] < 1) & (stab["shaft |λ|max"] < 1)).sum())
+    figs_html = "\n".join(f"<figure><img src='{k}.png' alt='{k}'><figcaption>{k}</figcaption>"
+                          "</figure>" for k in sorted(figs))
+    page = f"""<!doctype html>
+<html lang="en"><head><meta charset="utf-8"><title>crankfilm: Kim &amp; Han (2004) reproduced
+</title><style>
+body {{ font-family: sans-serif; max-width: 1100px; margin: 2em auto; }}
+table {{ border-collapse: collapse; font-size: 0.9em; }}
+td, th {{ border: 1px solid #ccc; padding: 4px 8px; vertical-align: top; }}
+.ok {{ background: #d8f5d0; }} .no {{ background: #f8d4d4; }}
+img {{ max-width: 100%; }}
+</style></head><body>
+<h1>Kim &amp; Han (2004) reproduced with crankfilm</h1>
+<p>{'<b>Quick run</b>: coarse grids and few points; not for conclusions.' if quick else
+    'Full run at the default numerics.'} {n_all} runs, {n_failed} failed, {n_conv} converged
+to the periodic orbit within the revolution limit, {n_attract} on attracting orbits of both
+the piston and the shaft.</p>
+{lost_html}
+<h2>What the paper found, and what we find</h2>
+<table><tr><th>paper</th><th>crankfilm</th><th></th></tr>
+{rows}
+</table>
+<h2>Table 2: bearing friction power and side leakage, finite vs short</h2>
+{table.to_html(index=False, float_format=lambda v: f"{v:.4g}")}
+<h2>Figures</h2>
+{figs_html}
+<h2>Stability of every run: largest Floquet multipliers</h2>
+{stab.to_html(index=False, float_format=lambda v: f"{v:.4f}")}
+</body></html>
+"""
+    path = out_dir / "report.html"
+    path.write_text(page, encoding="utf-8")
+    return path
+
+
+def reproduce(out_dir: str | Path, quick: bool = False, workers: int = 2,
+              progress: Callable[[int, int], None] | None = None) -> dict:
+    """Run every study and write the figures, ``table2.csv`` and ``report.html``."""
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    results = run_studies(out, quick, workers, progress)
+    figs = figures(results)
+    for k, fig in figs.items():
+        fig.savefig(out / f"{k}.png", dpi=110)
+    tab = table2(results)
+    tab.to_csv(out / "table2.csv", index=False)
+    found = findings(results)
+    report = write_report(out, figs, tab, found, quick, results)
+    return {"report": report, "findings": found, "table2": tab,
+            "figures": [out / f"{k}.png" for k in sorted(figs)]}
