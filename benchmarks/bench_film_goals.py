@@ -43,7 +43,7 @@ def main() -> None:
     te = median_ms(lambda: steady.equilibrium(b, omega, mu, 800.0), max(5, n // 4))
     rows.append(("equilibrium under 800 N, 72x24", te, "<= 4 ms"))
     try:
-        from crankfilm.film.reynolds import STEADY_CAVITATION_MODELS
+        from crankfilm.constants import STEADY_CAVITATION_MODELS
     except ImportError:  # a version without JFO (the baseline)
         STEADY_CAVITATION_MODELS = ()
 

@@ -119,11 +119,10 @@ def test_validate_checks_a_case_built_in_code():
 
 def test_numerics_choices_are_the_solvers_choices():
     from crankfilm.config.case import Numerics
-    from crankfilm.film.bearing import MODELS
-    from crankfilm.film.reynolds import CAVITATION_MODELS
+    from crankfilm.constants import BEARING_MODELS, CAVITATION_MODELS
 
     spec = {f.name: f.metadata["check"] for f in fields(Numerics)}
-    assert all(spec["bearing_model"](m) is None for m in MODELS)
+    assert all(spec["bearing_model"](m) is None for m in BEARING_MODELS)
     assert all(spec["cavitation"](m) is None for m in CAVITATION_MODELS)
     assert spec["bearing_model"]("long") and spec["cavitation"]("jfo")
 

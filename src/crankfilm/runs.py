@@ -16,12 +16,12 @@ from dataclasses import dataclass
 import numpy as np
 import xarray as xr
 
+from crankfilm.constants import BEARING_MODELS
 from crankfilm.dynamics import crankshaft as cs
 from crankfilm.dynamics import shaft_orbit as so
 from crankfilm.dynamics.piston import PistonRun, cycle_inputs, params_from_case
 from crankfilm.dynamics.piston_orbit import periodic_piston, piston_run
 from crankfilm.errors import InputError
-from crankfilm.film.bearing import MODELS
 from crankfilm.film.loads import M3S_TO_CM3H
 from crankfilm.results.datasets import PISTON_VARIABLES, case_attributes
 
@@ -68,8 +68,8 @@ def simulate(case, bearing_model: str | None = None,
         ``progress(revolution, residual)`` after every revolution.
     """
     model = bearing_model or case.numerics.bearing_model
-    if model not in MODELS:
-        raise InputError("--bearing-model", model, f"must be one of {', '.join(MODELS)}")
+    if model not in BEARING_MODELS:
+        raise InputError("--bearing-model", model, f"must be one of {', '.join(BEARING_MODELS)}")
     t0 = time.perf_counter()
     num = case.numerics
     pp = params_from_case(case)

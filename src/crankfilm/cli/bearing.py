@@ -129,11 +129,9 @@ def bearing(
     --load) finds the equilibrium under the load and prints its film numbers.
     """
 
-    from crankfilm.film.bearing import MODELS
-    from crankfilm.film.feed import FEEDS
-    from crankfilm.film.reynolds import STEADY_CAVITATION_MODELS
+    from crankfilm.constants import BEARING_MODELS, FEEDS, STEADY_CAVITATION_MODELS
 
-    _choice("model", model, MODELS)
+    _choice("model", model, BEARING_MODELS)
     _choice("cavitation", cavitation, STEADY_CAVITATION_MODELS)
     if cavitation == "jfo" and model != "finite":
         raise InputError("--cavitation", cavitation, "needs --model finite")

@@ -17,13 +17,13 @@ from crankfilm.cli.bearing import (
     check_grid,
     journal_quantities,
 )
+from crankfilm.constants import COLLAPSE_FRACTION
 from crankfilm.errors import InputError
 
 _REQUIRED = ("radius", "length", "clearance", "viscosity", "speed")
 _EXAMPLES = {"radius": "8mm", "length": "19.5mm", "clearance": "11um",
              "viscosity": '"5 mPa*s"', "speed": "3570rpm"}
 #: h_min / C that counts as film collapse (as the case files' default).
-COLLAPSE_FRACTION = 0.02
 
 
 def _choice(name: str, value: str, allowed: tuple[str, ...]) -> str:
@@ -86,16 +86,16 @@ def orbit(
     """
     import numpy as np
 
+    from crankfilm.constants import BEARING_MODELS, CAVITATION_MODELS
     from crankfilm.dynamics.journal import FilmCollapseError
     from crankfilm.dynamics.orbit import read_load_table, solve_orbit
     from crankfilm.errors import SolverError
-    from crankfilm.film.bearing import MODELS, solve_bearing
+    from crankfilm.film.bearing import solve_bearing
     from crankfilm.film.journal import JournalBearing, JournalState
     from crankfilm.film.loads import M3S_TO_CM3H
-    from crankfilm.film.reynolds import CAVITATION_MODELS
     from crankfilm.units import parse_quantity
 
-    _choice("model", model, MODELS)
+    _choice("model", model, BEARING_MODELS)
     _choice("cavitation", cavitation, CAVITATION_MODELS)
     _choice("feed", feed, ("none", "hmax"))
     n_steps = _whole("steps", steps, 36, 100_000)

@@ -30,13 +30,14 @@ def run(
     """
     from crankfilm.cli.bearing import _table
     from crankfilm.cli.progress import cycle_progress
+    from crankfilm.constants import BEARING_MODELS
     from crankfilm.errors import InputError
-    from crankfilm.film.bearing import MODELS
     from crankfilm.results.plots import bearing_orbits, piston_orbits, run_loads
     from crankfilm.runs import simulate
 
-    if bearing_model is not None and bearing_model not in MODELS:
-        raise InputError("--bearing-model", bearing_model, f"must be one of {', '.join(MODELS)}")
+    if bearing_model is not None and bearing_model not in BEARING_MODELS:
+        raise InputError("--bearing-model", bearing_model,
+                         f"must be one of {', '.join(BEARING_MODELS)}")
     from crankfilm.results.diagnose import check_summary, explained
     from crankfilm.results.files import prepare_out_dir, write_atomic
 

@@ -27,8 +27,17 @@ from pathlib import Path
 from typing import Any
 
 from crankfilm.config.quantity import quantity_range
+from crankfilm.constants import (
+    BEARING_GRID,
+    BEARING_MODELS,
+    CAVITATION_MODELS,
+    COLLAPSE_FRACTION,
+    GAS_MODELS,
+    MAX_CLEARANCE_RATIO,
+    PISTON_GRID,
+    STEPS_PER_CYCLE,
+)
 from crankfilm.errors import CaseError, InputError
-from crankfilm.mechanism.gas import MODELS as GAS_MODELS
 from crankfilm.units import parse_quantity
 
 __all__ = [
@@ -54,7 +63,6 @@ __all__ = [
 BASELINE_NAME = "baseline"
 
 #: Largest radial clearance / radius for which thin-film lubrication theory holds.
-MAX_CLEARANCE_RATIO = 0.01
 
 _MISSING = dataclasses.MISSING
 
@@ -271,11 +279,11 @@ class EccentricMass:
 class Numerics:
     """Solver settings (optional in the file; defaults are the baseline's)."""
 
-    bearing_model: str = _choice(("finite", "short"), "journal bearing model", "finite")
-    cavitation: str = _choice(("reynolds", "gumbel"), "cavitation condition", "reynolds")
-    bearing_grid: tuple[int, int] = _grid("journal grid, circumferential x axial", (72, 24))
-    piston_grid: tuple[int, int] = _grid("piston grid, circumferential x axial", (36, 20))
-    steps_per_cycle: int = _int("time steps per revolution", _at_least(36), 360)
+    bearing_model: str = _choice(BEARING_MODELS, "journal bearing model", BEARING_MODELS[0])
+    cavitation: str = _choice(CAVITATION_MODELS, "cavitation condition", CAVITATION_MODELS[0])
+    bearing_grid: tuple[int, int] = _grid("journal grid, circumferential x axial", BEARING_GRID)
+    piston_grid: tuple[int, int] = _grid("piston grid, circumferential x axial", PISTON_GRID)
+    steps_per_cycle: int = _int("time steps per revolution", _at_least(36), STEPS_PER_CYCLE)
     max_cycles: int = _int("most revolutions to find each attracting periodic orbit",
                            _at_least(2), 30)
     orbit_tolerance: float = _num(
@@ -286,7 +294,7 @@ class Numerics:
     collapse_fraction: float = _num(
         "h_min / C that counts as film collapse",
         _between(0.0, 1.0, open_lo=True, open_hi=True),
-        0.02,
+        COLLAPSE_FRACTION,
     )
 
 

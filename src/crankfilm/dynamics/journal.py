@@ -53,13 +53,19 @@ from functools import cached_property
 
 import numpy as np
 
+from crankfilm.constants import (
+    BEARING_MODELS,
+    CAVITATION_MODELS,
+    COLLAPSE_FRACTION,
+    DYNAMIC_FEEDS,
+    SCHEMES,
+    STIFFNESS_MODELS,
+)
 from crankfilm.errors import InputError, SolverError
-from crankfilm.film.bearing import MODELS, BearingFilm, solve_bearing
+from crankfilm.film.bearing import BearingFilm, solve_bearing
 from crankfilm.film.journal import Grid, JournalBearing, JournalState
-from crankfilm.film.reynolds import CAVITATION_MODELS, FilmSolution
+from crankfilm.film.reynolds import FilmSolution
 
-SCHEMES = ("bdf2", "euler")
-STIFFNESS_MODELS = ("rotating", "none")
 #: Consecutive Newton steps that must be cut short at the collapse threshold before the
 #: step counts as a film collapse (each cut halves the remaining gap to the threshold).
 _MAX_CUTS = 8
@@ -122,7 +128,7 @@ class FilmOptions:
     cavitation: str = "reynolds"
     feed: str = "none"
     grid: Grid = field(default_factory=Grid)
-    collapse_fraction: float = 0.02
+    collapse_fraction: float = COLLAPSE_FRACTION
     newton_tol: float = 1e-5
     max_newton: int = 30
     stiffness: str = "rotating"
@@ -131,8 +137,8 @@ class FilmOptions:
     def __post_init__(self) -> None:
         if not np.isfinite(self.viscosity) or self.viscosity <= 0.0:
             raise InputError("viscosity", self.viscosity, "must be positive")
-        for name, allowed in (("model", MODELS), ("cavitation", CAVITATION_MODELS),
-                              ("feed", ("none", "hmax")), ("stiffness", STIFFNESS_MODELS),
+        for name, allowed in (("model", BEARING_MODELS), ("cavitation", CAVITATION_MODELS),
+                              ("feed", DYNAMIC_FEEDS), ("stiffness", STIFFNESS_MODELS),
                               ("scheme", SCHEMES)):
             if getattr(self, name) not in allowed:
                 raise InputError(name, getattr(self, name), f"must be one of {', '.join(allowed)}")

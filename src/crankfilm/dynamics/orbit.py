@@ -21,6 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
+from crankfilm.constants import COLLAPSE_FRACTION
 from crankfilm.dynamics.journal import (
     BodyState,
     FilmBody,
@@ -184,7 +185,8 @@ def solve_orbit(bearing: JournalBearing, omega: float, viscosity: float,
                 load: Callable[[np.ndarray], np.ndarray], model: str = "finite",
                 cavitation: str = "reynolds", feed: str = "none", grid: Grid | None = None,
                 steps: int = 360, mass: float = 0.0, tol: float = 1e-3, max_cycles: int = 30,
-                collapse_fraction: float = 0.02, scheme: str = "bdf2", newton_tol: float = 1e-5,
+                collapse_fraction: float = COLLAPSE_FRACTION, scheme: str = "bdf2",
+                newton_tol: float = 1e-5,
                 on_cycle: Callable[[int, float], None] | None = None,
                 accelerate: bool = True) -> OrbitResult:
     """March the journal, from concentric at rest, to its periodic orbit.

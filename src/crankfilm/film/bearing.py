@@ -3,19 +3,16 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
-from typing import Literal
 
 import numpy as np
 
+from crankfilm.constants import BEARING_MODELS, BearingModel
 from crankfilm.errors import InputError
 from crankfilm.film import reynolds
 from crankfilm.film.journal import Grid, JournalBearing, JournalState, journal_problem
 from crankfilm.film.loads import BearingLoads, bearing_loads
 from crankfilm.film.reynolds import FilmSolution
 from crankfilm.film.short_bearing import solve_short
-
-BearingModel = Literal["finite", "short"]
-MODELS = ("finite", "short")
 
 
 @dataclass(frozen=True)
@@ -69,8 +66,8 @@ def solve_bearing(
     sor_tol
         Convergence tolerance of the SOR reference (relative change per sweep).
     """
-    if model not in MODELS:
-        raise InputError("model", model, f"must be one of {', '.join(MODELS)}")
+    if model not in BEARING_MODELS:
+        raise InputError("model", model, f"must be one of {', '.join(BEARING_MODELS)}")
     if not viscosity > 0.0:
         raise InputError("viscosity", viscosity, "must be positive")
     if cavitation == "jfo":

@@ -16,9 +16,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from crankfilm.constants import FEEDS
 from crankfilm.errors import InputError
-
-FEEDS = ("none", "hmax", "groove")
 
 
 @dataclass(frozen=True)

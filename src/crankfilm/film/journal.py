@@ -14,6 +14,7 @@ from functools import cached_property, lru_cache
 
 import numpy as np
 
+from crankfilm.constants import BEARING_GRID, MAX_CLEARANCE_RATIO
 from crankfilm.errors import InputError
 from crankfilm.film.reynolds import FilmProblem
 
@@ -44,9 +45,9 @@ class JournalBearing:
             v = getattr(self, name)
             if not np.isfinite(v) or v <= 0.0:
                 raise InputError(name, v, "must be a positive length")
-        if self.clearance >= 0.1 * self.radius:
+        if self.clearance > MAX_CLEARANCE_RATIO * self.radius:
             raise InputError("clearance", self.clearance,
-                             f"must be small against the radius (< {0.1 * self.radius:g} m)")
+                             f"must be small against the radius (C/R <= {MAX_CLEARANCE_RATIO:g})")
 
 
 @dataclass(frozen=True)
@@ -61,8 +62,8 @@ class Grid:
         Axial intervals (≥ 2); nodes ``j = 0 .. n_axial``, the two edges prescribed.
     """
 
-    n_theta: int = 72
-    n_axial: int = 24
+    n_theta: int = BEARING_GRID[0]
+    n_axial: int = BEARING_GRID[1]
 
     def __post_init__(self) -> None:
         if self.n_theta < 8 or self.n_theta % 2:

@@ -24,15 +24,13 @@ from typing import Literal
 
 import numpy as np
 
+from crankfilm.constants import CAVITATION_MODELS
 from crankfilm.errors import InputError, SolverError
 from crankfilm.film import _kernels
 
 Cavitation = Literal["reynolds", "gumbel"]
 Method = Literal["direct", "sor"]
-CAVITATION_MODELS = ("reynolds", "gumbel")
-#: Models of the steady bearing calculator: these and the mass-conserving one
-#: (:mod:`crankfilm.film.jfo`; in the dynamics it needs the film fraction as state).
-STEADY_CAVITATION_MODELS = (*CAVITATION_MODELS, "jfo")
+
 METHODS = ("direct", "sor")
 
 

@@ -20,6 +20,7 @@ from functools import lru_cache
 
 import numpy as np
 
+from crankfilm.constants import COLLAPSE_FRACTION
 from crankfilm.errors import SolverError
 from crankfilm.film import reynolds
 from crankfilm.film.journal import Grid
@@ -61,7 +62,7 @@ class PistonParams:
     omega: float
     grid: Grid
     cavitation: str = "reynolds"
-    collapse_fraction: float = 0.02
+    collapse_fraction: float = COLLAPSE_FRACTION
 
     @property
     def mass_matrix(self) -> np.ndarray:

@@ -23,6 +23,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from crankfilm.constants import GAS_MODELS
 from crankfilm.errors import InputError
 from crankfilm.mechanism import kinematics
 
@@ -30,14 +31,12 @@ if TYPE_CHECKING:
     from crankfilm.config.case import Case
 
 __all__ = [
-    "MODELS",
     "CylinderPressure",
     "cylinder_pressure",
     "indicated_work",
     "read_pressure_table",
 ]
 
-MODELS = ("polytropic", "real-gas", "table")
 
 #: Points of the tabulated isentrope; the log–log spline through them reproduces
 #: CoolProp's isentrope to ~1e-10 relative in pressure.
@@ -231,7 +230,7 @@ def cylinder_pressure(case: Case) -> CylinderPressure:
 
         x_d, n_eff = np.nan, None
     else:
-        raise InputError("gas.model", gas.model, f"must be one of {', '.join(MODELS)}")
+        raise InputError("gas.model", gas.model, f"must be one of {', '.join(GAS_MODELS)}")
     return CylinderPressure(
         model=gas.model,
         area=area,

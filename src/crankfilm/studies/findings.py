@@ -14,10 +14,11 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
+from crankfilm.constants import BEARING_MODELS
+
 if TYPE_CHECKING:
     from crankfilm.studies.reproduce import StudyResult
 
-MODELS = ["finite", "short"]
 
 
 @dataclass(frozen=True)
@@ -120,7 +121,7 @@ def _bearing_findings(results: dict[str, StudyResult]) -> list[Finding]:
     out: list[Finding] = []
     bearings = ("main_bearing", "sub_bearing")
     bc = results["bearing_clearance"]
-    for model in MODELS:
+    for model in BEARING_MODELS:
         r = bc.rows(model)
         c = r["main_bearing.clearance"].to_numpy() * 1e6
         size = [[_orbit_size(bc.dataset(cid), b) * C for cid, C in zip(
@@ -136,7 +137,7 @@ def _bearing_findings(results: dict[str, StudyResult]) -> list[Finding]:
             f"leakage {_fmt(lk[0], 'cm³/h')}; sub orbit {_fmt(size[1], 'µm')}, power "
             f"{_fmt(pw[1], 'W')}, leakage {_fmt(lk[1], 'cm³/h')}", holds))
     vres = results["viscosity"]
-    for model in MODELS:
+    for model in BEARING_MODELS:
         r = vres.rows(model)
         size = [[_orbit_size(vres.dataset(cid), b) for cid in r["case_id"]] for b in bearings]
         pw = [r[f"{b}.power_W"].to_numpy() for b in bearings]
@@ -180,7 +181,7 @@ def _mass_findings(results: dict[str, StudyResult]) -> list[Finding]:
     out.append(Finding("Lighter piston and rod: the piston orbit is calmer.",
                        f"piston swing at mass ×0.7, ×1, ×1.3: {_fmt(swing, 'µm')}",
                        _monotone(swing, 1)))
-    for model in MODELS:
+    for model in BEARING_MODELS:
         r = ms.rows(model)
         for b in bearings:
             size = [_orbit_size(ms.dataset(c), b) for c in r["case_id"]]

@@ -19,8 +19,9 @@ from pathlib import Path
 import pandas as pd
 import xarray as xr
 
+from crankfilm.constants import BEARING_MODELS
 from crankfilm.results import plots
-from crankfilm.studies.findings import MODELS, Finding, findings, stability_table
+from crankfilm.studies.findings import Finding, findings, stability_table
 from crankfilm.studies.sweeps import NETCDF_LOCK, SweepSpec, parse_sweep, run_sweep
 
 #: Coarse numerics of ``--quick`` (a report in a few minutes, not for conclusions).
@@ -70,7 +71,7 @@ def studies(quick: bool = False) -> list[Study]:
 
 
 def _spec(study: Study, quick: bool) -> SweepSpec:
-    raw = {"base": "baseline", "bearing_models": MODELS, "vary": study.vary}
+    raw = {"base": "baseline", "bearing_models": BEARING_MODELS, "vary": study.vary}
     if study.vary_together:
         raw["vary_together"] = study.vary_together
     if quick:
@@ -179,36 +180,37 @@ def figures(results: dict[str, StudyResult]) -> dict[str, object]:
     figs["fig05"] = plots.piston_orbit_comparison(
         _by_point(pc, "finite"), title="Fig. 5: piston orbits for C_p (converged cycle)")
     figs["fig06"] = plots.trend_figure(
-        {m: pc.rows(m) for m in MODELS}, "piston.clearance", 1e6, "piston clearance C_p [µm]",
+        {m: pc.rows(m) for m in BEARING_MODELS}, "piston.clearance", 1e6,
+        "piston clearance C_p [µm]",
         [("piston.power_W", "piston friction power [W]"),
          ("piston.leakage_cm3_per_h", "piston oil leakage [cm³/h]")],
         title="Fig. 6: piston friction power and leakage against C_p")
     vi = results["viscosity"]
     figs["fig07"] = plots.trend_figure(
-        {m: vi.rows(m) for m in MODELS}, "oil.viscosity", 1e3, "oil viscosity μ [mPa·s]",
+        {m: vi.rows(m) for m in BEARING_MODELS}, "oil.viscosity", 1e3, "oil viscosity μ [mPa·s]",
         [("piston.power_W", "piston friction power [W]"),
          ("piston.leakage_cm3_per_h", "piston oil leakage [cm³/h]")],
         title="Fig. 7: piston friction power and leakage against μ")
     bc = results["bearing_clearance"]
     figs["fig08"] = plots.bearing_orbits(
-        {f"{m}, C = {k}": d for m in MODELS for k, d in _by_point(bc, m).items()},
+        {f"{m}, C = {k}": d for m in BEARING_MODELS for k, d in _by_point(bc, m).items()},
         title="Fig. 8: crankshaft orbits for C₁ = C₂")
     for key, fig, name, sym in (("main_clearance", "fig09", "main_bearing", "C₁"),
                                 ("sub_clearance", "fig10", "sub_bearing", "C₂")):
         r = results[key]
         figs[fig] = plots.trend_figure(
-            {m: r.rows(m) for m in MODELS}, f"{name}.clearance", 1e6,
+            {m: r.rows(m) for m in BEARING_MODELS}, f"{name}.clearance", 1e6,
             f"{name.replace('_', ' ')} clearance {sym} [µm]",
             [(f"{name}.power_W", f"{name.replace('_', ' ')} friction power [W]"),
              (f"{name}.leakage_cm3_per_h", f"{name.replace('_', ' ')} side leakage [cm³/h]")],
             title=f"Fig. {int(fig[3:])}: {name.replace('_', ' ')} power and leakage "
                   f"against {sym}")
     figs["fig11"] = plots.bearing_orbits(
-        {f"{m}, μ = {k}": d for m in MODELS for k, d in _by_point(vi, m).items()},
+        {f"{m}, μ = {k}": d for m in BEARING_MODELS for k, d in _by_point(vi, m).items()},
         title="Fig. 11: crankshaft orbits for μ (C = 11 µm)")
     ms = results["masses"]
     figs["fig12"] = plots.bearing_orbits(
-        {f"{m}, mass {k}": d for m in MODELS for k, d in _by_point(ms, m).items()},
+        {f"{m}, mass {k}": d for m in BEARING_MODELS for k, d in _by_point(ms, m).items()},
         title="Fig. 12: crankshaft orbits, piston and rod mass and inertia ×0.7, ×1, ×1.3")
     return figs
 
@@ -222,7 +224,7 @@ def table2(results: dict[str, StudyResult]) -> pd.DataFrame:
     rows = []
     for key, res in results.items():
         f = res.field()
-        for model in MODELS:
+        for model in BEARING_MODELS:
             for _, r in res.rows(model).iterrows():
                 rows.append({
                     "study": key,

@@ -92,6 +92,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from crankfilm.config.case import BASELINE_NAME, SECTIONS, Case, load_case
+from crankfilm.constants import BEARING_MODELS
 from crankfilm.errors import CaseError, CrankfilmError, InputError
 from crankfilm.results.files import write_atomic
 
@@ -117,7 +118,6 @@ __all__ = [
 ]
 
 #: Bearing models a sweep may name (the choices of ``numerics.bearing_model``).
-BEARING_MODELS: tuple[str, ...] = ("finite", "short")
 
 #: Summary numbers every job returns, flattened with dots, in the order of ``sweep.csv``.
 SUMMARY_COLUMNS: tuple[str, ...] = (

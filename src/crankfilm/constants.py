@@ -1,0 +1,49 @@
+"""Option vocabularies and defaults, each written once.
+
+A leaf module: it imports nothing from crankfilm. The case schema, the solvers, the
+sweeps and the command line all take their choices and defaults from here.
+"""
+
+from __future__ import annotations
+
+from typing import Literal
+
+#: Journal-bearing film models: the 2-D finite Reynolds film, or the short-bearing
+#: (Ocvirk) approximation.
+BEARING_MODELS: tuple[str, ...] = ("finite", "short")
+BearingModel = Literal["finite", "short"]
+
+#: Cavitation conditions of the time-dependent films: the Reynolds (Swift–Stieber)
+#: condition p ≥ 0, or the Gümbel (half-Sommerfeld) one.
+CAVITATION_MODELS: tuple[str, ...] = ("reynolds", "gumbel")
+#: Steady films also take the mass-conserving JFO condition (the dynamics need the film
+#: fraction as state, which they do not carry yet).
+STEADY_CAVITATION_MODELS: tuple[str, ...] = (*CAVITATION_MODELS, "jfo")
+
+#: Oil feeds of a journal film: none, a supply line at the largest film, or an axial
+#: groove fixed in the bearing.
+FEEDS: tuple[str, ...] = ("none", "hmax", "groove")
+#: The feeds the dynamics take (a groove moves with the bearing, not the load line).
+DYNAMIC_FEEDS: tuple[str, ...] = ("none", "hmax")
+
+#: Cylinder-pressure models: polytropic compression and expansion, real gas along the
+#: isentrope (CoolProp), or a measured p–φ table.
+GAS_MODELS: tuple[str, ...] = ("polytropic", "real-gas", "table")
+
+#: Time-integration schemes of the journal dynamics.
+SCHEMES: tuple[str, ...] = ("bdf2", "euler")
+#: Journal-film stiffness used by the step predictor: from the rotating film, or none.
+STIFFNESS_MODELS: tuple[str, ...] = ("rotating", "none")
+
+#: h_min / C at or below which a film counts as collapsed (metal contact) [-].
+COLLAPSE_FRACTION: float = 0.02
+
+#: Default journal-film grid: circumferential nodes x axial intervals.
+BEARING_GRID: tuple[int, int] = (72, 24)
+#: Default piston skirt-film grid: circumferential nodes x axial intervals.
+PISTON_GRID: tuple[int, int] = (36, 20)
+#: Default time steps per revolution.
+STEPS_PER_CYCLE: int = 360
+
+#: Largest radial clearance of any film, as a fraction of its radius: C / R ≤ this [-].
+MAX_CLEARANCE_RATIO: float = 0.01
