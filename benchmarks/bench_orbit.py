@@ -18,8 +18,8 @@ import time
 
 import numpy as np
 
+from crankfilm import adapters
 from crankfilm.config.case import load_case
-from crankfilm.dynamics import crankshaft as cs
 from crankfilm.dynamics.orbit import LoadTable, solve_orbit
 from crankfilm.film.journal import Grid, JournalBearing
 
@@ -29,8 +29,8 @@ def representative_table() -> LoadTable:
     case = load_case()
     deg = np.arange(360.0)
     phi = np.radians(deg)
-    par = cs.from_case(case)
-    load = cs.case_pin_force(case)(phi) + np.array([par.unbalance_load(p)[:2] for p in phi])
+    par = adapters.shaft_params(case)
+    load = adapters.pin_force(case)(phi) + np.array([par.unbalance_load(p)[:2] for p in phi])
     return LoadTable(deg, load)
 
 

@@ -26,8 +26,9 @@ def main() -> None:
         r = subprocess.run(cmd, check=True, capture_output=True, text=True)
         walls.append(time.perf_counter() - t)
         out = json.loads(r.stdout)
+    from crankfilm import adapters
     from crankfilm.config.case import load_case
-    from crankfilm.dynamics.piston import run_piston
+    from crankfilm.runs import run_piston
 
     case = load_case(None, [])
     runs = []
@@ -35,11 +36,10 @@ def main() -> None:
         t = time.perf_counter()
         run = run_piston(case)
         runs.append(time.perf_counter() - t)
-    from crankfilm.dynamics.piston import cycle_inputs, params_from_case
-    from crankfilm.dynamics.piston_orbit import coarse_level, periodic_piston
+        from crankfilm.dynamics.piston_orbit import coarse_level, periodic_piston
 
-    level = coarse_level(params_from_case(case),
-                         cycle_inputs(case, case.numerics.steps_per_cycle))
+    level = coarse_level(adapters.piston_params(case),
+                         adapters.cycle_inputs(case, case.numerics.steps_per_cycle))
     coarse = []
     for _ in range(args.repeat if level else 0):
         t = time.perf_counter()

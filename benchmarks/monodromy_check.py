@@ -10,10 +10,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from crankfilm import adapters
 from crankfilm.config.case import load_case
 from crankfilm.dynamics import crankshaft as cs
 from crankfilm.dynamics import shaft_orbit as so
-from crankfilm.dynamics.piston import cycle_inputs, params_from_case
 from crankfilm.dynamics.piston_orbit import piston_cycle_map
 from crankfilm.film.journal import Grid
 
@@ -25,16 +25,16 @@ def _fd(cycle, x0, h):
 
 def main() -> None:
     case = load_case(None, ["numerics.piston_grid=24x10", "numerics.steps_per_cycle=180"])
-    cycle = piston_cycle_map(params_from_case(case), cycle_inputs(case, 180))
+    cycle = piston_cycle_map(adapters.piston_params(case), adapters.cycle_inputs(case, 180))
     x0 = np.array([0.3, 0.1, 0.0, 0.0])
     m = cycle(x0, True).monodromy
     err = np.abs(m - _fd(cycle, x0, 1e-5)).max() / np.abs(m).max()
     print(f"piston (24x10, 180 steps): {err:.2e} of the largest entry")
     base = load_case()
     n = 90
-    pins = cs.case_pin_force(base)(2 * np.pi * np.arange(1, n + 1) / n)
+    pins = adapters.pin_force(base)(2 * np.pi * np.arange(1, n + 1) / n)
     for model in ("finite", "short"):
-        par = cs.from_case(base, model=model, grid=Grid(36, 12), newton_tol=1e-10)
+        par = adapters.shaft_params(base, model=model, grid=Grid(36, 12), newton_tol=1e-10)
         def one(carry, tangent, par=par):
             return cs.shaft_cycle(par, pins, carry, tangent)
 

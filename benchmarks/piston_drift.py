@@ -11,8 +11,9 @@ import argparse
 
 import numpy as np
 
+from crankfilm import adapters
 from crankfilm.config.case import load_case
-from crankfilm.dynamics.piston import PistonState, cycle_inputs, params_from_case, piston_cycle
+from crankfilm.dynamics.piston import PistonState, piston_cycle
 
 
 def main() -> None:
@@ -22,8 +23,8 @@ def main() -> None:
     args = ap.parse_args()
     case = load_case(None, ["numerics.piston_grid=24x10", "numerics.steps_per_cycle=180",
                             *args.sets])
-    par = params_from_case(case)
-    inputs = cycle_inputs(case, case.numerics.steps_per_cycle)
+    par = adapters.piston_params(case)
+    inputs = adapters.cycle_inputs(case, case.numerics.steps_per_cycle)
     state, prev = (PistonState.at_rest(), None), None
     for c in range(1, args.cycles + 1):
         state, orbit, out = piston_cycle(par, inputs, *state)

@@ -16,14 +16,10 @@ import time
 
 import numpy as np
 
+from crankfilm import adapters
 from crankfilm.config.case import load_case
-from crankfilm.dynamics.piston import (
-    PistonState,
-    cycle_inputs,
-    params_from_case,
-    piston_cycle,
-    run_piston,
-)
+from crankfilm.dynamics.piston import PistonState, piston_cycle
+from crankfilm.runs import run_piston
 
 
 def main() -> None:
@@ -35,8 +31,8 @@ def main() -> None:
     t0 = time.perf_counter()
     run = run_piston(case)
     t_shoot = time.perf_counter() - t0
-    par = params_from_case(case)
-    inputs = cycle_inputs(case, case.numerics.steps_per_cycle)
+    par = adapters.piston_params(case)
+    inputs = adapters.cycle_inputs(case, case.numerics.steps_per_cycle)
     carry, prev, changes = (PistonState.at_rest(), None), None, []
     t0 = time.perf_counter()
     for c in range(1, args.max_cycles + 1):  # noqa: B007 (c is reported)

@@ -12,9 +12,9 @@ import time
 
 from crankfilm.config import limits
 from crankfilm.config.case import load_case
-from crankfilm.dynamics.piston import run_piston
 from crankfilm.film.bearing import solve_bearing
 from crankfilm.film.journal import Grid, JournalBearing, JournalState
+from crankfilm.runs import run_piston
 
 
 def piston_step(grid: str, steps: int = 90, cycles: int = 2) -> float:

@@ -10,9 +10,9 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
+from crankfilm import adapters
 from crankfilm.cli import app, main
 from crankfilm.config.case import load_case
-from crankfilm.mechanism.gas import cylinder_pressure
 from crankfilm.mechanism.loads import mechanism_loads
 
 runner = CliRunner()
@@ -31,8 +31,8 @@ def test_loads_writes_one_row_per_degree_of_the_mechanism_loads(tmp_path):
     # The file holds the model's numbers (10 significant digits).
     case = load_case(None)
     phi = np.radians(data[:, 0])
-    p = cylinder_pressure(case).p(phi)
-    f = mechanism_loads(phi, p, case)
+    p = adapters.cylinder_pressure(case).p(phi)
+    f = mechanism_loads(phi, p, adapters.mechanism(case))
     np.testing.assert_allclose(data[:, 1:], np.column_stack([p, f.T_x, f.T_y, f.S_x, f.S_y]),
                                rtol=1e-9, atol=1e-9)
     png = (tmp_path / "o" / "loads.png").read_bytes()

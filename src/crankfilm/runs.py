@@ -16,16 +16,16 @@ from dataclasses import dataclass
 import numpy as np
 import xarray as xr
 
+from crankfilm import adapters
 from crankfilm.constants import BEARING_MODELS
-from crankfilm.dynamics import crankshaft as cs
 from crankfilm.dynamics import shaft_orbit as so
-from crankfilm.dynamics.piston import PistonRun, cycle_inputs, params_from_case
+from crankfilm.dynamics.piston import PistonRun
 from crankfilm.dynamics.piston_orbit import periodic_piston, piston_run
 from crankfilm.errors import InputError
 from crankfilm.film.loads import M3S_TO_CM3H
 from crankfilm.results.datasets import PISTON_VARIABLES, case_attributes
 
-#: Bearing names in the outputs, in the order of ``crankshaft.from_case``.
+#: Bearing names in the outputs, in the order of :func:`crankfilm.adapters.shaft_params`.
 BEARINGS = ("main_bearing", "sub_bearing")
 
 
@@ -72,9 +72,9 @@ def simulate(case, bearing_model: str | None = None,
         raise InputError("--bearing-model", model, f"must be one of {', '.join(BEARING_MODELS)}")
     t0 = time.perf_counter()
     num = case.numerics
-    pp = params_from_case(case)
-    sp = cs.from_case(case, model=model)
-    inputs = cycle_inputs(case, num.steps_per_cycle)
+    pp = adapters.piston_params(case)
+    sp = adapters.shaft_params(case, model=model)
+    inputs = adapters.cycle_inputs(case, num.steps_per_cycle)
     p_result, p_revs = periodic_piston(pp, inputs, num.orbit_tolerance, num.max_cycles,
                                        progress)
     piston = piston_run(pp, inputs, p_result, p_revs)
@@ -91,6 +91,22 @@ def simulate(case, bearing_model: str | None = None,
     summary = _summary(case, model, piston, shaft, wall)
     ds = _dataset(case, model, inputs.phi, piston, shaft, summary)
     return Simulation(summary, ds, piston, shaft)
+
+
+def run_piston(case, progress: Callable[[int, float], None] | None = None) -> PistonRun:
+    """The piston alone on the mechanism of ``case``, on its attracting periodic orbit.
+
+    Parameters
+    ----------
+    case : crankfilm.config.case.Case
+    progress : callable, optional
+        ``progress(revolution, residual)`` after each revolution.
+    """
+    par = adapters.piston_params(case)
+    n = case.numerics
+    inputs = adapters.cycle_inputs(case, n.steps_per_cycle)
+    result, revs = periodic_piston(par, inputs, n.orbit_tolerance, n.max_cycles, progress)
+    return piston_run(par, inputs, result, revs)
 
 
 def run_case(case, bearing_model: str | None = None) -> tuple[dict, xr.Dataset]:

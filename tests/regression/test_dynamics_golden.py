@@ -12,8 +12,8 @@ from pathlib import Path
 
 import numpy as np
 
+from crankfilm import adapters
 from crankfilm.config.case import load_case
-from crankfilm.dynamics import crankshaft as cs
 from crankfilm.dynamics import shaft_orbit as so
 from crankfilm.dynamics.orbit import LoadTable, solve_orbit
 from crankfilm.film.journal import Grid, JournalBearing
@@ -35,7 +35,8 @@ def _compute() -> dict:
                                  "x_over_C": (r.position[::9, 0] / 11e-6).tolist(),
                                  "y_over_C": (r.position[::9, 1] / 11e-6).tolist()}
     case = load_case()
-    run = so.run_crankshaft(cs.from_case(case, grid=GRID), cs.case_pin_force(case), steps=90)
+    run = so.run_crankshaft(adapters.shaft_params(case, grid=GRID), adapters.pin_force(case),
+                            steps=90)
     cyc = run.cycle
     centre = cyc.eccentricity[:, :, 0, :]
     out["crankshaft-finite"] = {

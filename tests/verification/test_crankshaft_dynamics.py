@@ -7,6 +7,7 @@ import dataclasses
 import numpy as np
 import pytest
 
+from crankfilm import adapters
 from crankfilm.config.case import load_case
 from crankfilm.dynamics import crankshaft as cs
 from crankfilm.dynamics import shaft_orbit as so
@@ -80,7 +81,7 @@ def test_pin_force_above_the_centre_of_mass_accelerates_and_tilts_the_free_shaft
 
 
 def test_eccentric_mass_load_rotates_with_the_crank(baseline):
-    par = cs.from_case(baseline, grid=GRID)
+    par = adapters.shaft_params(baseline, grid=GRID)
     par = dataclasses.replace(par, unbalances=(cs.Unbalance("w", 2e-4, np.radians(30), 0.05),))
     w2 = 2e-4 * par.omega**2
     for phi in (0.0, 1.0, 4.0):
@@ -102,7 +103,8 @@ def test_balanced_shaft_without_pin_load_stays_centred_on_a_whirl_unstable_orbit
     An unloaded rigid rotor in plain journal bearings is past its whirl threshold, so the
     concentric orbit has a multiplier outside the unit circle: the solver must say so.
     """
-    par = dataclasses.replace(cs.from_case(baseline, grid=GRID), unbalances=_three_masses(0.010))
+    par = dataclasses.replace(adapters.shaft_params(baseline, grid=GRID),
+                              unbalances=_three_masses(0.010))
     pins = np.zeros((72, 2))
     carry, orbit, cyc, mono = cs.shaft_cycle(par, pins, (cs.at_rest(par), None), tangent=True)
     assert np.abs(cyc.eccentricity).max() < 1e-12
@@ -117,8 +119,9 @@ def test_balanced_shaft_without_pin_load_stays_centred_on_a_whirl_unstable_orbit
 
 @pytest.fixture(scope="module")
 def periodic_runs(baseline):
-    pin = cs.case_pin_force(baseline)
-    return {m: so.run_crankshaft(cs.from_case(baseline, model=m, grid=GRID), pin, steps=STEPS)
+    pin = adapters.pin_force(baseline)
+    return {m: so.run_crankshaft(adapters.shaft_params(baseline, model=m, grid=GRID), pin,
+                                 steps=STEPS)
             for m in ("finite", "short")}
 
 
@@ -162,7 +165,7 @@ def test_newton_needs_few_iterations_per_step_on_the_crankshaft(periodic_runs):
 
 
 def test_film_collapse_names_the_bearing_the_crank_angle_and_h_min(baseline):
-    par = cs.from_case(baseline, grid=GRID)
+    par = adapters.shaft_params(baseline, grid=GRID)
     with pytest.raises(cs.FilmCollapseError,
                        match=r"^(main|sub) bearing: film collapse at crank angle [0-9.]+ deg: "
                              r"h_min = [0-9.e-]+ um <= 0\.22 um"):

@@ -10,8 +10,9 @@ import CoolProp.CoolProp as CP
 import numpy as np
 import pytest
 
+from crankfilm import adapters
 from crankfilm.config.case import load_case
-from crankfilm.mechanism.gas import cylinder_pressure, indicated_work
+from crankfilm.mechanism.gas import indicated_work
 
 BASE = load_case(None)
 REAL = load_case(None, ["gas.model=real-gas"])
@@ -21,7 +22,7 @@ PHI = np.linspace(0, 2 * np.pi, 3601)
 
 @pytest.mark.parametrize("case", [BASE, REAL], ids=["polytropic", "real-gas"])
 def test_pv_loop_closes_and_stays_between_suction_and_discharge(case):
-    pr = cylinder_pressure(case)
+    pr = adapters.cylinder_pressure(case)
     p, v = pr.p(PHI), pr.volume(PHI)
     assert p[0] == pytest.approx(p[-1], rel=1e-12) and v[0] == pytest.approx(v[-1], rel=1e-12)
     assert p.min() == pytest.approx(P_S, rel=1e-9) and p.max() == pytest.approx(P_D, rel=1e-9)
@@ -36,7 +37,7 @@ def test_pv_loop_closes_and_stays_between_suction_and_discharge(case):
 
 
 def test_polytropic_indicated_work_matches_closed_form():
-    pr = cylinder_pressure(BASE)
+    pr = adapters.cylinder_pressure(BASE)
     n = BASE.gas.polytropic_exponent
     v_re = pr.clearance_volume * (P_D / P_S) ** (1 / n)  # end of re-expansion
     closed = n / (n - 1) * P_S * (pr.max_volume - v_re) * ((P_D / P_S) ** ((n - 1) / n) - 1)
@@ -44,7 +45,7 @@ def test_polytropic_indicated_work_matches_closed_form():
 
 
 def test_polytropic_curve_obeys_pv_to_the_n_on_compression():
-    pr = cylinder_pressure(BASE)
+    pr = adapters.cylinder_pressure(BASE)
     phi = np.radians(np.linspace(200, 300, 50))  # compression, valves closed
     p, v = pr.p(phi), pr.volume(phi)
     assert np.all((p > P_S) & (p < P_D))
@@ -53,7 +54,7 @@ def test_polytropic_curve_obeys_pv_to_the_n_on_compression():
 
 
 def test_real_gas_isentrope_holds_coolprop_entropy_constant():
-    pr = cylinder_pressure(REAL)
+    pr = adapters.cylinder_pressure(REAL)
     fluid, t_s = REAL.gas.refrigerant, REAL.gas.suction_temperature
     s_1 = CP.PropsSI("S", "P", P_S, "T", t_s, fluid)
     rho_s = CP.PropsSI("D", "P", P_S, "T", t_s, fluid)
@@ -73,7 +74,7 @@ def test_real_gas_isentrope_holds_coolprop_entropy_constant():
 
 
 def test_polytropic_with_the_effective_exponent_lands_near_the_real_gas_curve():
-    real = cylinder_pressure(REAL)
+    real = adapters.cylinder_pressure(REAL)
     n_eff = real.effective_exponent
     # A mean of the local isentropic exponent −(v/p)(∂p/∂v)_s between its end states.
     fluid, t_s = REAL.gas.refrigerant, REAL.gas.suction_temperature
@@ -81,12 +82,13 @@ def test_polytropic_with_the_effective_exponent_lands_near_the_real_gas_curve():
     k_s = CP.PropsSI("isentropic_expansion_coefficient", "P", P_S, "T", t_s, fluid)
     k_d = CP.PropsSI("isentropic_expansion_coefficient", "P", P_D, "S", s_1, fluid)
     assert min(k_s, k_d) < n_eff < max(k_s, k_d)
-    poly = cylinder_pressure(replace(BASE, gas=replace(BASE.gas, polytropic_exponent=n_eff)))
+    poly = adapters.cylinder_pressure(
+        replace(BASE, gas=replace(BASE.gas, polytropic_exponent=n_eff)))
     gap = np.max(np.abs(poly.p(PHI) - real.p(PHI))) / P_D
     assert gap < 0.015
     assert indicated_work(poly) == pytest.approx(indicated_work(real), rel=0.02)
     # The baseline's n = 1.10 is a different curve: the test can tell them apart.
-    assert np.max(np.abs(cylinder_pressure(BASE).p(PHI) - real.p(PHI))) / P_D > 2 * gap
+    assert np.max(np.abs(adapters.cylinder_pressure(BASE).p(PHI) - real.p(PHI))) / P_D > 2 * gap
 
 
 def _write_table(path, deg, p):
@@ -100,7 +102,7 @@ def test_table_model_is_periodic_and_passes_through_the_data(tmp_path):
     p_tab = P_S + (P_D - P_S) * rng.random(deg.size)
     _write_table(tmp_path / "p.csv", deg[::-1], p_tab[::-1])  # order does not matter
     case = load_case(None, ["gas.model=table", f"gas.table={tmp_path / 'p.csv'}"])
-    pr = cylinder_pressure(case)
+    pr = adapters.cylinder_pressure(case)
     phi = np.radians(deg)
     np.testing.assert_allclose(pr.p(phi), p_tab, rtol=1e-12)
     any_phi = np.linspace(-7.0, 7.0, 1001)
@@ -112,9 +114,9 @@ def test_table_model_is_periodic_and_passes_through_the_data(tmp_path):
 
 
 def test_table_of_a_model_curve_reproduces_the_model(tmp_path):
-    poly = cylinder_pressure(BASE)
+    poly = adapters.cylinder_pressure(BASE)
     deg = np.arange(0.0, 360.0, 0.25)
     _write_table(tmp_path / "poly.csv", deg, poly.p(np.radians(deg)))
-    table = cylinder_pressure(load_case(None, ["gas.model=table",
+    table = adapters.cylinder_pressure(load_case(None, ["gas.model=table",
                                                f"gas.table={tmp_path / 'poly.csv'}"]))
     assert indicated_work(table) == pytest.approx(indicated_work(poly), rel=1e-3)

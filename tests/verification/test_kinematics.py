@@ -8,6 +8,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from crankfilm import adapters
 from crankfilm.config.case import load_case
 from crankfilm.mechanism import kinematics as kin
 
@@ -95,16 +96,16 @@ def test_stroke_without_offset_is_twice_the_crank_radius():
 
 
 def test_baseline_skirt_leaves_the_bore_where_the_paper_says():
-    phi_out, phi_in = np.degrees(kin.skirt_exit_angles(BASE))
+    phi_out, phi_in = np.degrees(kin.skirt_exit_angles(*adapters.skirt(BASE)))
     assert phi_out == pytest.approx(79.86, abs=0.2)
     assert phi_in == pytest.approx(280.15, abs=0.2)
     deg = np.arange(0.0, 360.0, 0.25)
-    lp = kin.engaged_length(np.radians(deg), BASE)
+    lp = kin.engaged_length(np.radians(deg), *adapters.skirt(BASE))
     out = deg[lp < BASE.piston.skirt_length - 1e-12]
     assert out.min() == pytest.approx(phi_out, abs=0.25)
     assert out.max() == pytest.approx(phi_in, abs=0.25)
     # At BDC only L_c − stroke of the skirt is wetted.
-    assert kin.engaged_length(np.pi, BASE) == pytest.approx(
+    assert kin.engaged_length(np.pi, *adapters.skirt(BASE)) == pytest.approx(
         BASE.piston.bore_length - 2 * BASE.crank.radius, rel=1e-12)
 
 
@@ -112,5 +113,5 @@ def test_skirt_that_fits_the_bore_never_leaves_it():
     from dataclasses import replace
 
     long_bore = replace(BASE, piston=replace(BASE.piston, bore_length=40e-3))
-    assert kin.skirt_exit_angles(long_bore) is None
-    assert np.all(kin.engaged_length(np.linspace(0, 6.3, 100), long_bore) == 20e-3)
+    assert kin.skirt_exit_angles(*adapters.skirt(long_bore)) is None
+    assert np.all(kin.engaged_length(np.linspace(0, 6.3, 100), *adapters.skirt(long_bore)) == 20e-3)

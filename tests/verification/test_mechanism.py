@@ -9,9 +9,10 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
+from crankfilm import adapters
 from crankfilm.config.case import load_case
 from crankfilm.mechanism import kinematics as kin
-from crankfilm.mechanism.gas import cylinder_pressure, indicated_work
+from crankfilm.mechanism.gas import indicated_work
 from crankfilm.mechanism.loads import crank_torque, mechanism_loads
 
 BASE = load_case(None)
@@ -30,12 +31,12 @@ def _massless(case):
 def test_zero_mass_rod_is_two_force_member(case):
     case = replace(case, rod=replace(case.rod, mass=0.0, inertia=0.0))
     phi = np.linspace(0, 2 * np.pi, 721)
-    p = cylinder_pressure(case).p(phi)
-    f = mechanism_loads(phi, p, case, friction=3.0 * np.cos(phi))
+    p = adapters.cylinder_pressure(case).p(phi)
+    f = mechanism_loads(phi, p, adapters.mechanism(case), friction=3.0 * np.cos(phi))
     # S = −T, and both act along the rod C → P.
     np.testing.assert_allclose(f.S_x, -f.T_x, rtol=0, atol=1e-9)
     np.testing.assert_allclose(f.S_y, -f.T_y, rtol=0, atol=1e-9)
-    beta = kin.motion(phi, case).beta
+    beta = kin.motion(phi, adapters.slider_crank(case)).beta
     cross = np.cos(beta) * f.T_y - np.sin(beta) * f.T_x
     assert np.max(np.abs(cross)) < 1e-9 * np.max(np.abs(f.T_x))
 
@@ -45,10 +46,10 @@ def test_power_into_piston_and_rod_is_the_rate_of_their_kinetic_energy(case):
     """Work–energy theorem, pointwise: nothing in it is used to derive T or S."""
     phi = np.linspace(0, 2 * np.pi, 361)
     w = case.operating.speed
-    p = cylinder_pressure(case).p(phi)
+    p = adapters.cylinder_pressure(case).p(phi)
     friction = 40.0 * np.sin(phi)
-    f = mechanism_loads(phi, p, case, friction=friction)
-    m = kin.motion(phi, case)
+    f = mechanism_loads(phi, p, adapters.mechanism(case), friction=friction)
+    m = kin.motion(phi, adapters.slider_crank(case))
     r = case.crank.radius
     v_c = (-w * r * np.sin(phi), w * r * np.cos(phi))
     gas = -(p - case.operating.case_pressure) * case.piston.area
@@ -56,7 +57,7 @@ def test_power_into_piston_and_rod_is_the_rate_of_their_kinetic_energy(case):
     power_in = -(f.S_x * v_c[0] + f.S_y * v_c[1]) + (gas + friction) * m.v_P
     # d/dt of ½ m_p V_p² + ½ m_r |v_G|² + ½ I_r β̇², by differencing the energy itself.
     def kinetic(ph):
-        mm = kin.motion(ph, case)
+        mm = kin.motion(ph, adapters.slider_crank(case))
         return 0.5 * (case.piston.mass * mm.v_P**2
                       + case.rod.mass * (mm.v_Gx**2 + mm.v_Gy**2)
                       + case.rod.inertia * mm.beta_dot**2)
@@ -69,10 +70,10 @@ def test_power_into_piston_and_rod_is_the_rate_of_their_kinetic_energy(case):
 
 def test_gas_force_only_crank_torque_is_the_indicated_work():
     case = _massless(BASE)
-    pressure = cylinder_pressure(case)
+    pressure = adapters.cylinder_pressure(case)
     n = 20000
     phi = np.linspace(0, 2 * np.pi, n + 1)
-    f = mechanism_loads(phi, pressure.p(phi), case)
+    f = mechanism_loads(phi, pressure.p(phi), adapters.mechanism(case))
     torque = crank_torque(phi, f.S_x, f.S_y, case.crank.radius)
     shaft_work = np.trapezoid(torque, phi)
     # Independent: the area of the p–V loop.
@@ -90,14 +91,14 @@ def test_gas_force_only_crank_torque_is_the_indicated_work():
 
 def test_inertia_does_no_net_work_over_a_cycle():
     """With the real masses the cycle integral of the crank torque is still ∮ p dV."""
-    pressure = cylinder_pressure(BASE)
+    pressure = adapters.cylinder_pressure(BASE)
     n = 20000
     phi = np.linspace(0, 2 * np.pi, n + 1)
-    f = mechanism_loads(phi, pressure.p(phi), BASE)
+    f = mechanism_loads(phi, pressure.p(phi), adapters.mechanism(BASE))
     torque = crank_torque(phi, f.S_x, f.S_y, BASE.crank.radius)
     assert np.trapezoid(torque, phi) == pytest.approx(-indicated_work(pressure, n), rel=1e-5)
     # ...while inertia alone reverses the torque within the cycle.
-    inertia_only = mechanism_loads(phi, BASE.operating.case_pressure, BASE)
+    inertia_only = mechanism_loads(phi, BASE.operating.case_pressure, adapters.mechanism(BASE))
     t_inertia = crank_torque(phi, inertia_only.S_x, inertia_only.S_y, BASE.crank.radius)
     assert t_inertia.max() > 0.1 and t_inertia.min() < -0.1
     assert abs(np.trapezoid(t_inertia, phi)) < 1e-9
@@ -105,10 +106,10 @@ def test_inertia_does_no_net_work_over_a_cycle():
 
 def test_mean_gas_power_on_the_piston_is_minus_indicated_work_times_speed():
     """DESIGN.md §9: mean of −(p − p_case) A_p V_p = −W_ind N."""
-    pressure = cylinder_pressure(BASE)
+    pressure = adapters.cylinder_pressure(BASE)
     n = 20000
     phi = np.linspace(0, 2 * np.pi, n, endpoint=False)
-    m = kin.motion(phi, BASE)
+    m = kin.motion(phi, adapters.slider_crank(BASE))
     gauge = pressure.p(phi) - BASE.operating.case_pressure
     mean_power = np.mean(-gauge * BASE.piston.area * m.v_P)
     rev_per_s = BASE.operating.speed / (2 * np.pi)
@@ -117,7 +118,7 @@ def test_mean_gas_power_on_the_piston_is_minus_indicated_work_times_speed():
 
 def test_axial_pin_force_at_tdc_balances_gas_and_piston_inertia():
     p_d = BASE.operating.discharge_pressure
-    f = mechanism_loads(0.0, p_d, BASE, friction=2.0)
+    f = mechanism_loads(0.0, p_d, adapters.mechanism(BASE), friction=2.0)
     r, lr, w = BASE.crank.radius, BASE.rod.length, BASE.operating.speed
     a_tdc = -w**2 * r * (1 + r / lr)  # classic slider-crank TDC acceleration
     gas = (p_d - BASE.operating.case_pressure) * BASE.piston.area
@@ -128,8 +129,8 @@ def test_axial_pin_force_at_tdc_balances_gas_and_piston_inertia():
 def test_scalar_and_array_calls_agree():
     phi = np.linspace(0.1, 6.0, 7)
     p = np.full_like(phi, 5e5)
-    fa = mechanism_loads(phi, p, BASE, friction=1.5)
+    fa = mechanism_loads(phi, p, adapters.mechanism(BASE), friction=1.5)
     for i, ph in enumerate(phi):
-        fs = mechanism_loads(float(ph), 5e5, BASE, friction=1.5)
+        fs = mechanism_loads(float(ph), 5e5, adapters.mechanism(BASE), friction=1.5)
         for name in ("T_x", "T_y", "S_x", "S_y"):
             assert float(getattr(fs, name)) == pytest.approx(getattr(fa, name)[i], rel=1e-14)

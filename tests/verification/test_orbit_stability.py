@@ -5,10 +5,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from crankfilm import adapters
 from crankfilm.config.case import load_case
 from crankfilm.dynamics import crankshaft as cs
 from crankfilm.dynamics import shaft_orbit as so
-from crankfilm.dynamics.piston import PistonState, cycle_inputs, params_from_case, piston_cycle
+from crankfilm.dynamics.piston import PistonState, piston_cycle
 from crankfilm.dynamics.piston_orbit import periodic_piston, piston_cycle_map, piston_run
 from crankfilm.dynamics.shaft_orbit import shaft_cycle_map
 from crankfilm.film.journal import Grid
@@ -23,8 +24,8 @@ def _fd_monodromy(cycle, x0, h):
 
 def test_piston_monodromy_equals_finite_differences_of_whole_cycles():
     case = load_case(None, COARSE)
-    par = params_from_case(case)
-    cycle = piston_cycle_map(par, cycle_inputs(case, 180))
+    par = adapters.piston_params(case)
+    cycle = piston_cycle_map(par, adapters.cycle_inputs(case, 180))
     x0 = np.array([0.3, 0.1, 0.0, 0.0])
     m = cycle(x0, True).monodromy
     fd = _fd_monodromy(cycle, x0, 1e-5)
@@ -36,9 +37,9 @@ def test_shaft_monodromy_equals_finite_differences_of_whole_cycles(model):
     case = load_case()
     # A tight Newton tolerance per step, so the marched map is the exact implicit map the
     # tangent differentiates.
-    par = cs.from_case(case, model=model, grid=Grid(36, 12), newton_tol=1e-10)
+    par = adapters.shaft_params(case, model=model, grid=Grid(36, 12), newton_tol=1e-10)
     n = 90
-    pins = cs.case_pin_force(case)(2 * np.pi * np.arange(1, n + 1) / n)
+    pins = adapters.pin_force(case)(2 * np.pi * np.arange(1, n + 1) / n)
     cycle, _ = shaft_cycle_map(par, pins, lambda c, t: cs.shaft_cycle(par, pins, c, t))
     x0 = so.run_crankshaft(par, pins, steps=n).result.orbit.state
     m = cycle(x0, True).monodromy
@@ -54,8 +55,8 @@ def test_piston_orbit_equals_the_end_of_a_long_plain_march():
     coarse-to-fine path is the one checked.
     """
     case = load_case(None, ["numerics.piston_grid=24x12", "numerics.steps_per_cycle=180"])
-    par = params_from_case(case)
-    inputs = cycle_inputs(case, 180)
+    par = adapters.piston_params(case)
+    inputs = adapters.cycle_inputs(case, 180)
     res, revs = periodic_piston(par, inputs)
     run = piston_run(par, inputs, res, revs)
     assert run.converged and run.max_multiplier < 1.0

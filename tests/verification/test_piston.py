@@ -7,18 +7,13 @@ import dataclasses
 import numpy as np
 import pytest
 
+from crankfilm import adapters
 from crankfilm.config.case import load_case
-from crankfilm.dynamics.piston import (
-    PistonState,
-    cycle_inputs,
-    params_from_case,
-    piston_cycle,
-    run_piston,
-    skirt_film,
-)
+from crankfilm.dynamics.piston import PistonState, piston_cycle, skirt_film
 from crankfilm.errors import SolverError
 from crankfilm.film.journal import Grid
 from crankfilm.mechanism import kinematics
+from crankfilm.runs import run_piston
 
 COARSE = ["numerics.piston_grid=24x10", "numerics.steps_per_cycle=180"]
 
@@ -29,13 +24,13 @@ def baseline():
 
 
 def _params(case, grid=None, cavitation="reynolds"):
-    return dataclasses.replace(params_from_case(case), grid=grid or Grid(48, 24),
+    return dataclasses.replace(adapters.piston_params(case), grid=grid or Grid(48, 24),
                                cavitation=cavitation)
 
 
 def test_centred_piston_without_side_load_stays_centred(baseline):
     par = _params(baseline, Grid(24, 10))
-    inp = cycle_inputs(baseline, 180)
+    inp = adapters.cycle_inputs(baseline, 180)
     # No lateral pin force: the axisymmetric film has no reason to move the piston.
     zero = np.zeros_like(inp.T0)
     inp = dataclasses.replace(inp, T0=np.stack([inp.T0[:, 0], zero[:, 1]], -1), dT=zero)
@@ -110,7 +105,7 @@ def test_concentric_piston_friction_is_couette_plus_pressure_shear(baseline, p_t
 def test_skirt_boundary_branches_off_the_bottom_inside_the_exit_window(baseline):
     run = run_piston(load_case(None, COARSE))
     deg = np.degrees(run.phi)
-    out_, in_ = np.degrees(kinematics.skirt_exit_angles(baseline))
+    out_, in_ = np.degrees(kinematics.skirt_exit_angles(*adapters.skirt(baseline)))
     o = run.outputs
     inside = (deg < out_ - 0.5) | (deg > in_ + 0.5)
     outside = (deg > out_ + 2) & (deg < in_ - 2)

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from crankfilm import adapters
 from crankfilm.config.case import load_case
 from crankfilm.runs import BEARINGS, simulate
 
@@ -67,12 +68,11 @@ def test_piston_results_do_not_depend_on_the_bearing_model(baseline_runs):
 def test_pin_force_carries_the_piston_friction(baseline_runs):
     ds = baseline_runs["short"].dataset
     case = load_case(None, [])
-    from crankfilm.mechanism.gas import cylinder_pressure
     from crankfilm.mechanism.loads import mechanism_loads
 
     phi = np.radians(ds["crank_angle"].values)
-    dry = mechanism_loads(phi, cylinder_pressure(case).p(phi), case)
-    wet = mechanism_loads(phi, cylinder_pressure(case).p(phi), case,
+    dry = mechanism_loads(phi, adapters.cylinder_pressure(case).p(phi), adapters.mechanism(case))
+    wet = mechanism_loads(phi, adapters.cylinder_pressure(case).p(phi), adapters.mechanism(case),
                           ds["piston_friction"].values)
     np.testing.assert_allclose(ds["piston_S_x"], wet.S_x, rtol=1e-9, atol=1e-9)
     assert np.abs(ds["piston_S_x"].values - dry.S_x).max() > 1.0  # friction matters: > 1 N

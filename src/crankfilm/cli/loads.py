@@ -7,6 +7,7 @@ from typing import Annotated
 
 import typer
 
+from crankfilm import adapters
 from crankfilm.cli import app
 from crankfilm.cli.case import CaseArg, SetOpt, load_cli_case
 
@@ -30,7 +31,6 @@ def loads(
     """
     import numpy as np
 
-    from crankfilm.mechanism.gas import cylinder_pressure
     from crankfilm.mechanism.loads import crank_torque, mechanism_loads
     from crankfilm.results.files import prepare_out_dir, write_atomic
     from crankfilm.results.plots import loads_figure
@@ -39,9 +39,9 @@ def loads(
     prepare_out_dir(out)
     deg = np.arange(360.0)
     phi = np.radians(deg)
-    pressure = cylinder_pressure(c)
+    pressure = adapters.cylinder_pressure(c)
     p = pressure.p(phi)
-    f = mechanism_loads(phi, p, c)
+    f = mechanism_loads(phi, p, adapters.mechanism(c))
     table = np.column_stack([deg, p, f.T_x, f.T_y, f.S_x, f.S_y]) + 0.0  # no "-0"
     write_atomic(out / "loads.csv", lambda path: np.savetxt(
         path, table, delimiter=",", header=",".join(COLUMNS), comments="", fmt="%.10g"))

@@ -29,10 +29,10 @@ def piston(
     """
     from crankfilm.cli.bearing import _table
     from crankfilm.cli.progress import cycle_progress
-    from crankfilm.dynamics.piston import run_piston
     from crankfilm.film.loads import M3S_TO_CM3H
     from crankfilm.results.diagnose import check_summary, explained
     from crankfilm.results.files import prepare_out_dir, write_atomic
+    from crankfilm.runs import run_piston
 
     c = load_cli_case(case, sets)
     if out is not None:

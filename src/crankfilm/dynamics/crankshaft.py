@@ -23,10 +23,8 @@ under a prescribed pin-force history.
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Callable
 from dataclasses import dataclass
 from functools import cached_property
-from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -40,11 +38,8 @@ from crankfilm.dynamics.journal import (
     step,
 )
 from crankfilm.errors import InputError
-from crankfilm.film.journal import Grid, JournalBearing
+from crankfilm.film.journal import JournalBearing
 from crankfilm.film.reynolds import FilmSolution
-
-if TYPE_CHECKING:
-    from crankfilm.config.case import Case
 
 __all__ = [
     "CrankshaftParams",
@@ -55,8 +50,6 @@ __all__ = [
     "ShaftOutputs",
     "Unbalance",
     "at_rest",
-    "case_pin_force",
-    "from_case",
     "step_crankshaft",
 ]
 
@@ -183,58 +176,6 @@ class CrankshaftParams:
         z = self.pin_height
         sx, sy = pin_force
         return np.array([sx, sy, -z * sy, z * sx])
-
-
-def from_case(case: Case, model: str | None = None, cavitation: str | None = None,
-              grid: Grid | None = None, **options) -> CrankshaftParams:
-    """Crankshaft parameters of a :class:`~crankfilm.config.case.Case`.
-
-    Parameters
-    ----------
-    case
-        Validated case (SI).
-    model, cavitation, grid
-        Override ``case.numerics`` (bearing model, cavitation, bearing grid).
-    **options
-        Further :class:`FilmOptions` fields (``feed``, ``newton_tol``, ``scheme``...).
-    """
-    num = case.numerics
-    films = FilmOptions(
-        viscosity=case.oil.viscosity,
-        model=model or num.bearing_model,
-        cavitation=cavitation or num.cavitation,
-        grid=grid or Grid(*num.bearing_grid),
-        collapse_fraction=num.collapse_fraction,
-        **options,
-    )
-    bearings = tuple(
-        ShaftBearing(label, JournalBearing(b.radius, b.length, b.clearance), b.height)
-        for label, b in (("main bearing", case.main_bearing), ("sub bearing", case.sub_bearing))
-    )
-    unb = tuple(Unbalance(e.name, e.mass_radius, e.angle, e.height)
-                for e in case.eccentric_masses)
-    cs = case.crankshaft
-    return CrankshaftParams(cs.mass, cs.transverse_inertia, cs.polar_inertia, cs.pin_height,
-                            case.operating.speed, bearings, unb, films)
-
-
-def case_pin_force(case: Case) -> Callable[[np.ndarray], np.ndarray]:
-    """Crank-pin force S(φ) of a case (no piston friction), as ``phi [rad] -> (n, 2) [N]``.
-
-    Uses the case's cylinder-pressure model and the Newton–Euler mechanism loads.
-    """
-    from crankfilm.mechanism.gas import cylinder_pressure
-    from crankfilm.mechanism.loads import mechanism_loads
-
-    pressure = cylinder_pressure(case)
-
-    def pin_force(phi: np.ndarray) -> np.ndarray:
-        phi = np.asarray(phi, dtype=float)
-        f = mechanism_loads(phi, pressure.p(phi), case)
-        return np.stack([np.broadcast_to(f.S_x, phi.shape), np.broadcast_to(f.S_y, phi.shape)],
-                        axis=-1)
-
-    return pin_force
 
 
 @dataclass(frozen=True, eq=False)

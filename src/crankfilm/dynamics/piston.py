@@ -27,7 +27,6 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from crankfilm.errors import SolverError
-from crankfilm.film.journal import Grid
 from crankfilm.film.reynolds import FilmSolution
 from crankfilm.film.skirt import (
     PistonFilm,
@@ -36,10 +35,13 @@ from crankfilm.film.skirt import (
     skirt_film,
     with_stiffness,
 )
+from crankfilm.mechanism import kinematics
+from crankfilm.mechanism.gas import CylinderPressure
+from crankfilm.mechanism.loads import Mechanism, mechanism_loads
 
 __all__ = ["CycleInputs", "PistonFilm", "PistonParams", "PistonRun", "PistonState",
-           "PistonStep", "cycle_inputs", "eccentricity_at", "params_from_case",
-           "piston_cycle", "run_piston", "skirt_film", "step_piston", "step_tangent"]
+           "PistonStep", "cycle_inputs", "eccentricity_at", "piston_cycle", "skirt_film",
+           "step_piston", "step_tangent"]
 
 
 @dataclass(frozen=True)
@@ -180,36 +182,34 @@ def _film_or_none(par, q, v, inputs, k, warm, where):
     return skirt_film(par, q, v, inputs.v_p[k], lp, inputs.p_top[k], warm, where)
 
 
-def cycle_inputs(case, steps: int) -> CycleInputs:
-    """Per-step kinematics, gas pressure and friction-free pin loads for one cycle."""
-    from crankfilm.mechanism import kinematics
-    from crankfilm.mechanism.gas import cylinder_pressure
-    from crankfilm.mechanism.loads import mechanism_loads
+def cycle_inputs(mech: Mechanism, pressure: CylinderPressure, skirt_length: float,
+                 bore_length: float, steps: int) -> CycleInputs:
+    """Per-step kinematics, gas pressure and friction-free pin loads for one cycle.
 
+    Parameters
+    ----------
+    mech
+        The mechanism.
+    pressure
+        Its cylinder pressure.
+    skirt_length, bore_length
+        Skirt length L_p and bore length L_c [m] (they give the engaged length l_p).
+    steps
+        Time steps per revolution; the inputs are at the end of each step.
+    """
     phi = 2 * np.pi * np.arange(1, steps + 1) / steps
-    mo = kinematics.motion(phi, case)
-    p_cyl = cylinder_pressure(case).p(phi)
-    l0 = mechanism_loads(phi, p_cyl, case, 0.0, mo)
-    l1 = mechanism_loads(phi, p_cyl, case, 1.0, mo)
+    mo = kinematics.motion(phi, mech.crank)
+    p_cyl = pressure.p(phi)
+    l0 = mechanism_loads(phi, p_cyl, mech, 0.0, mo)
+    l1 = mechanism_loads(phi, p_cyl, mech, 1.0, mo)
     T0 = np.stack([l0.T_x, l0.T_y], axis=-1)
     S0 = np.stack([l0.S_x, l0.S_y], axis=-1)
     return CycleInputs(
-        phi=phi, v_p=mo.v_P, l_p=kinematics.engaged_length(phi, case),
-        p_top=p_cyl - case.operating.case_pressure,
+        phi=phi, v_p=mo.v_P,
+        l_p=kinematics.engaged_length(phi, mech.crank, skirt_length, bore_length),
+        p_top=p_cyl - mech.case_pressure,
         T0=T0, dT=np.stack([l1.T_x, l1.T_y], axis=-1) - T0,
         S0=S0, dS=np.stack([l1.S_x, l1.S_y], axis=-1) - S0,
-    )
-
-
-def params_from_case(case) -> PistonParams:
-    """:class:`PistonParams` of a :class:`crankfilm.config.case.Case`."""
-    p, n = case.piston, case.numerics
-    return PistonParams(
-        radius=p.radius, skirt_length=p.skirt_length, clearance=p.clearance, mass=p.mass,
-        inertia=p.inertia, com=p.com_below_top, pin=p.pin_below_top,
-        viscosity=case.oil.viscosity, omega=case.operating.speed,
-        grid=Grid(*n.piston_grid), cavitation=n.cavitation,
-        collapse_fraction=n.collapse_fraction,
     )
 
 
@@ -356,21 +356,3 @@ def piston_from_vector(par: PistonParams, x: np.ndarray) -> PistonState:
     """Inverse of :func:`piston_vector` (no predictor history)."""
     x = x * par.clearance
     return PistonState(x[:2], x[2:] * par.omega)
-
-
-def run_piston(case, progress=None) -> PistonRun:
-    """The piston alone on the mechanism of ``case``, on its attracting periodic orbit.
-
-    Parameters
-    ----------
-    case : crankfilm.config.case.Case
-    progress : callable, optional
-        ``progress(revolution, residual)`` after each revolution.
-    """
-    from crankfilm.dynamics.piston_orbit import periodic_piston, piston_run
-
-    par = params_from_case(case)
-    n = case.numerics
-    inputs = cycle_inputs(case, n.steps_per_cycle)
-    result, revs = periodic_piston(par, inputs, n.orbit_tolerance, n.max_cycles, progress)
-    return piston_run(par, inputs, result, revs)

@@ -18,7 +18,6 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -27,11 +26,9 @@ from crankfilm.constants import GAS_MODELS
 from crankfilm.errors import InputError
 from crankfilm.mechanism import kinematics
 
-if TYPE_CHECKING:
-    from crankfilm.config.case import Case
-
 __all__ = [
     "CylinderPressure",
+    "GasParams",
     "cylinder_pressure",
     "indicated_work",
     "read_pressure_table",
@@ -41,6 +38,36 @@ __all__ = [
 #: Points of the tabulated isentrope; the log–log spline through them reproduces
 #: CoolProp's isentrope to ~1e-10 relative in pressure.
 _ISENTROPE_POINTS = 129
+
+
+@dataclass(frozen=True)
+class GasParams:
+    """The gas side of one compressor (all SI).
+
+    Attributes
+    ----------
+    model
+        ``"polytropic"``, ``"real-gas"`` or ``"table"``.
+    suction_pressure, discharge_pressure
+        p_s, p_d [Pa] (absolute).
+    clearance_volume_ratio
+        V_c over the swept volume [-].
+    polytropic_exponent
+        n of ``polytropic`` [-].
+    refrigerant, suction_temperature
+        CoolProp fluid name and suction temperature T_s [K] of ``real-gas``.
+    table
+        (crank angles [deg] in [0, 360) ascending, pressures [Pa]) of ``table``.
+    """
+
+    model: str
+    suction_pressure: float
+    discharge_pressure: float
+    clearance_volume_ratio: float = 0.0
+    polytropic_exponent: float | None = None
+    refrigerant: str | None = None
+    suction_temperature: float | None = None
+    table: tuple[NDArray, NDArray] | None = field(default=None, compare=False)
 
 
 @dataclass(frozen=True)
@@ -157,23 +184,22 @@ def read_pressure_table(path: str | Path, field_name: str = "gas.table") -> tupl
     return deg, p
 
 
-def _suction_state(case: Case) -> tuple[float, float]:
+def _suction_state(gas: GasParams) -> tuple[float, float]:
     import CoolProp.CoolProp as CP
 
-    op, gas = case.operating, case.gas
-    rho = CP.PropsSI("D", "P", op.suction_pressure, "T", gas.suction_temperature, gas.refrigerant)
-    s = CP.PropsSI("S", "P", op.suction_pressure, "T", gas.suction_temperature, gas.refrigerant)
+    p_s, t_s = gas.suction_pressure, gas.suction_temperature
+    rho = CP.PropsSI("D", "P", p_s, "T", t_s, gas.refrigerant)
+    s = CP.PropsSI("S", "P", p_s, "T", t_s, gas.refrigerant)
     return float(rho), float(s)
 
 
-def _isentrope(case: Case) -> tuple[Callable[[NDArray], NDArray], float]:
+def _isentrope(gas: GasParams) -> tuple[Callable[[NDArray], NDArray], float]:
     """Tabulate p along the isentrope through the suction state, as p(ρ/ρ_s)."""
     import CoolProp.CoolProp as CP
     from scipy.interpolate import CubicSpline
 
-    op, gas = case.operating, case.gas
-    rho_s, s_1 = _suction_state(case)
-    p = np.geomspace(op.suction_pressure, op.discharge_pressure, _ISENTROPE_POINTS)
+    rho_s, s_1 = _suction_state(gas)
+    p = np.geomspace(gas.suction_pressure, gas.discharge_pressure, _ISENTROPE_POINTS)
     try:
         rho = np.asarray(CP.PropsSI("D", "P", p, "S", s_1, gas.refrigerant), dtype=float)
     except ValueError as exc:
@@ -193,25 +219,28 @@ def _isentrope(case: Case) -> tuple[Callable[[NDArray], NDArray], float]:
     return curve, float(x[-1])
 
 
-def cylinder_pressure(case: Case) -> CylinderPressure:
-    """Build the cylinder-pressure model of ``case`` (tabulating CoolProp once if needed).
+def cylinder_pressure(gas: GasParams, crank: kinematics.SliderCrank,
+                      area: float) -> CylinderPressure:
+    """Build the cylinder-pressure model (tabulating CoolProp once if needed).
 
     Parameters
     ----------
-    case
-        A validated case; ``case.gas.model`` selects the model.
+    gas
+        The gas side; ``gas.model`` selects the model.
+    crank
+        The slider crank (its geometry gives the volume).
+    area
+        Piston area A_p [m²].
 
     Returns
     -------
     CylinderPressure
         Call ``.p(phi)`` and ``.volume(phi)`` with crank angles [rad].
     """
-    op, gas = case.operating, case.gas
-    geom = (case.crank.radius, case.rod.length, case.crank.pin_offset)
-    area = case.piston.area
+    geom = crank.geometry
     swept = area * kinematics.stroke(*geom)
     v_c = gas.clearance_volume_ratio * swept
-    p_s, p_d = op.suction_pressure, op.discharge_pressure
+    p_s, p_d = gas.suction_pressure, gas.discharge_pressure
     if gas.model == "polytropic":
         n = gas.polytropic_exponent
 
@@ -220,10 +249,12 @@ def cylinder_pressure(case: Case) -> CylinderPressure:
 
         x_d, n_eff = (p_d / p_s) ** (1.0 / n), n
     elif gas.model == "real-gas":
-        curve, x_d = _isentrope(case)
+        curve, x_d = _isentrope(gas)
         n_eff = float(np.log(p_d / p_s) / np.log(x_d))
     elif gas.model == "table":
-        deg, p_tab = read_pressure_table(gas.table)
+        if gas.table is None:
+            raise InputError("gas.table", "<missing>", "required by the table model")
+        deg, p_tab = gas.table
 
         def curve(phi: NDArray) -> NDArray:
             return np.interp(np.degrees(phi), deg, p_tab, period=360.0)

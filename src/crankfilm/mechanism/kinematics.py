@@ -13,16 +13,13 @@ cheap for a scalar φ as well.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-if TYPE_CHECKING:
-    from crankfilm.config.case import Case
-
 __all__ = [
     "Motion",
+    "SliderCrank",
     "bdc_angle",
     "engaged_length",
     "motion",
@@ -211,34 +208,68 @@ def slider_crank(
     )
 
 
-def motion(phi: ArrayLike, case: Case) -> Motion:
-    """:func:`slider_crank` with the geometry, rod and speed of ``case``."""
-    return slider_crank(
-        phi,
-        case.crank.radius,
-        case.rod.length,
-        case.crank.pin_offset,
-        case.operating.speed,
-        case.rod.com_from_crank_pin,
-    )
+@dataclass(frozen=True)
+class SliderCrank:
+    """Geometry and speed of a slider crank (all SI).
+
+    Attributes
+    ----------
+    radius
+        Crank radius r [m].
+    rod_length
+        Rod length l, pin to pin [m].
+    pin_offset
+        Piston-pin offset δ along Y [m].
+    speed
+        Shaft speed ω [rad/s].
+    rod_com
+        Distance of the rod centre of mass from the crank pin, l_g [m].
+    """
+
+    radius: float
+    rod_length: float
+    pin_offset: float = 0.0
+    speed: float = 1.0
+    rod_com: float = 0.0
+
+    @property
+    def geometry(self) -> tuple[float, float, float]:
+        """(r, l, δ) [m], the arguments of the position functions."""
+        return self.radius, self.rod_length, self.pin_offset
 
 
-def engaged_length(phi: ArrayLike, case: Case) -> NDArray:
+def motion(phi: ArrayLike, crank: SliderCrank) -> Motion:
+    """:func:`slider_crank` of the mechanism ``crank``."""
+    return slider_crank(phi, *crank.geometry, crank.speed, crank.rod_com)
+
+
+def engaged_length(phi: ArrayLike, crank: SliderCrank, skirt_length: float,
+                   bore_length: float) -> NDArray:
     """Wetted skirt length l_p(φ) = min(L_p, L_c − s(φ)) [m] (DESIGN.md §4).
 
     Parameters
     ----------
     phi
         Crank angle [rad].
-    case
-        The compressor (piston skirt length L_p, bore length L_c, crank geometry).
+    crank
+        The slider crank.
+    skirt_length, bore_length
+        Skirt length L_p and bore length L_c from the piston top at TDC [m].
     """
-    s = stroke_position(phi, case.crank.radius, case.rod.length, case.crank.pin_offset)
-    return np.minimum(case.piston.skirt_length, case.piston.bore_length - s)
+    s = stroke_position(phi, *crank.geometry)
+    return np.minimum(skirt_length, bore_length - s)
 
 
-def skirt_exit_angles(case: Case) -> tuple[float, float] | None:
+def skirt_exit_angles(crank: SliderCrank, skirt_length: float,
+                      bore_length: float) -> tuple[float, float] | None:
     """Crank angles where the skirt bottom leaves the bore and comes back [rad].
+
+    Parameters
+    ----------
+    crank
+        The slider crank.
+    skirt_length, bore_length
+        Skirt length L_p and bore length L_c from the piston top at TDC [m].
 
     Returns
     -------
@@ -250,8 +281,8 @@ def skirt_exit_angles(case: Case) -> tuple[float, float] | None:
     """
     from scipy.optimize import brentq
 
-    r, lr, d = case.crank.radius, case.rod.length, case.crank.pin_offset
-    gap = case.piston.bore_length - case.piston.skirt_length  # s at which the skirt exits
+    r, lr, d = crank.geometry
+    gap = bore_length - skirt_length  # s at which the skirt exits
     tdc, bdc = tdc_angle(r, lr, d), bdc_angle(r, lr, d)
     if gap >= stroke(r, lr, d):
         return None

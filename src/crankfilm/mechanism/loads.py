@@ -14,18 +14,44 @@ T_y is what the piston film and the piston's own inertia must carry.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import Protocol
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from crankfilm.mechanism import kinematics
 
-if TYPE_CHECKING:
-    from crankfilm.config.case import Case
+__all__ = ["Mechanism", "MechanismLoads", "crank_pin_force", "crank_torque", "mechanism_loads"]
 
-__all__ = ["MechanismLoads", "crank_torque", "mechanism_loads"]
+
+@dataclass(frozen=True)
+class Mechanism:
+    """The moving parts of the slider crank and the pressure behind the piston (SI).
+
+    Attributes
+    ----------
+    crank
+        Geometry and speed.
+    piston_mass, piston_area
+        m_p [kg] and A_p [m²].
+    rod_mass, rod_inertia
+        m_r [kg] and I_r about its centre of mass [kg·m²].
+    case_pressure
+        Shell pressure on the crankcase side of the piston, p_case [Pa] (absolute).
+    """
+
+    crank: kinematics.SliderCrank
+    piston_mass: float
+    piston_area: float
+    rod_mass: float
+    rod_inertia: float
+    case_pressure: float
+
+
+class _Pressure(Protocol):
+    def p(self, phi: ArrayLike) -> NDArray: ...
 
 
 @dataclass(frozen=True)
@@ -49,7 +75,7 @@ class MechanismLoads:
 def mechanism_loads(
     phi: ArrayLike,
     p_cyl: ArrayLike,
-    case: Case,
+    mech: Mechanism,
     friction: ArrayLike = 0.0,
     motion: kinematics.Motion | None = None,
 ) -> MechanismLoads:
@@ -63,9 +89,9 @@ def mechanism_loads(
     phi
         Crank angle [rad].
     p_cyl
-        Cylinder pressure at ``phi`` [Pa] (absolute; ``case.operating.case_pressure``
-        acts on the other side of the piston).
-    case
+        Cylinder pressure at ``phi`` [Pa] (absolute; ``mech.case_pressure`` acts on the
+        other side of the piston).
+    mech
         Geometry, masses, inertias and speed.
     friction
         Axial skirt friction force on the piston F_f,X [N] (+X towards the head).
@@ -77,20 +103,38 @@ def mechanism_loads(
     MechanismLoads
         T_x, T_y, S_x, S_y [N], broadcast over the inputs.
     """
-    m = kinematics.motion(phi, case) if motion is None else motion
-    pis, rod = case.piston, case.rod
-    p_gauge = np.asarray(p_cyl, dtype=float) - case.operating.case_pressure
-    t_x = pis.mass * m.a_P + p_gauge * pis.area - np.asarray(friction, dtype=float)
+    m = kinematics.motion(phi, mech.crank) if motion is None else motion
+    p_gauge = np.asarray(p_cyl, dtype=float) - mech.case_pressure
+    t_x = mech.piston_mass * m.a_P + p_gauge * mech.piston_area - np.asarray(friction, dtype=float)
     cb, sb = np.cos(m.beta), np.sin(m.beta)
     e_cross_aG = cb * m.a_Gy - sb * m.a_Gx
     # cos β > 0 always (l > r + |δ|), so this division is safe.
-    t_y = (
-        sb * t_x - (rod.inertia * m.beta_ddot + rod.mass * rod.com_from_crank_pin * e_cross_aG)
-        / rod.length
-    ) / cb
-    s_x = -t_x - rod.mass * m.a_Gx
-    s_y = -t_y - rod.mass * m.a_Gy
+    rod_moment = mech.rod_inertia * m.beta_ddot + mech.rod_mass * mech.crank.rod_com * e_cross_aG
+    t_y = (sb * t_x - rod_moment / mech.crank.rod_length) / cb
+    s_x = -t_x - mech.rod_mass * m.a_Gx
+    s_y = -t_y - mech.rod_mass * m.a_Gy
     return MechanismLoads(T_x=t_x, T_y=t_y, S_x=s_x, S_y=s_y)
+
+
+def crank_pin_force(mech: Mechanism, pressure: _Pressure) -> Callable[[NDArray], NDArray]:
+    """Crank-pin force S(φ) without piston friction, as ``phi [rad] -> (n, 2) [N]``.
+
+    Parameters
+    ----------
+    mech
+        The mechanism.
+    pressure
+        Cylinder pressure, anything with ``p(phi)`` [Pa] (a
+        :class:`crankfilm.mechanism.gas.CylinderPressure`).
+    """
+
+    def pin_force(phi: NDArray) -> NDArray:
+        phi = np.asarray(phi, dtype=float)
+        f = mechanism_loads(phi, pressure.p(phi), mech)
+        return np.stack([np.broadcast_to(f.S_x, phi.shape), np.broadcast_to(f.S_y, phi.shape)],
+                        axis=-1)
+
+    return pin_force
 
 
 def crank_torque(phi: ArrayLike, s_x: ArrayLike, s_y: ArrayLike, r: float) -> NDArray:

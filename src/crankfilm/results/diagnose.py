@@ -15,6 +15,7 @@ from collections.abc import Iterator, Mapping
 from contextlib import contextmanager
 from typing import Any
 
+from crankfilm import adapters
 from crankfilm.errors import SolverError
 
 __all__ = ["check_summary", "explain", "explained"]
@@ -50,9 +51,8 @@ def _piston_hint(case) -> str:
     import numpy as np
 
     try:
-        from crankfilm.dynamics.piston import cycle_inputs
 
-        side = float(np.abs(cycle_inputs(case, 360).T0[:, 1]).max())
+        side = float(np.abs(adapters.cycle_inputs(case, 360).T0[:, 1]).max())
         peak = f" (peak side force of the rod {side:.4g} N)"
     except Exception:  # a courtesy, as above
         peak = ""

@@ -648,9 +648,9 @@ def piston_job(case: Case, bearing_model: str) -> tuple[dict, xr.Dataset]:
     SolverError
         If the piston film collapses.
     """
-    from crankfilm.dynamics.piston import run_piston
     from crankfilm.film.loads import M3S_TO_CM3H
     from crankfilm.results.datasets import piston_dataset
+    from crankfilm.runs import run_piston
 
     t0 = time.perf_counter()
     run = run_piston(case)
