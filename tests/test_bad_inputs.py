@@ -295,6 +295,6 @@ def test_one_clearance_limit_for_case_files_and_the_command_line(table):
 
 def test_strict_quantity_errors_name_the_option():
     with pytest.raises(InputError, match=r"^--mass = 1e999 kg: not a finite"):
-        from crankfilm.units import parse_quantity
+        from crankfilm.config.quantity import parse_quantity
 
         parse_quantity("1e999 kg", "kg", "--mass")

@@ -1,16 +1,14 @@
 """Units at the input boundary: text with units in, SI floats out.
 
-pint is used here and in :mod:`crankfilm.config.quantity` (the strict grammar that guards it),
-nowhere else; everything downstream is plain SI floats.
+pint is used here and in :mod:`crankfilm.config.quantity` (the strict grammar that guards
+it, and the parser), nowhere else; everything downstream is plain SI floats.
 """
 
 from __future__ import annotations
 
 from functools import lru_cache
 
-from crankfilm.config.quantity import parse_quantity
-
-__all__ = ["parse_quantity", "registry"]
+__all__ = ["registry"]
 
 
 @lru_cache(maxsize=1)

@@ -7,7 +7,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from crankfilm.film import _kernels, reynolds
+from crankfilm.film import _kernels, _reynolds_twin, reynolds
 from crankfilm.film.bearing import solve_bearing
 from crankfilm.film.journal import Grid, JournalBearing, JournalState, journal_problem
 from tests.conftest import MU, OMEGA
@@ -38,7 +38,7 @@ def test_reynolds_solution_satisfies_complementarity(main_bearing):
     grid = Grid(72, 24)
     prob, _ = journal_problem(main_bearing, grid, TILTED, OMEGA, MU)
     sol = reynolds.solve(prob, "reynolds")
-    A, b = reynolds.assemble_sparse(prob, prob.held)
+    A, b = _reynolds_twin.assemble_sparse(prob, prob.held)
     lam = A @ sol.p[:, 1:-1].ravel() - b[:, 0]
     p = sol.p[:, 1:-1].ravel()
     scale = np.abs(b[:, 0]).max()
@@ -54,7 +54,7 @@ def test_compiled_solver_matches_numpy_twin(main_bearing, cavitation):
     grid = Grid(36, 12)
     prob, _ = journal_problem(main_bearing, grid, TILTED, OMEGA, MU)
     fast = reynolds.solve(prob, cavitation)
-    ref = reynolds.solve_reference(prob, cavitation)
+    ref = _reynolds_twin.solve_reference(prob, cavitation)
     scale = np.abs(ref.p).max()
     np.testing.assert_allclose(fast.p, ref.p, atol=1e-10 * scale)
     for k in range(4):

@@ -40,8 +40,7 @@ def journal_quantities(given: dict[str, str]) -> dict[str, float]:
     clearance-to-radius limit as the case files.
     """
     from crankfilm.config.case import clearance_problem, field_check
-    from crankfilm.config.quantity import quantity_range
-    from crankfilm.units import parse_quantity
+    from crankfilm.config.quantity import parse_quantity, quantity_range
 
     si = {}
     for k, text in given.items():
@@ -250,8 +249,8 @@ def _feed(kind: str, angle: str, width: str, pressure: str):
     """The feed of the options; a groove's angle is turned from the load (along -Y) to θ."""
     import numpy as np
 
+    from crankfilm.config.quantity import parse_quantity
     from crankfilm.film.feed import Feed
-    from crankfilm.units import parse_quantity
 
     a = parse_quantity(angle, "rad", "--groove-angle")
     w = parse_quantity(width, "rad", "--groove-width")
@@ -274,7 +273,7 @@ def _speed_range(text: str):
     """Speeds [rad/s] from ``START:STOP:COUNT``."""
     import numpy as np
 
-    from crankfilm.units import parse_quantity
+    from crankfilm.config.quantity import parse_quantity
 
     parts = str(text).split(":")
     if len(parts) != 3 or not parts[2].strip().isdigit() or int(parts[2]) < 1:

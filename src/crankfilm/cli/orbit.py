@@ -86,6 +86,7 @@ def orbit(
     """
     import numpy as np
 
+    from crankfilm.config.quantity import parse_quantity
     from crankfilm.constants import BEARING_MODELS, CAVITATION_MODELS
     from crankfilm.dynamics.journal import FilmCollapseError
     from crankfilm.dynamics.orbit import read_load_table, solve_orbit
@@ -93,7 +94,6 @@ def orbit(
     from crankfilm.film.bearing import solve_bearing
     from crankfilm.film.journal import JournalBearing, JournalState
     from crankfilm.film.loads import M3S_TO_CM3H
-    from crankfilm.units import parse_quantity
 
     _choice("model", model, BEARING_MODELS)
     _choice("cavitation", cavitation, CAVITATION_MODELS)

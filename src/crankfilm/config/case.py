@@ -26,7 +26,7 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
-from crankfilm.config.quantity import quantity_range
+from crankfilm.config.quantity import parse_quantity, quantity_range
 from crankfilm.constants import (
     BEARING_GRID,
     BEARING_MODELS,
@@ -38,7 +38,6 @@ from crankfilm.constants import (
     STEPS_PER_CYCLE,
 )
 from crankfilm.errors import CaseError, InputError
-from crankfilm.units import parse_quantity
 
 __all__ = [
     "BASELINE_NAME",

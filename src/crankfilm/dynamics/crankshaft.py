@@ -37,6 +37,7 @@ from crankfilm.dynamics.journal import (
     check_speed,
     step,
 )
+from crankfilm.dynamics.shaft_tangent import step_tangent
 from crankfilm.errors import InputError
 from crankfilm.film.journal import JournalBearing
 from crankfilm.film.reynolds import FilmSolution
@@ -327,7 +328,6 @@ def shaft_cycle(params: CrankshaftParams, pins: np.ndarray, carry: tuple, tangen
     monodromy : ndarray or None
         With ``tangent``, ∂y_end/∂y_start over ``y = (q, v, q_prev, v_prev)`` (SI).
     """
-    from crankfilm.dynamics.shaft_orbit import step_tangent
 
     n = pins.shape[0]
     n_b = len(params.bearings)

@@ -25,55 +25,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from crankfilm.dynamics import crankshaft as cs
-from crankfilm.dynamics.journal import BodyState, StepResult, bdf_coefficients
+from crankfilm.dynamics.journal import BodyState
+from crankfilm.dynamics.shaft_tangent import film_stiffness, local_state
 from crankfilm.dynamics.shooting import CycleEval, ShootingResult, attracting_orbit
 from crankfilm.errors import InputError
-from crankfilm.film.bearing import position_jacobian
-from crankfilm.film.journal import Grid, JournalState
-
-
-def _local(sup, q, v) -> JournalState:
-    xl, vl = sup.kinematics @ q, sup.kinematics @ v
-    return JournalState(*xl, *vl)
-
-
-def film_stiffness(body, sup, film, q, v) -> np.ndarray:
-    """Stiffness of one support's film in body coordinates, ``Tᵀ K_f T`` [N/m ...]."""
-    opt = body.options
-    st = _local(sup, q, v)
-    kf = position_jacobian(sup.bearing, opt.grid, st, body.omega, opt.viscosity, film,
-                           opt.model, opt.cavitation, opt.feed)
-    return sup.kinematics.T @ kf @ sup.kinematics
-
-
-def step_tangent(body, before: BodyState, after: BodyState, result: StepResult,
-                 dt: float) -> np.ndarray:
-    """∂y_{n+1}/∂y_n of an accepted step over ``y = (q, v, q_prev, v_prev)``, (4n, 4n)."""
-    n = body.n
-    gamma, a, b, _ = bdf_coefficients(body.options.scheme, before, dt)
-    gdt = gamma * dt
-    m_gdt = body.mass / gdt
-    k_tot = np.zeros((n, n))
-    d_tot = np.zeros((n, n))
-    for sup, film in zip(body.supports, result.films, strict=True):
-        T = sup.kinematics
-        k_tot += film_stiffness(body, sup, film, after.q, after.v)
-        d_tot += T.T @ film.loads.jacobian @ T
-    J = m_gdt + body.gyro - d_tot - gdt * k_tot
-    bq = np.linalg.solve(J, k_tot)
-    bv = np.linalg.solve(J, m_gdt)
-    out = np.zeros((4 * n, 4 * n))
-    i_q, i_v, i_qp, i_vp = (slice(k * n, (k + 1) * n) for k in range(4))
-    # dv' = bq dq̂ + bv dv̂ with dq̂ = a dq - b dq_prev, dv̂ = a dv - b dv_prev
-    out[i_v, i_q], out[i_v, i_qp] = a * bq, -b * bq
-    out[i_v, i_v], out[i_v, i_vp] = a * bv, -b * bv
-    eye = np.eye(n)
-    out[i_q] = gdt * out[i_v]
-    out[i_q, i_q] += a * eye
-    out[i_q, i_qp] += -b * eye
-    out[i_qp, i_q] = eye
-    out[i_vp, i_v] = eye
-    return out
+from crankfilm.film.journal import Grid
 
 
 def state_scale(body) -> np.ndarray:
@@ -120,7 +76,7 @@ def quasi_static_start(params, pin_force: np.ndarray, max_iter: int = 40) -> Bod
     for _ in range(max_iter):
         res, K = q_ext.copy(), np.zeros((body.n, body.n))
         for sup in body.supports:
-            st = _local(sup, q, zero)
+            st = local_state(sup, q, zero)
             film = solve_bearing(sup.bearing, opt.grid, st, body.omega, opt.viscosity,
                                  opt.model, opt.cavitation, opt.feed, where=sup.name)
             res += sup.kinematics.T @ np.r_[film.loads.force, film.loads.moment]

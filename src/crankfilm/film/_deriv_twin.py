@@ -6,13 +6,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from crankfilm.film.reynolds import (
-    Cavitation,
-    FilmProblem,
-    FilmSolution,
-    assemble_sparse,
-    gumbel_weight,
-)
+from crankfilm.film._reynolds_twin import assemble_sparse
+from crankfilm.film.problem import Cavitation, FilmProblem, FilmSolution
+from crankfilm.film.reynolds import gumbel_weight
 
 
 def position_derivative_reference(problem: FilmProblem, solution: FilmSolution, dgt: np.ndarray,

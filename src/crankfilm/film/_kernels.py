@@ -11,7 +11,7 @@ Every kernel works on the discrete film problem of :mod:`crankfilm.film.reynolds
 * the equation at a free interior node is ``sum_faces g (p_nb - p) = f``.
 
 The pure-numpy twin that the tests compare against lives in
-:func:`crankfilm.film.reynolds.solve_reference`.
+:func:`crankfilm.film._reynolds_twin.solve_reference`.
 """
 
 from __future__ import annotations

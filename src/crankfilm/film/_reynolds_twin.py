@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from crankfilm.film.reynolds import Cavitation, FilmProblem, FilmSolution
+from crankfilm.film.problem import Cavitation, FilmProblem, FilmSolution
 
 
 def assemble_sparse(problem: FilmProblem, fixed: np.ndarray):

@@ -55,8 +55,6 @@ class Feed:
 
     def mask(self, grid, state) -> np.ndarray:
         """Interior nodes held at the supply pressure, shape (n_theta, n_axial - 1)."""
-        from crankfilm.film.journal import feed_line_mask
-
         held = np.zeros((grid.n_theta, grid.n_axial - 1), dtype=bool)
         if self.kind == "hmax":
             return feed_line_mask(grid, state)
@@ -66,6 +64,19 @@ class Feed:
             cols[np.argmin(np.abs(d))] = True
             held[cols, :] = True
         return held
+
+
+def feed_line_mask(grid, state) -> np.ndarray:
+    """Interior nodes on the line of maximum film thickness (Raimondi & Boyd's oil feed).
+
+    The feed line is the circumferential node nearest to the direction opposite to the
+    journal offset at the bearing centre.
+    """
+    angle = np.arctan2(-state.y, -state.x) if (state.x or state.y) else np.pi
+    i = int(np.rint((angle % (2 * np.pi)) / grid.dtheta)) % grid.n_theta
+    held = np.zeros((grid.n_theta, grid.n_axial - 1), dtype=bool)
+    held[i, :] = True
+    return held
 
 
 def as_feed(feed: str | Feed) -> Feed:

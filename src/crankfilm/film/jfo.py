@@ -32,7 +32,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from crankfilm.errors import SolverError
-from crankfilm.film.reynolds import FilmProblem, FilmSolution
+from crankfilm.film.jfo_split import SplitSolver, upstream
+from crankfilm.film.problem import FilmProblem, FilmSolution
 
 
 @dataclass(frozen=True)
@@ -72,21 +73,6 @@ class JFOTerms:
     theta_edge: float = 1.0
 
 
-def upstream(a: np.ndarray, direction: str, fill=0.0) -> np.ndarray:
-    """Each node's upstream neighbour's value (last two axes (n_t, n)); ``fill`` where the
-    upstream neighbour is off the array (the inflow edge of an axial flow)."""
-    if direction == "theta":
-        return np.roll(a, 1, axis=-2)
-    out = np.empty_like(a)
-    if direction == "+axial":
-        out[..., 1:] = a[..., :-1]
-        out[..., 0] = fill
-    else:
-        out[..., :-1] = a[..., 1:]
-        out[..., -1] = fill
-    return out
-
-
 def _edge_theta(terms: JFOTerms, theta: np.ndarray) -> np.ndarray:
     """θ on all nodes (n_t, n_a + 1) with the inflow edge at its content (axial flow)."""
     th = np.array(theta, dtype=float)
@@ -95,9 +81,6 @@ def _edge_theta(terms: JFOTerms, theta: np.ndarray) -> np.ndarray:
     elif terms.direction == "-axial":
         th[:, -1] = terms.theta_edge
     return th
-
-
-DIRECTIONS = {"theta": 0, "+axial": 1, "-axial": 2}
 
 
 @dataclass(frozen=True)
@@ -293,8 +276,6 @@ def solve_jfo(problem: FilmProblem, terms: JFOTerms, warm: FilmSolution | None =
     p_ref = max(float(np.abs(problem.f[0]).max() / g_max), 1e-300)  # a pressure scale
     for it in range(1, max_iter + 1):  # noqa: B007 (it is reported)
         if method == "split":
-            from crankfilm.film.jfo_split import SplitSolver
-
             lu = SplitSolver(problem.gt, problem.ga, held, cav, terms.couette, terms.squeeze,
                              terms.direction)
             r_full, r_cav = _split_rhs(problem, terms, cav)

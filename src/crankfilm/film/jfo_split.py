@@ -24,6 +24,24 @@ from crankfilm.errors import SolverError
 from crankfilm.film import _kernels
 from crankfilm.film._jfo_kernels import banded_apply_inverse, march, pressure_inflow
 
+#: Couette-flow directions of a JFO film and their kernel codes.
+DIRECTIONS = {"theta": 0, "+axial": 1, "-axial": 2}
+
+
+def upstream(a: np.ndarray, direction: str, fill=0.0) -> np.ndarray:
+    """Each node's upstream neighbour's value (last two axes (n_t, n)); ``fill`` where the
+    upstream neighbour is off the array (the inflow edge of an axial flow)."""
+    if direction == "theta":
+        return np.roll(a, 1, axis=-2)
+    out = np.empty_like(a)
+    if direction == "+axial":
+        out[..., 1:] = a[..., :-1]
+        out[..., 0] = fill
+    else:
+        out[..., :-1] = a[..., 1:]
+        out[..., -1] = fill
+    return out
+
 
 class SplitSolver:
     """Factorised JFO balance on one split; :meth:`solve` takes any right-hand sides.
@@ -43,8 +61,6 @@ class SplitSolver:
     """
 
     def __init__(self, gt, ga, held, cav, couette, squeeze, direction="theta") -> None:
-        from crankfilm.film.jfo import DIRECTIONS, upstream
-
         self.direction = direction
         self._dir = DIRECTIONS[direction]
         self._up = upstream

@@ -184,19 +184,6 @@ def zeta_nodes(bearing: JournalBearing, grid: Grid) -> np.ndarray:
     return (grid.s - 0.5) * bearing.length
 
 
-def feed_line_mask(grid: Grid, state: JournalState) -> np.ndarray:
-    """Interior nodes on the line of maximum film thickness (Raimondi & Boyd's oil feed).
-
-    The feed line is the circumferential node nearest to the direction opposite to the
-    journal offset at the bearing centre.
-    """
-    angle = np.arctan2(-state.y, -state.x) if (state.x or state.y) else np.pi
-    i = int(np.rint((angle % (2 * np.pi)) / grid.dtheta)) % grid.n_theta
-    held = np.zeros((grid.n_theta, grid.n_axial - 1), dtype=bool)
-    held[i, :] = True
-    return held
-
-
 @dataclass(frozen=True, eq=False)
 class _Frame:
     """Everything of a journal film that depends only on the bearing and the grid."""

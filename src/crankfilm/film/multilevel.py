@@ -70,7 +70,7 @@ def coarse_start(gt, ga, f0, p_lo, p_hi, held, max_iter: int = 60) -> np.ndarray
 def prolonged_start(coarse_p: np.ndarray, n_theta: int, n_nodes: int):
     """A warm start (:class:`~crankfilm.film.reynolds.FilmSolution`) on the fine grid from a
     coarse solution's pressure ``coarse_p`` (same film frame, every other node)."""
-    from crankfilm.film.reynolds import FilmSolution
+    from crankfilm.film.problem import FilmSolution
 
     p = _prolong(coarse_p, n_theta, n_nodes)
     return FilmSolution(p=p, dp=np.zeros((0,) + p.shape), cavitated=p[:, 1:-1] <= 0.0,

@@ -19,71 +19,12 @@ a banded Cholesky factorisation; ``"gumbel"`` solves without constraint and clip
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from typing import Literal
-
 import numpy as np
 
 from crankfilm.constants import CAVITATION_MODELS
 from crankfilm.errors import InputError, SolverError
 from crankfilm.film import _kernels
-
-Cavitation = Literal["reynolds", "gumbel"]
-Method = Literal["direct", "sor"]
-
-METHODS = ("direct", "sor")
-
-
-@dataclass(frozen=True)
-class FilmProblem:
-    """One discrete film problem (all arrays SI, read-only by convention).
-
-    Attributes
-    ----------
-    gt : ndarray, shape (n_t, n_a + 1)
-        Conductance of the circumferential face between ``i`` and ``i + 1``
-        [m^3 / (Pa s) per unit area scaling, consistent with ``f``].
-    ga : ndarray, shape (n_t, n_a)
-        Conductance of the axial face between ``j`` and ``j + 1``.
-    f : ndarray, shape (n_f, n_t, n_a + 1)
-        Source fields at the nodes [Pa * conductance units].
-    p_lo, p_hi : ndarray, shape (n_t,)
-        Edge pressures at ``j = 0`` and ``j = n_a`` [Pa], field 0 only.
-    held : ndarray of bool, shape (n_t, n_a - 1)
-        Interior nodes held at the supply pressure (oil feed).
-    p_held : float
-        The supply pressure of the held nodes [Pa] (default 0).
-    """
-
-    gt: np.ndarray
-    ga: np.ndarray
-    f: np.ndarray
-    p_lo: np.ndarray
-    p_hi: np.ndarray
-    held: np.ndarray
-    p_held: float = 0.0
-
-
-@dataclass(frozen=True)
-class FilmSolution:
-    """Pressure fields of a solved film.
-
-    Attributes
-    ----------
-    p : ndarray, shape (n_t, n_a + 1)
-        Pressure of the actual state [Pa], edges included.
-    dp : ndarray, shape (n_f - 1, n_t, n_a + 1)
-        Pressure per unit of each velocity component on the same cavitation set.
-    cavitated : ndarray of bool, shape (n_t, n_a - 1)
-        Interior nodes where ``p`` is at the cavitation pressure (not held).
-    iterations : int
-        Active-set iterations (``direct``) or sweeps (``sor``).
-    """
-
-    p: np.ndarray
-    dp: np.ndarray
-    cavitated: np.ndarray
-    iterations: int
+from crankfilm.film.problem import METHODS, Cavitation, FilmProblem, FilmSolution, Method
 
 
 def solve_with_position_derivative(
@@ -329,6 +270,3 @@ def _solve_sor(problem, complementarity, warm, omega, tol, max_sweeps, where) ->
         dp[k - 1] = pk if complementarity else pk * (p > 0.0)
     return FilmSolution(p=p, dp=dp, cavitated=cav, iterations=int(sweeps))
 
-
-# The pure-numpy twin (scipy.sparse) the tests compare the kernels with.
-from crankfilm.film._reynolds_twin import assemble_sparse, solve_reference  # noqa: E402,F401
