@@ -3,7 +3,7 @@
 Run: ``python benchmarks/piston_march_check.py [--set section.field=value ...]
 [--max-cycles 4000]``. Marches the piston from concentric at rest, one revolution after
 another, until the orbit changes by less than 1e-6 C_p between revolutions, then prints
-the largest difference from :func:`crankfilm.dynamics.piston.run_piston`'s orbit at equal crank
+the largest difference from :func:`crankfilm.runs.run_piston`'s orbit at equal crank
 angle, the power and leakage of both, and the march's late decay ratio per revolution
 against the largest Floquet multiplier. At the default numerics this takes about 1100
 revolutions (the test suite runs the same check on a coarse grid).

@@ -11,9 +11,9 @@ from crankfilm.dynamics.journal import (
     FilmCollapseError,
     FilmOptions,
     Support,
-    step,
 )
 from crankfilm.dynamics.orbit import _ALIGNED, LoadTable, solve_orbit
+from crankfilm.dynamics.step import step
 from crankfilm.errors import SolverError
 from crankfilm.film import steady
 from crankfilm.film.journal import Grid, JournalBearing

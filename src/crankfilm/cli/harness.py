@@ -20,7 +20,7 @@ __all__ = ["Invocation", "invoke", "WORK_ENTRY_POINTS"]
 
 #: Functions whose call means "the work started" (module, attribute).
 WORK_ENTRY_POINTS = (
-    ("crankfilm.dynamics.piston", "run_piston"),
+    ("crankfilm.runs", "run_piston"),
     ("crankfilm.runs", "simulate"),
     ("crankfilm.film.steady", "equilibrium"),
     ("crankfilm.film.steady", "dimensionless"),

@@ -35,9 +35,9 @@ from crankfilm.dynamics.journal import (
     FilmOptions,
     Support,
     check_speed,
-    step,
 )
 from crankfilm.dynamics.shaft_tangent import step_tangent
+from crankfilm.dynamics.step import step
 from crankfilm.errors import InputError
 from crankfilm.film.journal import JournalBearing
 from crankfilm.film.reynolds import FilmSolution

@@ -1,4 +1,6 @@
-"""Implicit time step of a rigid body carried by journal-bearing films (DESIGN.md §8).
+"""A rigid body carried by journal-bearing films: its options, supports and state.
+
+The implicit step itself is :func:`crankfilm.dynamics.step.step` (DESIGN.md §8).
 
 The body has ``n`` generalised coordinates ``q`` (translations [m], small rotations
 [rad]) with velocities ``v``; its equations of motion are
@@ -62,13 +64,8 @@ from crankfilm.constants import (
     STIFFNESS_MODELS,
 )
 from crankfilm.errors import InputError, SolverError
-from crankfilm.film.bearing import BearingFilm, solve_bearing
-from crankfilm.film.journal import Grid, JournalBearing, JournalState
-from crankfilm.film.reynolds import FilmSolution
-
-#: Consecutive Newton steps that must be cut short at the collapse threshold before the
-#: step counts as a film collapse (each cut halves the remaining gap to the threshold).
-_MAX_CUTS = 8
+from crankfilm.film.bearing import BearingFilm
+from crankfilm.film.journal import Grid, JournalBearing
 
 
 class FilmCollapseError(SolverError):
@@ -284,12 +281,6 @@ def crank_angle_deg(omega: float, t: float) -> float:
     return float(np.degrees(omega * t) % 360.0)
 
 
-def _min_film(sup: Support, q: np.ndarray) -> float:
-    e = sup.edges @ q
-    # h is linear in ζ, so the thinnest film is at an edge.
-    return sup.bearing.clearance * (1.0 - max(np.hypot(e[0], e[1]), np.hypot(e[2], e[3])))
-
-
 def bdf_coefficients(scheme: str, state: BodyState, dt: float
                      ) -> tuple[float, float, float, float]:
     """``(γ, a, b, r)`` of the step: ``y_{n+1} = a y_n - b y_{n-1} + γ Δt ẏ_{n+1}``.
@@ -304,186 +295,10 @@ def bdf_coefficients(scheme: str, state: BodyState, dt: float
     return 1.0, 1.0, 0.0, 0.0
 
 
-def step(body: FilmBody, state: BodyState, dt: float, q_ext: np.ndarray,
-         warm: tuple[FilmSolution | None, ...] | None = None,
-         ) -> tuple[BodyState, StepResult, tuple[FilmSolution, ...]]:
-    """Advance the body by one implicit step.
-
-    Parameters
-    ----------
-    body
-        The body, its bearings and options.
-    state
-        State at the start of the step.
-    dt : float
-        Step length [s].
-    q_ext : ndarray, shape (n,)
-        Generalised external load at the end of the step [N, N m].
-    warm
-        Each bearing's previous film solution (None for a cold start).
-
-    Returns
-    -------
-    state : BodyState
-        State at ``state.t + dt``.
-    result : StepResult
-    warm : tuple of FilmSolution
-        The films' last solutions, to start the next step from.
-
-    Raises
-    ------
-    FilmCollapseError
-        If a film thins to the collapse threshold.
-    SolverError
-        If Newton does not converge in ``options.max_newton`` iterations.
-    """
-    opt = body.options
-    sups = body.supports
-    if not np.isfinite(dt) or dt <= 0.0:
-        raise InputError("dt", dt, "must be a positive time step [s]")
-    t_next = state.t + dt
-    deg = crank_angle_deg(body.omega, t_next)
-    q, v = state.q, state.v
-    gamma, a, b, r = bdf_coefficients(opt.scheme, state, dt)
-    if b:
-        q_hat = a * q - b * state.q_prev
-        v_hat = a * v - b * state.v_prev
-        v_try = v + r * (v - state.v_prev)  # linear extrapolation as the predictor
-    else:
-        q_hat, v_hat = q, v
-        v_try = v.copy()
-    gdt = gamma * dt
-    m_gdt = body.mass / gdt
-    base = m_gdt + body.gyro
-    rhs0 = q_ext + m_gdt @ v_hat
-    # Local Newton factor of each film: J (I + γΔt W), J from the solve.
-    lin = np.eye(4) + gdt * body.rotating if opt.stiffness == "rotating" else np.eye(4)
-    warm = list(warm) if warm is not None else [None] * len(sups)
-    thresholds = [opt.collapse_fraction * s.bearing.clearance for s in sups]
-    v_safe = (q - q_hat) / gdt  # the velocity that leaves the body where it is
-
-    def collapse(vel: np.ndarray) -> tuple[int, float] | None:
-        qq = q_hat + gdt * vel
-        for k, s in enumerate(sups):
-            h = _min_film(s, qq)
-            if h <= thresholds[k]:
-                return k, h
-        return None
-
-    def margin(vel: np.ndarray) -> float:
-        # Smallest film clearance above the threshold, as a fraction of the clearance.
-        qq = q_hat + gdt * vel
-        return min((_min_film(s, qq) - thresholds[k]) / s.bearing.clearance
-                   for k, s in enumerate(sups))
-
-    def cut(vel: np.ndarray, dv: np.ndarray) -> np.ndarray:
-        # Shorten dv so that the thinnest film keeps half its margin over the threshold
-        # (bisection: the film thickness is concave along a straight line of positions).
-        target = 0.5 * margin(vel)
-        lo, hi = 0.0, 1.0
-        for _ in range(40):
-            mid = 0.5 * (lo + hi)
-            lo, hi = (mid, hi) if margin(vel + mid * dv) > target else (lo, mid)
-        return lo * dv
-
-    if collapse(v_try) is not None:
-        v_try = v_safe
-        if (hit := collapse(v_safe)) is not None:  # the step starts collapsed
-            k, h = hit
-            raise FilmCollapseError(sups[k].name, deg, h, thresholds[k],
-                                    sups[k].bearing.clearance)
-    v_cur = v_try
-    films: list[BearingFilm] = [None] * len(sups)  # type: ignore[list-item]
-    local_lin = [None] * len(sups)
-    loads = np.empty((len(sups), 4))
-    measure = np.inf
-    history = []
-    cuts = 0
-    # Secant (Broyden) correction of the Newton matrix for the film stiffness that the
-    # analytic part leaves out, in the metric of bearing-edge displacements.
-    extra = np.zeros_like(base)
-    v_last = r_last = None
-    labels = [f"{s.name} at crank angle {deg:.1f} deg" for s in sups]
-    for it in range(1, opt.max_newton + 1):  # noqa: B007 (it is reported)
-        q_cur = q_hat + gdt * v_cur
-        res = base @ v_cur - rhs0
-        jac = base.copy()
-        for k, s in enumerate(sups):
-            T = s.kinematics
-            xl, vl = T @ q_cur, T @ v_cur
-            st = JournalState(xl[0], xl[1], xl[2], xl[3], vl[0], vl[1], vl[2], vl[3])
-            bf = solve_bearing(s.bearing, opt.grid, st, body.omega, opt.viscosity, opt.model,
-                               opt.cavitation, opt.feed, warm=warm[k],
-                               where=labels[k])
-            films[k] = bf
-            warm[k] = bf.solution
-            ld = bf.loads
-            loads[k, :2] = ld.force
-            loads[k, 2:] = ld.moment
-            jl = ld.jacobian @ lin
-            local_lin[k] = jl
-            res -= T.T @ loads[k]
-            jac -= T.T @ jl @ T
-        if v_last is not None:
-            sv = v_cur - v_last
-            ws = body.metric * sv
-            den = float(sv @ ws)
-            if den > 0.0:
-                extra += np.outer(res - r_last - (jac + extra) @ sv, ws) / den
-        v_last, r_last = v_cur, res
-        try:
-            dv = np.linalg.solve(jac + extra, -res)
-            # Without bearings the equations are linear and one solve is exact.
-            measure = max((float(np.max(np.abs(s.edges @ dv))) for s in sups),
-                          default=0.0) * gdt
-        except np.linalg.LinAlgError:
-            # Only a massless body whose films carry no pressure (concentric, at rest)
-            # gets here: no damping to take a Newton step with. Nudge the journals along
-            # the unbalanced load by 1e-3 of the clearance, where the films have pressure.
-            if not np.any(res):
-                dv, measure = np.zeros_like(v_cur), 0.0
-            else:
-                size = max((float(np.max(np.abs(s.edges @ res))) for s in sups),
-                           default=1.0) * gdt
-                dv, measure = -1e-3 * res / size, np.inf
-        history.append(measure)
-        # Keep every trial position clear of the collapse threshold (damped Newton). If
-        # Newton keeps aiming past it from ever closer, the step's solution lies beyond:
-        # the film collapses.
-        step_v = dv
-        hit = collapse(v_cur + dv)
-        if hit is not None:
-            cuts += 1
-            if cuts >= _MAX_CUTS:
-                k, h = hit
-                raise FilmCollapseError(sups[k].name, deg, max(h, 0.0), thresholds[k],
-                                        sups[k].bearing.clearance)
-            step_v = cut(v_cur, dv)
-        else:
-            cuts = 0
-        if measure <= opt.newton_tol and step_v is dv:
-            v_new = v_cur + dv
-            for k, s in enumerate(sups):
-                loads[k] += local_lin[k] @ (s.kinematics @ dv)
-            break
-        v_cur = v_cur + step_v
-    else:
-        raise SolverError(
-            f"{', '.join(s.name for s in sups)}: Newton iteration of the step to crank angle "
-            f"{deg:.1f} deg did not converge in {opt.max_newton} iterations (last correction "
-            f"{measure:.3g} of the clearance, tolerance {opt.newton_tol:g}; residual "
-            f"{float(np.max(np.abs(res))):.3g} N or N m)")
-    q_new = q_hat + gdt * v_new
-    h_min = np.array([_min_film(s, q_new) for s in sups])
-    new_state = BodyState(t_next, q_new, v_new, q, v, dt)
-    return new_state, StepResult(tuple(films), loads, h_min, it, tuple(history)), tuple(warm)
-
-
 def check_speed(omega: float, field_name: str = "speed") -> None:
     """Reject a non-positive or non-finite shaft speed."""
     if not np.isfinite(omega) or omega <= 0.0:
         raise InputError(field_name, omega, "must be a positive speed [rad/s]")
-
 
 
 def extrapolate_start(body: FilmBody, starts: list) -> tuple[BodyState, object] | None:

@@ -29,9 +29,9 @@ from crankfilm.dynamics.journal import (
     Support,
     check_speed,
     extrapolate_start,
-    step,
 )
 from crankfilm.dynamics.periodic import PeriodicRun, march_to_periodic
+from crankfilm.dynamics.step import step
 from crankfilm.errors import InputError
 from crankfilm.film.journal import Grid, JournalBearing
 

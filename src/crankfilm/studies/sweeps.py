@@ -620,7 +620,7 @@ def load_sweep(path: str | Path) -> SweepSpec:
 
 
 def piston_job(case: Case, bearing_model: str) -> tuple[dict, xr.Dataset]:
-    """The piston alone (:func:`crankfilm.dynamics.piston.run_piston`) as a sweep job.
+    """The piston alone (:func:`crankfilm.runs.run_piston`) as a sweep job.
 
     The piston model holds the crankshaft fixed and has no journal bearings, so the
     ``main_bearing`` and ``sub_bearing`` sections of the summary are NaN and the result

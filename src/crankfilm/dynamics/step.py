@@ -1,0 +1,255 @@
+"""The implicit step of a body on journal films: predictor, Newton, collapse guard.
+
+See :mod:`crankfilm.dynamics.journal` for the equations, the Newton matrix and the
+convergence and collapse rules. :func:`step` is the loop; each part is a small function:
+
+* :func:`_predict`: the BDF2 (or Euler) history ŷ and the predicted velocity;
+* :class:`_CollapseGuard`: keeps trial positions clear of the collapse threshold;
+* :func:`_film_residual`: one film solve per bearing, the residual and Newton matrix;
+* :func:`_newton_direction`: the Newton correction and its size in bearing-edge units.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from crankfilm.dynamics.journal import (
+    BodyState,
+    FilmBody,
+    FilmCollapseError,
+    StepResult,
+    Support,
+    bdf_coefficients,
+    crank_angle_deg,
+)
+from crankfilm.errors import InputError, SolverError
+from crankfilm.film.bearing import BearingFilm, solve_bearing
+from crankfilm.film.journal import JournalState
+from crankfilm.film.reynolds import FilmSolution
+
+__all__ = ["step"]
+
+#: Consecutive Newton steps that must be cut short at the collapse threshold before the
+#: step counts as a film collapse (each cut halves the remaining gap to the threshold).
+_MAX_CUTS = 8
+
+
+def min_film(sup: Support, q: np.ndarray) -> float:
+    """Smallest film thickness of support ``sup`` at body position ``q`` [m]."""
+    e = sup.edges @ q
+    # h is linear in ζ, so the thinnest film is at an edge.
+    return sup.bearing.clearance * (1.0 - max(np.hypot(e[0], e[1]), np.hypot(e[2], e[3])))
+
+
+@dataclass(frozen=True)
+class _Prediction:
+    gdt: float  # γ Δt
+    q_hat: np.ndarray
+    v_hat: np.ndarray
+    v_try: np.ndarray
+
+
+def _predict(scheme: str, state: BodyState, dt: float) -> _Prediction:
+    gamma, a, b, r = bdf_coefficients(scheme, state, dt)
+    q, v = state.q, state.v
+    if b:
+        q_hat = a * q - b * state.q_prev
+        v_hat = a * v - b * state.v_prev
+        v_try = v + r * (v - state.v_prev)  # linear extrapolation as the predictor
+    else:
+        q_hat, v_hat = q, v
+        v_try = v.copy()
+    return _Prediction(gamma * dt, q_hat, v_hat, v_try)
+
+
+class _CollapseGuard:
+    """Positions ``q̂ + γΔt v`` of trial velocities against each film's threshold."""
+
+    def __init__(self, body: FilmBody, pred: _Prediction, deg: float) -> None:
+        self.sups = body.supports
+        self.pred = pred
+        self.deg = deg
+        frac = body.options.collapse_fraction
+        self.thresholds = [frac * s.bearing.clearance for s in self.sups]
+        self.cuts = 0
+
+    def hit(self, vel: np.ndarray) -> tuple[int, float] | None:
+        """(bearing index, h_min) of the first film at or below its threshold, or None."""
+        qq = self.pred.q_hat + self.pred.gdt * vel
+        for k, s in enumerate(self.sups):
+            h = min_film(s, qq)
+            if h <= self.thresholds[k]:
+                return k, h
+        return None
+
+    def error(self, hit: tuple[int, float]) -> FilmCollapseError:
+        k, h = hit
+        s = self.sups[k]
+        return FilmCollapseError(s.name, self.deg, max(h, 0.0), self.thresholds[k],
+                                 s.bearing.clearance)
+
+    def _margin(self, vel: np.ndarray) -> float:
+        # Smallest film clearance above the threshold, as a fraction of the clearance.
+        qq = self.pred.q_hat + self.pred.gdt * vel
+        return min((min_film(s, qq) - self.thresholds[k]) / s.bearing.clearance
+                   for k, s in enumerate(self.sups))
+
+    def limit(self, vel: np.ndarray, dv: np.ndarray) -> np.ndarray:
+        """``dv``, or ``dv`` shortened to keep half the margin if it would collapse a film.
+
+        Raises :class:`FilmCollapseError` after ``_MAX_CUTS`` consecutive cuts: Newton
+        keeps aiming past the threshold from ever closer, so the solution lies beyond.
+        """
+        hit = self.hit(vel + dv)
+        if hit is None:
+            self.cuts = 0
+            return dv
+        self.cuts += 1
+        if self.cuts >= _MAX_CUTS:
+            raise self.error(hit)
+        # Bisection: the film thickness is concave along a straight line of positions.
+        target = 0.5 * self._margin(vel)
+        lo, hi = 0.0, 1.0
+        for _ in range(40):
+            mid = 0.5 * (lo + hi)
+            lo, hi = (mid, hi) if self._margin(vel + mid * dv) > target else (lo, mid)
+        return lo * dv
+
+
+def _film_residual(body: FilmBody, q_cur: np.ndarray, v_cur: np.ndarray, base: np.ndarray,
+                   rhs0: np.ndarray, lin: np.ndarray, warm: list, labels: list[str]):
+    """Solve every film at (q_cur, v_cur): residual, Newton matrix, films, loads, J_local."""
+    opt = body.options
+    res = base @ v_cur - rhs0
+    jac = base.copy()
+    films, local_lin = [], []
+    loads = np.empty((len(body.supports), 4))
+    for k, s in enumerate(body.supports):
+        T = s.kinematics
+        xl, vl = T @ q_cur, T @ v_cur
+        st = JournalState(xl[0], xl[1], xl[2], xl[3], vl[0], vl[1], vl[2], vl[3])
+        bf = solve_bearing(s.bearing, opt.grid, st, body.omega, opt.viscosity, opt.model,
+                           opt.cavitation, opt.feed, warm=warm[k], where=labels[k])
+        warm[k] = bf.solution
+        loads[k, :2] = bf.loads.force
+        loads[k, 2:] = bf.loads.moment
+        jl = bf.loads.jacobian @ lin
+        films.append(bf)
+        local_lin.append(jl)
+        res -= T.T @ loads[k]
+        jac -= T.T @ jl @ T
+    return res, jac, films, loads, local_lin
+
+
+def _newton_direction(sups: tuple[Support, ...], matrix: np.ndarray, res: np.ndarray,
+                      gdt: float) -> tuple[np.ndarray, float]:
+    """Newton correction of the velocity and its size (largest bearing-edge move / C)."""
+    try:
+        dv = np.linalg.solve(matrix, -res)
+        # Without bearings the equations are linear and one solve is exact.
+        return dv, max((float(np.max(np.abs(s.edges @ dv))) for s in sups), default=0.0) * gdt
+    except np.linalg.LinAlgError:
+        # Only a massless body whose films carry no pressure (concentric, at rest) gets
+        # here: no damping to take a Newton step with. Nudge the journals along the
+        # unbalanced load by 1e-3 of the clearance, where the films have pressure.
+        if not np.any(res):
+            return np.zeros_like(res), 0.0
+        size = max((float(np.max(np.abs(s.edges @ res))) for s in sups), default=1.0) * gdt
+        return -1e-3 * res / size, np.inf
+
+
+def _broyden(extra: np.ndarray, metric: np.ndarray, sv: np.ndarray, dr: np.ndarray,
+             jac: np.ndarray) -> None:
+    """Secant update (in place) of the Newton matrix's correction, metric-weighted."""
+    ws = metric * sv
+    den = float(sv @ ws)
+    if den > 0.0:
+        extra += np.outer(dr - (jac + extra) @ sv, ws) / den
+
+
+def step(body: FilmBody, state: BodyState, dt: float, q_ext: np.ndarray,
+         warm: tuple[FilmSolution | None, ...] | None = None,
+         ) -> tuple[BodyState, StepResult, tuple[FilmSolution, ...]]:
+    """Advance the body by one implicit step.
+
+    Parameters
+    ----------
+    body
+        The body, its bearings and options.
+    state
+        State at the start of the step.
+    dt : float
+        Step length [s].
+    q_ext : ndarray, shape (n,)
+        Generalised external load at the end of the step [N, N m].
+    warm
+        Each bearing's previous film solution (None for a cold start).
+
+    Returns
+    -------
+    state : BodyState
+        State at ``state.t + dt``.
+    result : StepResult
+    warm : tuple of FilmSolution
+        The films' last solutions, to start the next step from.
+
+    Raises
+    ------
+    FilmCollapseError
+        If a film thins to the collapse threshold.
+    SolverError
+        If Newton does not converge in ``options.max_newton`` iterations.
+    """
+    opt, sups = body.options, body.supports
+    if not np.isfinite(dt) or dt <= 0.0:
+        raise InputError("dt", dt, "must be a positive time step [s]")
+    t_next = state.t + dt
+    deg = crank_angle_deg(body.omega, t_next)
+    pred = _predict(opt.scheme, state, dt)
+    gdt = pred.gdt
+    m_gdt = body.mass / gdt
+    base = m_gdt + body.gyro
+    rhs0 = q_ext + m_gdt @ pred.v_hat
+    # Local Newton factor of each film: J (I + γΔt W), J from the solve.
+    lin = np.eye(4) + gdt * body.rotating if opt.stiffness == "rotating" else np.eye(4)
+    warm = list(warm) if warm is not None else [None] * len(sups)
+    guard = _CollapseGuard(body, pred, deg)
+    v_cur = pred.v_try
+    if guard.hit(v_cur) is not None:
+        v_cur = (state.q - pred.q_hat) / gdt  # the velocity that leaves the body in place
+        if (hit := guard.hit(v_cur)) is not None:  # the step starts collapsed
+            raise guard.error(hit)
+    history: list[float] = []
+    # Secant (Broyden) correction of the Newton matrix for the film stiffness that the
+    # analytic part leaves out, in the metric of bearing-edge displacements.
+    extra = np.zeros_like(base)
+    v_last = r_last = None
+    labels = [f"{s.name} at crank angle {deg:.1f} deg" for s in sups]
+    films: list[BearingFilm] = []
+    for it in range(1, opt.max_newton + 1):  # noqa: B007 (it is reported)
+        res, jac, films, loads, local_lin = _film_residual(
+            body, pred.q_hat + gdt * v_cur, v_cur, base, rhs0, lin, warm, labels)
+        if v_last is not None:
+            _broyden(extra, body.metric, v_cur - v_last, res - r_last, jac)
+        v_last, r_last = v_cur, res
+        dv, measure = _newton_direction(sups, jac + extra, res, gdt)
+        history.append(measure)
+        step_v = guard.limit(v_cur, dv)
+        if measure <= opt.newton_tol and step_v is dv:
+            v_new = v_cur + dv
+            for k, s in enumerate(sups):
+                loads[k] += local_lin[k] @ (s.kinematics @ dv)
+            break
+        v_cur = v_cur + step_v
+    else:
+        raise SolverError(
+            f"{', '.join(s.name for s in sups)}: Newton iteration of the step to crank angle "
+            f"{deg:.1f} deg did not converge in {opt.max_newton} iterations (last correction "
+            f"{measure:.3g} of the clearance, tolerance {opt.newton_tol:g}; residual "
+            f"{float(np.max(np.abs(res))):.3g} N or N m)")
+    q_new = pred.q_hat + gdt * v_new
+    h_min = np.array([min_film(s, q_new) for s in sups])
+    new_state = BodyState(t_next, q_new, v_new, state.q, state.v, dt)
+    return new_state, StepResult(tuple(films), loads, h_min, it, tuple(history)), tuple(warm)
