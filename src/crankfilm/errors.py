@@ -37,6 +37,24 @@ class SolverError(CrankfilmError, RuntimeError):
     """A numerical model failed (film collapse, no convergence) at a known place."""
 
 
+class ContactError(SolverError):
+    """A journal position reached the bearing wall (h ≤ 0 somewhere): a solver state,
+    not an input.
+
+    Parameters
+    ----------
+    h_min
+        The smallest film thickness of the position [m].
+    where
+        The film and, in the dynamics, the crank angle.
+    """
+
+    def __init__(self, h_min: float, where: str = "journal") -> None:
+        self.h_min = h_min
+        super().__init__(f"{where}: the journal touches the bearing (h_min = {h_min:.3g} m; "
+                         "the eccentricity must stay below 1)")
+
+
 class CaseError(CrankfilmError, ValueError):
     """A case file has one or more problems; all of them are listed, one per line.
 

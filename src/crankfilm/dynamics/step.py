@@ -26,7 +26,7 @@ from crankfilm.dynamics.journal import (
 )
 from crankfilm.errors import InputError, SolverError
 from crankfilm.film.bearing import BearingFilm, solve_bearing
-from crankfilm.film.journal import JournalState
+from crankfilm.film.journal import JournalState, min_film_thickness
 from crankfilm.film.reynolds import FilmSolution
 
 __all__ = ["step"]
@@ -38,9 +38,7 @@ _MAX_CUTS = 8
 
 def min_film(sup: Support, q: np.ndarray) -> float:
     """Smallest film thickness of support ``sup`` at body position ``q`` [m]."""
-    e = sup.edges @ q
-    # h is linear in ζ, so the thinnest film is at an edge.
-    return sup.bearing.clearance * (1.0 - max(np.hypot(e[0], e[1]), np.hypot(e[2], e[3])))
+    return min_film_thickness(sup.bearing, JournalState(*(sup.kinematics @ q)))
 
 
 @dataclass(frozen=True)

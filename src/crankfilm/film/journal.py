@@ -15,7 +15,7 @@ from functools import cached_property, lru_cache
 import numpy as np
 
 from crankfilm.constants import BEARING_GRID, MAX_CLEARANCE_RATIO
-from crankfilm.errors import InputError
+from crankfilm.errors import ContactError, InputError
 from crankfilm.film.reynolds import FilmProblem
 
 #: Names of the journal velocity components, in the order of the unit-velocity fields.
@@ -110,13 +110,6 @@ class Grid:
         """Axial faces j + 1/2 on the unit interval [-], shape (n_axial,)."""
         return 0.5 * (self.s[1:] + self.s[:-1])
 
-    def __hash__(self) -> int:
-        return hash((self.n_theta, self.n_axial))
-
-    def __eq__(self, other: object) -> bool:
-        return (isinstance(other, Grid) and self.n_theta == other.n_theta
-                and self.n_axial == other.n_axial)
-
 
 @dataclass(frozen=True)
 class JournalState:
@@ -156,10 +149,8 @@ class JournalState:
 def film_thickness(bearing: JournalBearing, state: JournalState, theta: np.ndarray,
                    zeta: np.ndarray) -> np.ndarray:
     """Film thickness h(θ, ζ) [m] on the outer product of ``theta`` [rad] and ``zeta`` [m]."""
-    c, s = np.cos(theta)[:, None], np.sin(theta)[:, None]
-    z = np.asarray(zeta)[None, :]
-    return (bearing.clearance - (state.x + z * state.beta) * c
-            - (state.y - z * state.alpha) * s)
+    return _h(bearing, state, np.cos(theta)[:, None], np.sin(theta)[:, None],
+              np.asarray(zeta)[None, :])
 
 
 def squeeze_unit_fields(theta: np.ndarray, zeta: np.ndarray) -> np.ndarray:
@@ -220,6 +211,7 @@ def _frame(bearing: JournalBearing, grid: Grid) -> _Frame:
 
 def _h(bearing: JournalBearing, st: JournalState, c: np.ndarray, s: np.ndarray,
        z: np.ndarray) -> np.ndarray:
+    # The one film-thickness formula of the journal films (cos θ, sin θ and ζ broadcast).
     return bearing.clearance - (st.x + z * st.beta) * c - (st.y - z * st.alpha) * s
 
 
@@ -255,8 +247,7 @@ def journal_problem(bearing: JournalBearing, grid: Grid, state: JournalState, om
     dz = bearing.length / grid.n_axial
     h = _h(bearing, state, fr.c_n, fr.s_n, fr.z)
     if np.any(h <= 0.0):
-        raise InputError("journal position", f"h_min = {h.min():.3g} m",
-                         "the journal touches the bearing (eccentricity must stay below 1)")
+        raise ContactError(float(h.min()))
     h_tf = _h(bearing, state, fr.c_f, fr.s_f, fr.z)
     h_af = _h(bearing, state, fr.c_n, fr.s_n, fr.zf)
     # Conductances of the equation scaled by the cell area (Δθ Δζ cancels against R).

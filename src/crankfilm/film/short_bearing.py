@@ -18,7 +18,13 @@ from __future__ import annotations
 
 import numpy as np
 
-from crankfilm.film.journal import JournalBearing, JournalState, squeeze_unit_fields, zeta_nodes
+from crankfilm.film.journal import (
+    JournalBearing,
+    JournalState,
+    film_thickness,
+    squeeze_unit_fields,
+    zeta_nodes,
+)
 from crankfilm.film.reynolds import FilmSolution, check_options, gumbel_weight
 
 _GL_X, _GL_W = np.polynomial.legendre.leggauss(4)
@@ -49,7 +55,7 @@ def short_pressure(bearing: JournalBearing, grid, state: JournalState, omega: fl
     L = bearing.length
     z = zeta_nodes(bearing, grid)
     th = grid.theta
-    h_c = (bearing.clearance - state.x * np.cos(th) - state.y * np.sin(th))[:, None]
+    h_c = film_thickness(bearing, state, th, np.zeros(1))  # aligned: the same at every ζ
     if state.aligned:
         h = np.broadcast_to(h_c, (th.size, z.size))
         # f = a + b ζ exactly (∂h/∂θ and ∂h/∂t are linear in ζ).
@@ -62,10 +68,9 @@ def short_pressure(bearing: JournalBearing, grid, state: JournalState, omega: fl
     else:
         h, p = _tilted_compiled(bearing, grid, state, omega, viscosity, z)
     if np.any(h <= 0.0):
-        from crankfilm.errors import InputError
+        from crankfilm.errors import ContactError
 
-        raise InputError("journal position", f"h_min = {np.min(h):.3g} m",
-                         "the journal touches the bearing (eccentricity must stay below 1)")
+        raise ContactError(float(np.min(h)))
     return p, np.asarray(h)
 
 
@@ -92,8 +97,6 @@ def solve_short(bearing: JournalBearing, grid, state: JournalState, omega: float
 def _tilted_compiled(bearing, grid, state, omega, viscosity, z):
     """:func:`_tilted` by the compiled column kernel (the numpy version is its test twin)."""
     from crankfilm.film._short_kernels import short_columns
-    from crankfilm.film.journal import film_thickness
-
     th = grid.theta
     h = film_thickness(bearing, state, th, z)
     f_ends = source_fields(bearing, th, np.array([z[0], z[-1]]), state, omega, viscosity)
@@ -108,8 +111,6 @@ def _tilted(bearing, grid, state, omega, viscosity, z):
 
     Pure numpy; the solver uses :func:`_tilted_compiled`, and the tests compare the two.
     """
-    from crankfilm.film.journal import film_thickness
-
     th = grid.theta
     dz = z[1] - z[0]
     zq = (z[:-1, None] + 0.5 * dz * (1.0 + _GL_X[None, :])).ravel()  # quadrature points
@@ -167,8 +168,6 @@ def position_derivative_short(bearing: JournalBearing, grid, state: JournalState
     Shape (4, n_θ, n_axial + 1).
     """
     from crankfilm.film._short_kernels import short_columns_tangent
-    from crankfilm.film.journal import film_thickness
-
     z = zeta_nodes(bearing, grid)
     th = grid.theta
     c, s = np.cos(th), np.sin(th)

@@ -234,11 +234,19 @@ def _ocvirk_start(bearing, omega, viscosity, load):
     l_over_d = bearing.length / (2 * bearing.radius)
     s_target = (bearing.radius / C) ** 2 * viscosity * omega / (2 * np.pi) / (
         load / (2 * bearing.radius * bearing.length))
+    from scipy.optimize import brentq
+
+    def excess(eps: float) -> float:  # S falls monotonically with ε
+        return ocvirk(l_over_d, eps)["sommerfeld"] - s_target
+
     lo, hi = 1e-4, EPS_MAX
-    for _ in range(60):
-        mid = 0.5 * (lo + hi)
-        lo, hi = (mid, hi) if ocvirk(l_over_d, mid)["sommerfeld"] > s_target else (lo, mid)
-    eps0 = min(0.5 * (lo + hi), 0.95)
+    if excess(hi) >= 0.0:
+        eps0 = hi
+    elif excess(lo) <= 0.0:
+        eps0 = lo
+    else:
+        eps0 = brentq(excess, lo, hi, xtol=1e-14, rtol=1e-14)
+    eps0 = min(eps0, 0.95)
     # The line of centres leads the load by the attitude angle (direction of rotation).
     ang0 = -0.5 * np.pi + np.radians(ocvirk(l_over_d, eps0)["attitude_deg"])
     return eps0 * C * np.array([np.cos(ang0), np.sin(ang0)])
