@@ -36,6 +36,7 @@ from crankfilm.dynamics.journal import (
     Support,
     check_speed,
 )
+from crankfilm.dynamics.recorder import Recorder
 from crankfilm.dynamics.shaft_tangent import step_tangent
 from crankfilm.dynamics.step import step
 from crankfilm.errors import InputError
@@ -315,6 +316,11 @@ class ShaftCycle:
         return self.leakage.mean(axis=0)
 
 
+#: The per-step fields of :class:`ShaftOutputs` that a :class:`ShaftCycle` stacks.
+_CYCLE_FIELDS = ("force", "moment", "power", "leakage", "min_film", "max_pressure",
+                 "eccentricity", "iterations")
+
+
 def shaft_cycle(params: CrankshaftParams, pins: np.ndarray, carry: tuple, tangent: bool = False):
     """Integrate one revolution from ``carry = (state at t = 0, warm)``.
 
@@ -337,11 +343,7 @@ def shaft_cycle(params: CrankshaftParams, pins: np.ndarray, carry: tuple, tangen
     # Time enters only through φ = ω t: restart each cycle at t = 0 so that every cycle
     # sees exactly the same crank angles.
     state = dataclasses.replace(state, t=0.0)
-    cyc = {k: np.empty((n, n_b) + s) for k, s in (("force", (2,)), ("moment", (2,)),
-                                                    ("power", ()), ("leakage", ()),
-                                                    ("min_film", ()), ("max_pressure", ()),
-                                                    ("eccentricity", (3, 2)))}
-    iters = np.empty(n, dtype=int)
+    rec = Recorder(n)
     mono = np.eye(4 * params.body.n) if tangent else None
     body = params.body
     for i in range(n):
@@ -349,11 +351,10 @@ def shaft_cycle(params: CrankshaftParams, pins: np.ndarray, carry: tuple, tangen
         q_ext = params.pin_load(pins[i]) + params.unbalance_load(params.omega * (state.t + dt))
         state, res, warm = step(body, before, dt, q_ext, warm)
         out = _outputs(params, state, res, params.omega * state.t)
-        for k, arr in cyc.items():
-            arr[i] = getattr(out, k)
-        iters[i] = out.iterations
+        rec.record(i, {k: getattr(out, k) for k in _CYCLE_FIELDS})
         if tangent:
             mono = step_tangent(body, before, state, res, dt) @ mono
+    cyc = rec.arrays
     orbit = cyc["eccentricity"][:, :, 0, :].reshape(n, 2 * n_b)
-    shaft = ShaftCycle(crank_angle=phi % (2 * np.pi), iterations=iters, pin_force=pins, **cyc)
+    shaft = ShaftCycle(crank_angle=phi % (2 * np.pi), pin_force=pins, **cyc)
     return (state, warm), orbit, shaft, mono

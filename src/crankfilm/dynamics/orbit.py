@@ -31,6 +31,7 @@ from crankfilm.dynamics.journal import (
     extrapolate_start,
 )
 from crankfilm.dynamics.periodic import PeriodicRun, march_to_periodic
+from crankfilm.dynamics.recorder import Recorder
 from crankfilm.dynamics.step import step
 from crankfilm.errors import InputError
 from crankfilm.film.journal import Grid, JournalBearing
@@ -254,24 +255,20 @@ def solve_orbit(bearing: JournalBearing, omega: float, viscosity: float,
     def one_cycle(carry):
         state, warm = carry
         state = dataclasses.replace(state, t=0.0)  # same crank angles every cycle
-        pos = np.empty((n, 2))
-        force = np.empty((n, 2))
-        scal = np.empty((4, n))
-        iters = np.empty(n, dtype=int)
+        rec = Recorder(n)
         for i in range(n):
             state, res, warm = step(body, state, dt, loads[i], warm)
             ld = res.films[0].loads
-            pos[i] = state.q
-            force[i] = res.loads[0, :2]
-            scal[:, i] = (ld.power, ld.leakage, res.min_film[0], ld.max_pressure)
-            iters[i] = res.iterations
-        return (state, warm), pos / C, (pos, force, scal, iters)
+            rec.record(i, {"position": state.q, "force": res.loads[0, :2], "power": ld.power,
+                           "leakage": ld.leakage, "min_film": res.min_film[0],
+                           "max_pressure": ld.max_pressure, "iterations": res.iterations})
+        return (state, warm), rec.arrays["position"] / C, rec.arrays
 
     run = march_to_periodic(one_cycle, (BodyState.at_rest(2), None), tol=tol,
                             max_cycles=max_cycles, on_cycle=on_cycle,
                             extrapolate=(lambda s: extrapolate_start(body, s)) if accelerate
                             else None)
-    pos, force, scal, iters = run.extra
+    out = run.extra
     deg = 360.0 * np.arange(1, n + 1) / n  # exact: no round-off in the reported angles
-    return OrbitResult(deg, pos, force, loads, scal[0], scal[1], scal[2], scal[3], iters, run,
-                       C)
+    return OrbitResult(deg, out["position"], out["force"], loads, out["power"], out["leakage"],
+                       out["min_film"], out["max_pressure"], out["iterations"], run, C)

@@ -26,6 +26,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from crankfilm.dynamics.recorder import Recorder
 from crankfilm.errors import SolverError
 from crankfilm.film.reynolds import FilmSolution
 from crankfilm.film.skirt import (
@@ -312,7 +313,7 @@ def piston_cycle(par: PistonParams, inputs: CycleInputs, state: PistonState,
     """
     n = inputs.phi.size
     dt = 2 * np.pi / par.omega / n
-    out = {k: np.empty(n) for k in OUTPUTS}
+    rec = Recorder(n)
     phi_t = np.eye(4)
     tangents = np.empty((n, 4, 4)) if tangent else None
     for k in range(n):
@@ -320,10 +321,11 @@ def piston_cycle(par: PistonParams, inputs: CycleInputs, state: PistonState,
         state, st = step_piston(par, start, k, inputs, dt, warm,
                                 guess=None if guess is None else guess[k])
         warm = st.film.solution
-        record_step(out, k, par, inputs, state, st)
+        rec.record(k, step_outputs(k, par, inputs, state, st))
         if tangent:
             phi_t = step_tangent(par, st, k, inputs, dt) @ phi_t
             tangents[k] = phi_t
+    out = rec.arrays
     if tangent:
         out["tangents"] = tangents
         d = np.r_[1.0, 1.0, 1.0 / par.omega, 1.0 / par.omega]
@@ -332,9 +334,9 @@ def piston_cycle(par: PistonParams, inputs: CycleInputs, state: PistonState,
     return (state, warm), orbit, out
 
 
-def record_step(out: dict, k: int, par: PistonParams, inputs: CycleInputs, state: PistonState,
-                st: PistonStep) -> None:
-    """Write the outputs of step ``k`` (names in :data:`OUTPUTS`) into ``out``."""
+def step_outputs(k: int, par: PistonParams, inputs: CycleInputs, state: PistonState,
+                 st: PistonStep) -> dict[str, float]:
+    """The outputs of step ``k`` by name (:data:`OUTPUTS`)."""
     lp = inputs.l_p[k]
     e = eccentricity_at(state.q, np.array([0.0, par.pin, lp, par.skirt_length]),
                         par.skirt_length)
@@ -343,8 +345,7 @@ def record_step(out: dict, k: int, par: PistonParams, inputs: CycleInputs, state
             f.friction, -f.friction * inputs.v_p[k], f.q_top, f.q_bottom, f.force,
             f.moment, f.max_pressure, st.T[0], st.T[1], st.S[0], st.S[1], lp,
             inputs.v_p[k], inputs.p_top[k])
-    for name, val in zip(OUTPUTS, vals, strict=True):
-        out[name][k] = val
+    return dict(zip(OUTPUTS, (float(v) for v in vals), strict=True))
 
 
 def piston_vector(par: PistonParams, st: PistonState) -> np.ndarray:
