@@ -1,3 +1,80 @@
-"""crankfilm: lubricated mechanism of small reciprocating compressors (after Kim & Han, 2004)."""
+"""crankfilm: lubricated mechanism of small reciprocating compressors (after Kim & Han, 2004).
 
-__version__ = "0.1.0"
+The public API, for scripts and notebooks::
+
+    import crankfilm
+
+    case = crankfilm.load_case(None, ["numerics.bearing_grid=36x12"])
+    sim = crankfilm.simulate(case)
+    sim.summary["piston"]["power_W"], sim.dataset        # numbers and an xarray.Dataset
+
+Names are imported on first use, so ``import crankfilm`` stays cheap.
+"""
+
+from __future__ import annotations
+
+import importlib
+from importlib.metadata import PackageNotFoundError, version
+from typing import TYPE_CHECKING, Any
+
+try:
+    __version__ = version("crankfilm")
+except PackageNotFoundError:  # a source tree that was never installed
+    __version__ = "0+unknown"
+
+#: Public name -> module that defines it.
+_API = {
+    "load_case": "crankfilm.config.case",
+    "Case": "crankfilm.config.case",
+    "simulate": "crankfilm.runs",
+    "Simulation": "crankfilm.runs",
+    "run_piston": "crankfilm.runs",
+    "solve_bearing": "crankfilm.film.bearing",
+    "equilibrium": "crankfilm.film.steady",
+    "solve_orbit": "crankfilm.dynamics.orbit",
+    "LoadTable": "crankfilm.dynamics.orbit",
+    "JournalBearing": "crankfilm.film.journal",
+    "JournalState": "crankfilm.film.journal",
+    "Grid": "crankfilm.film.journal",
+    "load_sweep": "crankfilm.studies.sweeps",
+    "run_sweep": "crankfilm.studies.sweeps",
+}
+
+__all__ = [
+    "Case",
+    "Grid",
+    "JournalBearing",
+    "JournalState",
+    "LoadTable",
+    "Simulation",
+    "__version__",
+    "equilibrium",
+    "load_case",
+    "load_sweep",
+    "run_piston",
+    "run_sweep",
+    "simulate",
+    "solve_bearing",
+    "solve_orbit",
+]
+
+if TYPE_CHECKING:
+    from crankfilm.config.case import Case, load_case
+    from crankfilm.dynamics.orbit import LoadTable, solve_orbit
+    from crankfilm.film.bearing import solve_bearing
+    from crankfilm.film.journal import Grid, JournalBearing, JournalState
+    from crankfilm.film.steady import equilibrium
+    from crankfilm.runs import Simulation, run_piston, simulate
+    from crankfilm.studies.sweeps import load_sweep, run_sweep
+
+
+def __getattr__(name: str) -> Any:
+    if name in _API:
+        value = getattr(importlib.import_module(_API[name]), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module 'crankfilm' has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted(__all__)
