@@ -43,6 +43,6 @@ def test_a_steady_bearing_through_the_api_carries_its_load():
     eq = crankfilm.equilibrium(bearing, omega=2 * math.pi * 3570 / 60, viscosity=5e-3,
                                load=800.0)
     assert 0.0 < eq.eccentricity < 1.0
-    film = crankfilm.solve_bearing(bearing, crankfilm.Grid(), eq.state, 2 * math.pi * 59.5,
-                                   5e-3)
-    assert math.isclose(math.hypot(*film.loads.force), 800.0, rel_tol=1e-3)
+    film = crankfilm.solve_bearing(bearing, crankfilm.Grid(), eq.film_state,
+                                   2 * math.pi * 3570 / 60, 5e-3, feed="hmax")
+    assert math.isclose(math.hypot(*film.loads.force), 800.0, rel_tol=1e-6)
