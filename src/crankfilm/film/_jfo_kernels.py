@@ -17,6 +17,16 @@ from crankfilm.film._kernels import solve_band_columns
 
 
 @njit(cache=True)
+def _advance(cav, d, u, r, out, k, i, j, prev):
+    """One node of the march: θ from the upstream content ``prev`` (0 off the cavity)."""
+    if not cav[i, j]:
+        return 0.0
+    prev = (r[k, i, j] + u[i, j] * prev) / d[i, j]
+    out[k, i, j] = prev
+    return prev
+
+
+@njit(cache=True)
 def march(cav, d, u, r, direction=0):
     """θ on the cavitated nodes for each right-hand side.
 
@@ -46,11 +56,7 @@ def march(cav, d, u, r, direction=0):
                 prev = 0.0
                 for step in range(n_j):
                     j = step if direction == 1 else n_j - 1 - step
-                    if cav[i, j]:
-                        prev = (r[k, i, j] + u[i, j] * prev) / d[i, j]
-                        out[k, i, j] = prev
-                    else:
-                        prev = 0.0
+                    prev = _advance(cav, d, u, r, out, k, i, j, prev)
         return out
     for j in range(n_j):
         start = -1
@@ -76,12 +82,7 @@ def march(cav, d, u, r, direction=0):
         for k in range(m):
             prev = 0.0
             for step in range(1, n_t + 1):
-                i = (start + step) % n_t
-                if cav[i, j]:
-                    prev = (r[k, i, j] + u[i, j] * prev) / d[i, j]
-                    out[k, i, j] = prev
-                else:
-                    prev = 0.0
+                prev = _advance(cav, d, u, r, out, k, (start + step) % n_t, j, prev)
     return out
 
 

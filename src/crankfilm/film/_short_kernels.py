@@ -6,6 +6,15 @@ import numpy as np
 from numba import njit
 
 
+@njit(cache=True, fastmath=True, inline="always")
+def _gauss_point(z, j, x_g, w_g, h_lo, h_slope):
+    """Gauss point of interval j: ζ - ζ_0, the weight of 1/h³ there, and h."""
+    half = 0.5 * (z[j + 1] - z[j])
+    u = 0.5 * (z[j + 1] + z[j]) - z[0] + half * x_g
+    h = h_lo + h_slope * u
+    return u, half * w_g / (h * h * h), h
+
+
 @njit(cache=True, fastmath=True)
 def short_columns(h_lo, h_slope, f_lo, f_slope, z, gl_x, gl_w):
     """Short-bearing pressure of tilted columns: ``(h³ p')' = f`` with p = 0 at both ends.
@@ -31,12 +40,8 @@ def short_columns(h_lo, h_slope, f_lo, f_slope, z, gl_x, gl_w):
             s1 = 0.0
             i1[0] = 0.0
             for j in range(n_z - 1):
-                half = 0.5 * (z[j + 1] - z[j])
-                mid = 0.5 * (z[j + 1] + z[j]) - z[0]
                 for g in range(gl_x.shape[0]):
-                    u = mid + half * gl_x[g]
-                    h = h_lo[i] + h_slope[i] * u
-                    w = half * gl_w[g] / (h * h * h)
+                    u, w, _ = _gauss_point(z, j, gl_x[g], gl_w[g], h_lo[i], h_slope[i])
                     s0 += w
                     s1 += (a0 * u + 0.5 * a1 * u * u) * w
                 i1[j + 1] = s1
@@ -87,12 +92,8 @@ def short_columns_tangent(h_lo, h_slope, f_lo, f_slope, dh_lo, dh_slope, df_lo, 
         di0[:, 0] = 0.0
         di1[:, 0] = 0.0
         for j in range(n_z - 1):
-            half = 0.5 * (z[j + 1] - z[j])
-            mid = 0.5 * (z[j + 1] + z[j]) - z[0]
             for g in range(gl_x.shape[0]):
-                u = mid + half * gl_x[g]
-                h = h_lo[i] + h_slope[i] * u
-                w = half * gl_w[g] / (h * h * h)
+                u, w, h = _gauss_point(z, j, gl_x[g], gl_w[g], h_lo[i], h_slope[i])
                 F = a0 * u + 0.5 * a1 * u * u
                 s0 += w
                 s1 += F * w

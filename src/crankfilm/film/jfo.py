@@ -178,12 +178,7 @@ def _fields(problem: FilmProblem, x: np.ndarray, keep: np.ndarray, cav: np.ndarr
     v = np.zeros(n_t * n_j)
     v[keep] = x
     v = v.reshape(n_t, n_j)
-    p = np.zeros((n_t, n_nodes))
-    p[:, 0], p[:, -1] = problem.p_lo, problem.p_hi
-    p[:, 1:-1] = np.where(cav, 0.0, np.where(problem.held, p_supply, v))
-    th = np.ones((n_t, n_nodes))
-    th[:, 1:-1] = np.where(cav, v, 1.0)
-    return p, th
+    return _split_fields(problem, v, v, cav, p_supply)
 
 
 def residual(problem: FilmProblem, terms: JFOTerms, p: np.ndarray,
