@@ -182,6 +182,39 @@ class OrbitResult:
         }
 
 
+def _checked(omega: float, steps: int, mass: float,
+             load: Callable[[np.ndarray], np.ndarray]) -> tuple[int, np.ndarray]:
+    """Steps and the (steps, 2) load table, after the input checks of :func:`solve_orbit`."""
+    check_speed(omega)
+    if isinstance(steps, bool) or not isinstance(steps, int | np.integer) or steps < 36:
+        raise InputError("steps", steps, "must be a whole number of at least 36 per revolution")
+    if not np.isfinite(mass) or mass < 0.0:
+        raise InputError("mass", mass, "must be zero (massless journal) or positive [kg]")
+    n = int(steps)
+    phi = 2.0 * np.pi * np.arange(1, n + 1) / n
+    loads = np.asarray(load(phi), dtype=float)
+    if loads.shape != (n, 2) or not np.all(np.isfinite(loads)):
+        raise InputError("load", f"array of shape {loads.shape}",
+                         f"must give finite (W_X, W_Y) [N] of shape ({n}, 2)")
+    return n, loads
+
+
+def _one_cycle(body: FilmBody, loads: np.ndarray, carry: tuple, clearance: float):
+    """One revolution of the journal under ``loads``: carry, orbit / C, per-step outputs."""
+    n = loads.shape[0]
+    dt = 2.0 * np.pi / (body.omega * n)
+    state, warm = carry
+    state = dataclasses.replace(state, t=0.0)  # same crank angles every cycle
+    rec = Recorder(n)
+    for i in range(n):
+        state, res, warm = step(body, state, dt, loads[i], warm)
+        ld = res.films[0].loads
+        rec.record(i, {"position": state.q, "force": res.loads[0, :2], "power": ld.power,
+                       "leakage": ld.leakage, "min_film": res.min_film[0],
+                       "max_pressure": ld.max_pressure, "iterations": res.iterations})
+    return (state, warm), rec.arrays["position"] / clearance, rec.arrays
+
+
 def solve_orbit(bearing: JournalBearing, omega: float, viscosity: float,
                 load: Callable[[np.ndarray], np.ndarray], model: str = "finite",
                 cavitation: str = "reynolds", feed: str = "none", grid: Grid | None = None,
@@ -234,35 +267,15 @@ def solve_orbit(bearing: JournalBearing, omega: float, viscosity: float,
     SolverError
         If a step's Newton iteration fails.
     """
-    check_speed(omega)
-    if isinstance(steps, bool) or not isinstance(steps, int | np.integer) or steps < 36:
-        raise InputError("steps", steps, "must be a whole number of at least 36 per revolution")
-    if not np.isfinite(mass) or mass < 0.0:
-        raise InputError("mass", mass, "must be zero (massless journal) or positive [kg]")
+    n, loads = _checked(omega, steps, mass, load)
     opts = FilmOptions(viscosity, model, cavitation, feed, grid or Grid(), collapse_fraction,
                        newton_tol, scheme=scheme)
     body = FilmBody(mass * np.eye(2), np.zeros((2, 2)),
                     (Support("journal bearing", bearing, _ALIGNED),), omega, opts)
-    n = int(steps)
-    phi = 2.0 * np.pi * np.arange(1, n + 1) / n
-    loads = np.asarray(load(phi), dtype=float)
-    if loads.shape != (n, 2) or not np.all(np.isfinite(loads)):
-        raise InputError("load", f"array of shape {loads.shape}",
-                         f"must give finite (W_X, W_Y) [N] of shape ({n}, 2)")
-    dt = 2.0 * np.pi / (omega * n)
     C = bearing.clearance
 
     def one_cycle(carry):
-        state, warm = carry
-        state = dataclasses.replace(state, t=0.0)  # same crank angles every cycle
-        rec = Recorder(n)
-        for i in range(n):
-            state, res, warm = step(body, state, dt, loads[i], warm)
-            ld = res.films[0].loads
-            rec.record(i, {"position": state.q, "force": res.loads[0, :2], "power": ld.power,
-                           "leakage": ld.leakage, "min_film": res.min_film[0],
-                           "max_pressure": ld.max_pressure, "iterations": res.iterations})
-        return (state, warm), rec.arrays["position"] / C, rec.arrays
+        return _one_cycle(body, loads, carry, C)
 
     run = march_to_periodic(one_cycle, (BodyState.at_rest(2), None), tol=tol,
                             max_cycles=max_cycles, on_cycle=on_cycle,

@@ -88,6 +88,16 @@ class _CollapseGuard:
         return FilmCollapseError(s.name, self.deg, max(h, 0.0), self.thresholds[k],
                                  s.bearing.clearance)
 
+    def start(self, q: np.ndarray) -> np.ndarray:
+        """The first trial velocity: the predictor's, or if that collapses a film, the one
+        that leaves the body at ``q``; raises if even that collapses (a collapsed start)."""
+        if self.hit(self.pred.v_try) is None:
+            return self.pred.v_try
+        v_stay = (q - self.pred.q_hat) / self.pred.gdt
+        if (hit := self.hit(v_stay)) is not None:
+            raise self.error(hit)
+        return v_stay
+
     def _margin(self, vel: np.ndarray) -> float:
         # Smallest film clearance above the threshold, as a fraction of the clearance.
         qq = self.pred.q_hat + self.pred.gdt * vel
@@ -214,11 +224,7 @@ def step(body: FilmBody, state: BodyState, dt: float, q_ext: np.ndarray,
     lin = np.eye(4) + gdt * body.rotating if opt.stiffness == "rotating" else np.eye(4)
     warm = list(warm) if warm is not None else [None] * len(sups)
     guard = _CollapseGuard(body, pred, deg)
-    v_cur = pred.v_try
-    if guard.hit(v_cur) is not None:
-        v_cur = (state.q - pred.q_hat) / gdt  # the velocity that leaves the body in place
-        if (hit := guard.hit(v_cur)) is not None:  # the step starts collapsed
-            raise guard.error(hit)
+    v_cur = guard.start(state.q)
     history: list[float] = []
     # Secant (Broyden) correction of the Newton matrix for the film stiffness that the
     # analytic part leaves out, in the metric of bearing-edge displacements.

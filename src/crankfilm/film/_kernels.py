@@ -254,6 +254,11 @@ def solve_film(gt, ga, f, p_lo, p_hi, held, cav, complementarity, max_iter):
 def active_set(gt, ga, f, p_lo, p_hi, held, cav, complementarity, max_iter):
     """Solve the discrete film problem with the active-set (primal-dual) method.
 
+    One compiled function of about 100 lines, on purpose: the whole active-set loop
+    (numbering, assembly, band Cholesky, solve, set update) stays inside numba, so no
+    iteration crosses back into Python; splitting it would pass the band matrix and the
+    numbering through the interpreter on every iteration.
+
     Parameters
     ----------
     gt, ga : ndarray
