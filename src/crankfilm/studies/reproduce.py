@@ -71,7 +71,7 @@ def studies(quick: bool = False) -> list[Study]:
 
 
 def _spec(study: Study, quick: bool) -> SweepSpec:
-    raw = {"base": "baseline", "bearing_models": BEARING_MODELS, "vary": study.vary}
+    raw = {"base": "baseline", "bearing_models": list(BEARING_MODELS), "vary": study.vary}
     if study.vary_together:
         raw["vary_together"] = study.vary_together
     if quick:
