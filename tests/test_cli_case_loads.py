@@ -1,4 +1,6 @@
-"""`crankfilm loads` and `crankfilm case show|new` through the command line."""
+"""`crankfilm loads` and `crankfilm case show|new` through the command line.
+
+In-process (typer's CliRunner) but for one smoke test of each command as a process."""
 
 from __future__ import annotations
 
@@ -14,6 +16,7 @@ from crankfilm import adapters
 from crankfilm.cli import app, main
 from crankfilm.config.case import load_case
 from crankfilm.mechanism.loads import mechanism_loads
+from tests.conftest import run_process
 
 runner = CliRunner()
 
@@ -70,7 +73,17 @@ def test_case_new_writes_a_commented_baseline_copy(tmp_path):
     assert mine.piston == load_case(None).piston
     # It will not overwrite by accident.
     again = runner.invoke(app, ["case", "new", str(path)])
-    assert again.exit_code != 0 and "already exists" in str(again.exception)
+    assert again.exit_code != 0 and "already exists" in again.stderr
+
+
+def test_case_new_then_show_as_processes(tmp_path):
+    path = tmp_path / "mine.toml"
+    new = run_process("case", "new", str(path), timeout=120)
+    assert new.returncode == 0, new.stderr
+    assert new.stdout.startswith(f"wrote {path}")
+    show = run_process("case", "show", str(path), "--set", "oil.viscosity=6 mPa*s", timeout=120)
+    assert show.returncode == 0, show.stderr
+    assert 'name = "mine"' in show.stdout and 'viscosity = "6 mPa*s"' in show.stdout
 
 
 def test_bad_case_exits_nonzero_with_every_problem_and_no_traceback(tmp_path):

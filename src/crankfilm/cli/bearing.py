@@ -7,119 +7,90 @@ from typing import Annotated
 
 import typer
 
-from crankfilm.cli import app
+from crankfilm.cli.display import print_table, summary_rows
+from crankfilm.cli.options import (
+    GRID,
+    BearingModel,
+    ClearanceOpt,
+    Feed,
+    GridOpt,
+    JsonOpt,
+    LengthOpt,
+    RadiusOpt,
+    SpeedOpt,
+    SteadyCavitation,
+    ViscosityOpt,
+    check_grid,
+    journal_quantities,
+)
 from crankfilm.errors import InputError
 
-# Journal options shared by the bearing and orbit commands (text with units).
-RadiusOpt = Annotated[str | None, typer.Option(help="Journal radius, e.g. 8mm.")]
-LengthOpt = Annotated[str | None, typer.Option(help="Bearing length, e.g. 19.5mm.")]
-ClearanceOpt = Annotated[str | None, typer.Option(help="Radial clearance, e.g. 11um.")]
-ViscosityOpt = Annotated[str | None, typer.Option(help='Oil viscosity, e.g. "5 mPa*s".')]
-SpeedOpt = Annotated[str | None, typer.Option(help="Shaft speed, e.g. 3570rpm.")]
-
 _DIMENSIONAL = ("radius", "length", "clearance", "viscosity", "speed", "load")
-#: The case field whose unit and physical range each option shares.
-_FIELDS = {"radius": ("main_bearing", "radius"), "length": ("main_bearing", "length"),
-           "clearance": ("main_bearing", "clearance"), "viscosity": ("oil", "viscosity"),
-           "speed": ("operating", "speed")}
-#: Range of --load [N] (the film's capacity is checked against it separately).
-LOAD_RANGE = (1e-3, 1e7)
 #: Range of --l-over-d: below 0.05 the film is a slit no grid resolves; Raimondi & Boyd's
 #: table and the solvers' checks end at 4.
 L_OVER_D_RANGE = (0.05, 4.0)
-#: Smallest --eccentricity: below it the film carries no load the solvers resolve.
+#: Smallest --eccentricity: below it the film carries no load the solvers resolve (the
+#: largest is the steady solver's, checked by :func:`crankfilm.film.steady.check_eccentricity`).
 EPS_MIN = 1e-3
 
-
-def journal_quantities(given: dict[str, str]) -> dict[str, float]:
-    """Parse journal options given as text with units into SI, by the case files' rules.
-
-    Keys among ``radius, length, clearance, viscosity, speed, load``. Each value passes
-    the strict quantity grammar and the physical range of its case field
-    (``main_bearing.radius``, ``oil.viscosity``, ...); the clearance obeys the same
-    clearance-to-radius limit as the case files.
-    """
-    from crankfilm.config.case import clearance_problem, field_check
-    from crankfilm.config.quantity import parse_quantity, quantity_range
-
-    si = {}
-    for k, text in given.items():
-        if k == "load":
-            unit, check = "N", quantity_range(*LOAD_RANGE, "N", "N")
-        else:
-            unit, check = field_check(*_FIELDS[k])
-        si[k] = parse_quantity(text, unit, f"--{k}")
-        if (why := check(si[k])) is not None:
-            raise InputError(f"--{k}", text, why)
-    if "clearance" in si and "radius" in si and (
-            why := clearance_problem(si["clearance"], si["radius"])):
-        raise InputError("--clearance", given["clearance"], why)
-    return si
+#: The dimensionless mode's table: (label, key, format, unit).
+DIMENSIONLESS_ROWS = (
+    ("model", "model", "", ""), ("L/D", "l_over_d", "g", ""),
+    ("eccentricity ratio ε", "eccentricity", "g", ""),
+    ("Sommerfeld number S", "sommerfeld", ".4g", ""),
+    ("attitude angle", "attitude_deg", ".2f", "deg"),
+    ("friction variable (R/C) f", "friction_variable", ".4g", ""),
+    ("flow variable Q/(RCNL)", "flow_variable", ".4g", ""),
+    ("side-flow ratio Qs/Q", "side_flow_ratio", ".4f", ""),
+    ("P/p_max", "p_over_pmax", ".4f", ""), ("h_min/C", "min_film_ratio", ".4f", ""),
+)
+#: The dimensional mode's table.
+DIMENSIONAL_ROWS = (
+    ("eccentricity ratio ε", "eccentricity", ".4f", ""),
+    ("attitude angle", "attitude_deg", ".2f", "deg"),
+    ("minimum film", "min_film_um", ".3f", "µm"),
+    ("peak pressure", "max_pressure_MPa", ".3f", "MPa"),
+    ("friction power", "power_W", ".3f", "W"),
+    ("side leakage", "leakage_cm3_per_h", ".2f", "cm³/h"),
+    ("flow through the feed", "supply_cm3_per_h", ".2f", "cm³/h"),
+    ("cavitated share of the film", "cavitated_fraction", ".4f", ""),
+)
 
 
-def check_grid(grid: str, solves: float):
-    """The ``--grid`` text as a :class:`crankfilm.film.journal.Grid`, within the size limits."""
-    import re
-
-    from crankfilm.config import limits
-    from crankfilm.film.journal import Grid
-
-    if re.fullmatch(r"[0-9]{1,9}[xX][0-9]{1,9}", str(grid).strip()) is None:
-        raise InputError("--grid", grid, "must read NTHETAxNAXIAL, e.g. 72x24")
-    g = Grid.parse(grid, "--grid")
-    p = limits.size_problem("--grid", grid, limits.bearing_estimate(
-        (g.n_theta, g.n_axial), solves))
-    if p is not None:
-        raise p
-    return g
-
-
-def _ranged(name: str, value: float, lo: float, hi: float) -> float:
-    import math
-
-    if not math.isfinite(value) or not lo <= value <= hi:
-        raise InputError(f"--{name}", value, f"must be in [{lo:g}, {hi:g}]")
-    return value
-
-
-def _choice(name: str, value: str, allowed: tuple[str, ...]) -> str:
-    if value not in allowed:
-        raise InputError(f"--{name}", value, f"must be one of {', '.join(allowed)}")
-    return value
-
-
-@app.command()
 def bearing(
-    l_over_d: Annotated[float | None,
-                        typer.Option(help="Length-to-diameter ratio L/D [-].")] = None,
-    eccentricity: Annotated[float | None, typer.Option(help="Eccentricity ratio e/C [-].")] = None,
+    l_over_d: Annotated[float | None, typer.Option(
+        min=L_OVER_D_RANGE[0], max=L_OVER_D_RANGE[1],
+        help="Length-to-diameter ratio L/D [-].")] = None,
+    eccentricity: Annotated[float | None, typer.Option(
+        min=EPS_MIN, help="Eccentricity ratio e/C [-].")] = None,
     radius: RadiusOpt = None,
     length: LengthOpt = None,
     clearance: ClearanceOpt = None,
     viscosity: ViscosityOpt = None,
     speed: SpeedOpt = None,
     load: Annotated[str | None, typer.Option(help="Steady load, e.g. 800N.")] = None,
-    model: Annotated[str, typer.Option(help="finite | short")] = "finite",
-    cavitation: Annotated[str, typer.Option(
-        help="reynolds | gumbel | jfo (mass-conserving, finite model)")] = "reynolds",
-    feed: Annotated[str, typer.Option(
+    model: Annotated[BearingModel, typer.Option(help="Film model.")] = BearingModel.finite,
+    cavitation: Annotated[SteadyCavitation, typer.Option(
+        help="Cavitation condition (jfo: mass-conserving, finite model).")
+    ] = SteadyCavitation.reynolds,
+    feed: Annotated[Feed, typer.Option(
         help="hmax: oil fed on the line of maximum film (Raimondi & Boyd) | groove: an axial "
              "groove fixed in the bearing (dimensional mode) | none",
-    )] = "hmax",
+    )] = Feed.hmax,
     groove_angle: Annotated[str, typer.Option(
         help="Groove centre, from the load line in the direction of rotation, e.g. 90deg.",
     )] = "90deg",
     groove_width: Annotated[str, typer.Option(help="Groove width, e.g. 20deg.")] = "0deg",
     supply_pressure: Annotated[str, typer.Option(
         help="Oil supply pressure above the crankcase, e.g. 0.1MPa.")] = "0Pa",
-    grid: Annotated[str, typer.Option(help="Grid NTHETAxNAXIAL.")] = "72x24",
+    grid: GridOpt = GRID,
     speed_range: Annotated[str | None, typer.Option(
         help="Dimensional mode: speeds START:STOP:COUNT (e.g. 1000rpm:6000rpm:11) at which "
              "to tabulate the dynamic coefficients (needs --table).")] = None,
     table: Annotated[str | None, typer.Option(
         help="Write the coefficients over --speed-range to this CSV (columns named as ROSS's "
              "BearingElement keywords, SI, frequency in rad/s).")] = None,
-    as_json: Annotated[bool, typer.Option("--json", help="Print one JSON object.")] = False,
+    as_json: JsonOpt = False,
 ) -> None:
     """Steady, aligned journal bearing.
 
@@ -127,14 +98,9 @@ def bearing(
     quantities; dimensional mode (--radius --length --clearance --viscosity --speed
     --load) finds the equilibrium under the load and prints its film numbers.
     """
-
-    from crankfilm.constants import BEARING_MODELS, FEEDS, STEADY_CAVITATION_MODELS
-
-    _choice("model", model, BEARING_MODELS)
-    _choice("cavitation", cavitation, STEADY_CAVITATION_MODELS)
+    model, cavitation, feed = model.value, cavitation.value, feed.value
     if cavitation == "jfo" and model != "finite":
         raise InputError("--cavitation", cavitation, "needs --model finite")
-    _choice("feed", feed, FEEDS)
     g = check_grid(grid, 200)  # ~40 Newton steps of 3 solves, and the capacity
     fd = _feed(feed, groove_angle, groove_width, supply_pressure)
     dims = {k: v for k, v in zip(_DIMENSIONAL, (radius, length, clearance, viscosity, speed,
@@ -171,26 +137,16 @@ def bearing(
 
 def _dimensionless_mode(l_over_d, eccentricity, model, cavitation, fd, g, as_json) -> None:
     from crankfilm.film import steady
-    _ranged("l-over-d", l_over_d, *L_OVER_D_RANGE)
-    steady.check_eccentricity(eccentricity)  # (0, EPS_MAX], and finite
-    _ranged("eccentricity", eccentricity, EPS_MIN, steady.EPS_MAX)
     from crankfilm.film.coefficients import dimensionless_coefficients
 
+    steady.check_eccentricity(eccentricity)  # (0, EPS_MAX], and finite
     out = steady.dimensionless(l_over_d, eccentricity, model, cavitation, fd, g)
     out.update(dimensionless_coefficients(l_over_d, eccentricity, model, cavitation, fd, g))
     if as_json:
         typer.echo(json.dumps(out))
         return
-    _table("Raimondi–Boyd quantities", [
-        ("model", out["model"], ""), ("L/D", f"{out['l_over_d']:g}", ""),
-        ("eccentricity ratio ε", f"{out['eccentricity']:g}", ""),
-        ("Sommerfeld number S", f"{out['sommerfeld']:.4g}", ""),
-        ("attitude angle", f"{out['attitude_deg']:.2f}", "deg"),
-        ("friction variable (R/C) f", f"{out['friction_variable']:.4g}", ""),
-        ("flow variable Q/(RCNL)", f"{out['flow_variable']:.4g}", ""),
-        ("side-flow ratio Qs/Q", f"{out['side_flow_ratio']:.4f}", ""),
-        ("P/p_max", f"{out['p_over_pmax']:.4f}", ""),
-        ("h_min/C", f"{out['min_film_ratio']:.4f}", ""),
+    print_table("Raimondi–Boyd quantities", [
+        *summary_rows(out, DIMENSIONLESS_ROWS),
         *[(f"{k} (x along the load)", f"{out[k]:.4g}", "") for k in out if k[:2] in
           ("K_", "B_")],
     ])
@@ -230,15 +186,8 @@ def _dimensional_mode(si, model, cavitation, fd, g, speed_range, table, as_json)
     if as_json:
         typer.echo(json.dumps(out))
         return
-    _table(f"Equilibrium under {si['load']:g} N ({model} model)", [
-        ("eccentricity ratio ε", f"{out['eccentricity']:.4f}", ""),
-        ("attitude angle", f"{out['attitude_deg']:.2f}", "deg"),
-        ("minimum film", f"{out['min_film_um']:.3f}", "µm"),
-        ("peak pressure", f"{out['max_pressure_MPa']:.3f}", "MPa"),
-        ("friction power", f"{out['power_W']:.3f}", "W"),
-        ("side leakage", f"{out['leakage_cm3_per_h']:.2f}", "cm³/h"),
-        ("flow through the feed", f"{out['supply_cm3_per_h']:.2f}", "cm³/h"),
-        ("cavitated share of the film", f"{out['cavitated_fraction']:.4f}", ""),
+    print_table(f"Equilibrium under {si['load']:g} N ({model} model)", [
+        *summary_rows(out, DIMENSIONAL_ROWS),
         *[(f"k_{p} (x along the load)", f"{co.stiffness.flat[i]:.4g}", "N/m")
           for i, p in enumerate(PAIRS)],
         *[(f"c_{p}", f"{co.damping.flat[i]:.4g}", "N s/m") for i, p in enumerate(PAIRS)],
@@ -290,16 +239,3 @@ def _speed_range(text: str):
     if (why := check(lo) or check(hi)) is not None:
         raise InputError("--speed-range", text, why)
     return np.linspace(lo, hi, int(parts[2]))
-
-
-def _table(title: str, rows: list[tuple[str, str, str]]) -> None:
-    from rich.console import Console
-    from rich.table import Table
-
-    t = Table(title=title)
-    t.add_column("quantity")
-    t.add_column("value", justify="right")
-    t.add_column("unit")
-    for r in rows:
-        t.add_row(*r)
-    Console().print(t)

@@ -1,69 +1,18 @@
-"""``crankfilm case show|new``, and the case argument and ``--set`` option every command shares.
-
-Commands that take a case use :data:`CaseArg`, :data:`SetOpt` and :func:`load_cli_case`::
-
-    @app.command()
-    def piston(case: CaseArg = None, sets: SetOpt = None) -> None:
-        c = load_cli_case(case, sets)
-"""
+"""``crankfilm case show|new``: show a resolved case, start a new one."""
 
 from __future__ import annotations
 
 import os
 import re
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated
+from typing import Annotated
 
 import typer
 
-from crankfilm.cli import app
+from crankfilm.cli.options import CaseArg, SetOpt, load_cli_case
 from crankfilm.errors import InputError
 
-if TYPE_CHECKING:
-    from crankfilm.config.case import Case
 
-__all__ = ["CaseArg", "SetOpt", "case_app", "load_cli_case"]
-
-CaseArg = Annotated[
-    str | None,
-    typer.Argument(
-        help="Case file (TOML). Without it, the built-in baseline compressor.",
-        show_default=False,
-    ),
-]
-SetOpt = Annotated[
-    list[str] | None,
-    typer.Option(
-        "--set",
-        metavar="SECTION.FIELD=VALUE",
-        help='Override one case field, with units: --set "piston.clearance=5 um". '
-        "Repeatable; eccentric masses as eccentric_masses.NAME.FIELD.",
-        show_default=False,
-    ),
-]
-
-
-def load_cli_case(case: str | None, sets: list[str] | None) -> Case:
-    """Load and validate the case named on the command line, with its ``--set`` overrides.
-
-    Raises
-    ------
-    CaseError, InputError
-        Turned into a message and a non-zero exit by :func:`crankfilm.cli.main`.
-    """
-    from crankfilm.config.case import load_case
-
-    return load_case(case, sets or [])
-
-
-case_app = typer.Typer(
-    help="Compressor case files: show the resolved parameters, start a new case.",
-    no_args_is_help=True,
-)
-app.add_typer(case_app, name="case")
-
-
-@case_app.command("show")
 def show(case: CaseArg = None, sets: SetOpt = None) -> None:
     """Print the resolved case (defaults and overrides applied) as TOML with units."""
     from crankfilm.config.case import case_to_text
@@ -71,7 +20,6 @@ def show(case: CaseArg = None, sets: SetOpt = None) -> None:
     typer.echo(case_to_text(load_cli_case(case, sets)), nl=False)
 
 
-@case_app.command("new")
 def new(
     name: Annotated[str, typer.Argument(help="File to write, NAME.toml.", show_default=False)],
     force: Annotated[bool, typer.Option("--force", help="Overwrite an existing file.")] = False,

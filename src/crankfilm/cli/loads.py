@@ -8,14 +8,12 @@ from typing import Annotated
 import typer
 
 from crankfilm import adapters
-from crankfilm.cli import app
-from crankfilm.cli.case import CaseArg, SetOpt, load_cli_case
+from crankfilm.cli.options import CaseArg, SetOpt, load_cli_case
 
 #: Columns of loads.csv, in order.
 COLUMNS = ("crank_angle_deg", "p_cyl_Pa", "T_x_N", "T_y_N", "S_x_N", "S_y_N")
 
 
-@app.command()
 def loads(
     case: CaseArg = None,
     out: Annotated[

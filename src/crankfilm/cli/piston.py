@@ -10,25 +10,32 @@ from typing import Annotated
 
 import typer
 
-from crankfilm.cli import app
-from crankfilm.cli.case import CaseArg, SetOpt, load_cli_case
+from crankfilm.cli.display import cycle_progress, print_table, summary_rows
+from crankfilm.cli.options import CaseArg, JsonOpt, SetOpt, load_cli_case
+
+#: The summary's table: (label, key, format, unit).
+ROWS = (
+    ("friction power (cycle mean)", "power_W", ".3f", "W"),
+    ("oil leakage past the top, cylinder → crankcase", "leakage_cm3_per_h", ".3f", "cm³/h"),
+    ("largest eccentricity ratio |e|/C_p", "max_eccentricity_ratio", ".3f", ""),
+    ("smallest film", "min_film_um", ".3f", "µm"),
+    ("largest Floquet multiplier |λ| (< 1: the orbit attracts)", "piston_max_multiplier",
+     ".4f", ""),
+)
 
 
-@app.command()
 def piston(
     case: CaseArg = None,
     sets: SetOpt = None,
     out: Annotated[Path | None, typer.Option(
         "--out", help="Write piston.nc and piston_orbits.png here.")] = None,
-    as_json: Annotated[bool, typer.Option("--json", help="Print one JSON object.")] = False,
+    as_json: JsonOpt = False,
 ) -> None:
     """Piston secondary motion on its oil film (the crankshaft held fixed), on its attracting orbit.
 
     Prints the cycle-mean friction power and oil leakage (positive from the cylinder
     towards the crankcase), the largest eccentricity ratio and the smallest film.
     """
-    from crankfilm.cli.bearing import _table
-    from crankfilm.cli.progress import cycle_progress
     from crankfilm.film.loads import M3S_TO_CM3H
     from crankfilm.results.diagnose import check_summary, explained
     from crankfilm.results.files import prepare_out_dir, write_atomic
@@ -69,15 +76,7 @@ def piston(
     if as_json:
         typer.echo(json.dumps(summary))
         return
-    _table(f"piston on {c.name}: {'converged' if run.converged else 'NOT converged'} after "
-           f"{run.cycles} cycles ({wall:.1f} s)", [
-        ("friction power (cycle mean)", f"{summary['power_W']:.3f}", "W"),
-        ("oil leakage past the top, cylinder → crankcase", f"{summary['leakage_cm3_per_h']:.3f}",
-         "cm³/h"),
-        ("largest eccentricity ratio |e|/C_p", f"{summary['max_eccentricity_ratio']:.3f}", ""),
-        ("smallest film", f"{summary['min_film_um']:.3f}", "µm"),
-        ("largest Floquet multiplier |λ| (< 1: the orbit attracts)",
-         f"{summary['piston_max_multiplier']:.4f}", ""),
-    ])
+    print_table(f"piston on {c.name}: {'converged' if run.converged else 'NOT converged'} "
+                f"after {run.cycles} cycles ({wall:.1f} s)", summary_rows(summary, ROWS))
     if out is not None:
         typer.echo(f"wrote {out / 'piston.nc'} and {out / 'piston_orbits.png'}")

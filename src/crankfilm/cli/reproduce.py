@@ -10,47 +10,26 @@ from typing import Annotated
 
 import typer
 
-from crankfilm.cli import app
+from crankfilm.cli.display import runs_progress
 
 
-@app.command()
 def reproduce(
     out: Annotated[Path, typer.Option("--out", help="Output directory.")] = Path("reproduce"),
     quick: Annotated[bool, typer.Option(
         "--quick", help="Coarse grids and fewer points: the whole report in a few minutes.")
     ] = False,
-    workers: Annotated[int, typer.Option(help="Worker processes.")] = max(
+    workers: Annotated[int, typer.Option(min=1, help="Worker processes.")] = max(
         1, len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else 2),
 ) -> None:
     """Run the paper's studies (BASELINE.md) and write fig03.png … fig12.png, table2.csv and
     report.html, with each of the paper's findings marked holds / does not hold."""
-    from crankfilm.errors import InputError
     from crankfilm.results.files import prepare_out_dir
     from crankfilm.studies.reproduce import reproduce as run
 
-    if workers < 1:
-        raise InputError("--workers", workers, "must be at least 1")
     prepare_out_dir(out)
     t0 = time.perf_counter()
-    bar = None
-    if sys.stderr.isatty():
-        from rich.console import Console
-        from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeElapsedColumn
-
-        bar = Progress("runs", BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
-                       console=Console(stderr=True))
-        bar.start()
-        task = bar.add_task("runs", total=None)
-
-        def progress(done, total):
-            bar.update(task, completed=done, total=total)
-    else:
-        progress = None
-    try:
+    with runs_progress(enabled=sys.stderr.isatty()) as progress:
         res = run(out, quick=quick, workers=workers, progress=progress)
-    finally:
-        if bar is not None:
-            bar.stop()
     held = sum(f.holds for f in res["findings"])
     typer.echo(f"{len(res['figures'])} figures, table2.csv and report.html in {out} "
                f"({time.perf_counter() - t0:.0f} s)")

@@ -9,16 +9,15 @@ from typing import Annotated
 
 import typer
 
-from crankfilm.cli import app
-from crankfilm.cli.case import CaseArg, SetOpt, load_cli_case
+from crankfilm.cli.display import cycle_progress, print_table
+from crankfilm.cli.options import BearingModel, CaseArg, SetOpt, load_cli_case
 
 
-@app.command()
 def run(
     case: CaseArg = None,
-    bearing_model: Annotated[str | None, typer.Option(
-        "--bearing-model", help="finite | short (default: the case's numerics.bearing_model)",
-        show_default=False)] = None,
+    bearing_model: Annotated[BearingModel | None, typer.Option(
+        "--bearing-model", help="Film model of both bearings (default: the case's "
+        "numerics.bearing_model).", show_default=False)] = None,
     sets: SetOpt = None,
     out: Annotated[Path, typer.Option("--out", help="Output directory.")] = Path("crankfilm-out"),
 ) -> None:
@@ -28,23 +27,15 @@ def run(
     over the converged cycle) and the figures piston_orbits.png, bearing_orbits.png and
     loads.png.
     """
-    from crankfilm.cli.bearing import _table
-    from crankfilm.cli.progress import cycle_progress
-    from crankfilm.constants import BEARING_MODELS
-    from crankfilm.errors import InputError
-    from crankfilm.results.plots import bearing_orbits, piston_orbits, run_loads
-    from crankfilm.runs import simulate
-
-    if bearing_model is not None and bearing_model not in BEARING_MODELS:
-        raise InputError("--bearing-model", bearing_model,
-                         f"must be one of {', '.join(BEARING_MODELS)}")
     from crankfilm.results.diagnose import check_summary, explained
     from crankfilm.results.files import prepare_out_dir, write_atomic
+    from crankfilm.results.plots import bearing_orbits, piston_orbits, run_loads
+    from crankfilm.runs import simulate
 
     c = load_cli_case(case, sets)
     prepare_out_dir(out)  # before the run, not after it
     n = c.numerics
-    model = bearing_model or n.bearing_model
+    model = bearing_model.value if bearing_model is not None else n.bearing_model
     with cycle_progress(f"{c.name} ({model})", n.max_cycles, n.orbit_tolerance,
                         enabled=sys.stderr.isatty()) as on_cycle, explained(c):
         sim = simulate(c, model, progress=on_cycle)
@@ -75,7 +66,7 @@ def run(
     rows += [(f"{part}: largest Floquet multiplier |λ|", f"{s['stability'][key]:.4f}",
               "< 1: attracts") for part, key in (("piston", "piston_max_multiplier"),
                                                  ("shaft", "shaft_max_multiplier"))]
-    _table(f"{c.name}, {model} bearings: {'converged' if s['converged'] else 'NOT converged'} "
+    print_table(f"{c.name}, {model} bearings: {'converged' if s['converged'] else 'NOT converged'} "
            f"after {s['cycles']} revolutions ({s['wall_time_s']:.1f} s)", rows)
     typer.echo(f"wrote {out}/summary.json, result.nc, piston_orbits.png, bearing_orbits.png, "
                "loads.png")

@@ -3,14 +3,13 @@
 from __future__ import annotations
 
 import sys
-from contextlib import contextmanager
 from enum import StrEnum
 from pathlib import Path
 from typing import Annotated
 
 import typer
 
-from crankfilm.cli import app
+from crankfilm.cli.display import print_table, sweep_progress
 from crankfilm.errors import InputError
 
 
@@ -19,52 +18,6 @@ class JobName(StrEnum):
 
     run = "run"
     piston = "piston"
-
-
-@contextmanager
-def sweep_progress(label: str, enabled: bool = True):
-    """Yield ``progress(done, total, outcome)`` for :func:`crankfilm.studies.sweeps.run_sweep`.
-
-    A rich bar on stderr counting finished cases, with the ok / failed counts.
-    """
-    if not enabled:
-        yield lambda done, total, outcome: None
-        return
-    from rich.console import Console
-    from rich.progress import (
-        BarColumn,
-        MofNCompleteColumn,
-        Progress,
-        TextColumn,
-        TimeElapsedColumn,
-        TimeRemainingColumn,
-    )
-
-    counts = {"ok": 0, "failed": 0}
-    with Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
-                  TextColumn("cases  ok {task.fields[ok]}  failed {task.fields[failed]}"),
-                  TimeElapsedColumn(), TimeRemainingColumn(),
-                  console=Console(stderr=True), transient=False) as bar:
-        task = bar.add_task(label, total=None, ok=0, failed=0)
-
-        def progress(done: int, total: int, outcome) -> None:
-            if outcome is not None:
-                counts[outcome.status] = counts.get(outcome.status, 0) + 1
-            bar.update(task, total=total, completed=done, **counts)
-
-        yield progress
-
-
-def _report(title: str, rows: list[tuple[str, str]]) -> None:
-    from rich.console import Console
-    from rich.table import Table
-
-    t = Table(title=title, show_header=False)
-    t.add_column("what")
-    t.add_column("value")
-    for r in rows:
-        t.add_row(*r)
-    Console().print(t)
 
 
 def _job(name: JobName):
@@ -80,7 +33,6 @@ def _job(name: JobName):
     return run_case
 
 
-@app.command()
 def sweep(
     sweep_file: Annotated[Path, typer.Argument(
         metavar="SWEEP.toml", help="Sweep file: base case, \\[vary] grid, bearing_models, \\[set].",
@@ -131,7 +83,7 @@ def sweep(
                    "unfinished ones recorded as interrupted; run the same command again to "
                    "resume", err=True)
         raise typer.Exit(128 + signum) from None
-    _report(f"sweep {spec.name}", [
+    print_table(f"sweep {spec.name}", [
         ("cases", str(len(spec.cases))),
         ("job", job.value),
         ("ran on", f"Dask cluster {scheduler}" if scheduler else "local processes"),
@@ -139,7 +91,7 @@ def sweep(
         ("cases failed", str(result.n_failed)),
         ("computed now", str(result.n_computed)),
         ("skipped (done before)", str(result.n_skipped)),
-    ])
+    ], header=None)
     # Paths as plain lines: a table would cut long ones.
     typer.echo(f"wrote {result.csv_path} (one row per case)")
     typer.echo(f"wrote {result.nc_path} (all cases along `case`)")

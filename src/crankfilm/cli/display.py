@@ -1,0 +1,109 @@
+"""What the commands print besides their results' lines: one table layout, progress bars.
+
+Every table of numbers goes through :func:`print_table` (rich, on stdout); the progress
+bars (rich, on stderr) show only on a terminal.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping, Sequence
+from contextlib import contextmanager
+from typing import Any
+
+#: One row of a summary table: (label, key in the summary, format spec, unit).
+RowSpec = tuple[str, str, str, str]
+
+
+def summary_rows(values: Mapping[str, Any], spec: Iterable[RowSpec]) -> list[tuple[str, str, str]]:
+    """The rows ``(label, formatted value, unit)`` of ``values`` that ``spec`` lists."""
+    return [(label, format(values[key], fmt), unit) for label, key, fmt, unit in spec]
+
+
+def print_table(title: str, rows: Sequence[Sequence[str]],
+                header: Sequence[str] | None = ("quantity", "value", "unit")) -> None:
+    """Print ``rows`` as a rich table; with ``header``, its columns' names (the values right
+    aligned), without it a plain two-column list."""
+    from rich.console import Console
+    from rich.table import Table
+
+    t = Table(title=title, show_header=header is not None)
+    for i, name in enumerate(header or [""] * len(rows[0])):
+        t.add_column(name, justify="right" if header is not None and i == 1 else "left")
+    for r in rows:
+        t.add_row(*r)
+    Console().print(t)
+
+
+@contextmanager
+def cycle_progress(label: str, max_cycles: int, tol: float, enabled: bool = True):
+    """Yield ``on_cycle(cycle, change)`` that advances a rich progress bar over cycles."""
+    if not enabled:
+        yield lambda cycle, change: None
+        return
+    from rich.console import Console
+    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+
+    with Progress(TextColumn("{task.description}"), BarColumn(),
+                  TextColumn("revolution {task.completed:.0f}"),
+                  TextColumn("{task.fields[change]}"), TimeElapsedColumn(),
+                  console=Console(stderr=True), transient=False) as bar:
+        task = bar.add_task(label, total=max_cycles, change="")
+
+        def on_cycle(cycle: int, change: float) -> None:
+            text = "" if change == float("inf") else f"cycle-map residual {change:.2e}"
+            bar.update(task, completed=cycle, change=text)
+
+        yield on_cycle
+
+
+@contextmanager
+def sweep_progress(label: str, enabled: bool = True):
+    """Yield ``progress(done, total, outcome)`` for :func:`crankfilm.studies.sweeps.run_sweep`.
+
+    A rich bar on stderr counting finished cases, with the ok / failed counts.
+    """
+    if not enabled:
+        yield lambda done, total, outcome: None
+        return
+    from rich.console import Console
+    from rich.progress import (
+        BarColumn,
+        MofNCompleteColumn,
+        Progress,
+        TextColumn,
+        TimeElapsedColumn,
+        TimeRemainingColumn,
+    )
+
+    counts = {"ok": 0, "failed": 0}
+    with Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
+                  TextColumn("cases  ok {task.fields[ok]}  failed {task.fields[failed]}"),
+                  TimeElapsedColumn(), TimeRemainingColumn(),
+                  console=Console(stderr=True), transient=False) as bar:
+        task = bar.add_task(label, total=None, ok=0, failed=0)
+
+        def progress(done: int, total: int, outcome) -> None:
+            if outcome is not None:
+                counts[outcome.status] = counts.get(outcome.status, 0) + 1
+            bar.update(task, total=total, completed=done, **counts)
+
+        yield progress
+
+
+@contextmanager
+def runs_progress(enabled: bool = True):
+    """Yield ``progress(done, total)`` counting finished runs on a rich bar (or None)."""
+    if not enabled:
+        yield None
+        return
+    from rich.console import Console
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeElapsedColumn
+
+    with Progress("runs", BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
+                  console=Console(stderr=True)) as bar:
+        task = bar.add_task("runs", total=None)
+
+        def progress(done: int, total: int) -> None:
+            bar.update(task, completed=done, total=total)
+
+        yield progress
