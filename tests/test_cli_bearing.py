@@ -1,15 +1,16 @@
-"""The ``crankfilm bearing`` command: JSON shape, round trip, and clear errors on bad input."""
+"""The ``crankfilm bearing`` command: JSON shape, round trip, and clear errors on bad input.
+
+In-process (:func:`tests.conftest.run_cli`) but for one smoke test as a process."""
 
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
 
 import numpy as np
 import pytest
 
 from crankfilm.film.steady import dimensionless
+from tests.conftest import run_cli, run_process
 
 DIMLESS_KEYS = {"model", "l_over_d", "eccentricity", "sommerfeld", "attitude_deg",
                 "friction_variable", "flow_variable", "side_flow_ratio", "p_over_pmax",
@@ -20,13 +21,9 @@ DIM_KEYS = {"eccentricity", "attitude_deg", "min_film_um", "max_pressure_MPa", "
             "damping_Ns_per_m"}
 
 
-def run_cli(*args: str) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "crankfilm", *args], capture_output=True,
-                          text=True, timeout=120)
-
-
 def test_dimensionless_json_has_exactly_the_raimondi_boyd_keys():
-    r = run_cli("bearing", "--l-over-d", "0.5", "--eccentricity", "0.6", "--json")
+    r = run_process("bearing", "--l-over-d", "0.5", "--eccentricity", "0.6", "--json",
+                    timeout=120)
     assert r.returncode == 0, r.stderr
     out = json.loads(r.stdout)
     assert set(out) == DIMLESS_KEYS

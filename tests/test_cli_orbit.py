@@ -1,9 +1,10 @@
-"""``crankfilm orbit``: the load table, the JSON shape, and one clear line on bad input."""
+"""``crankfilm orbit``: the load table, the JSON shape, and one clear line on bad input.
+
+In-process but for one smoke test as a process."""
 
 from __future__ import annotations
 
 import json
-import subprocess
 import sys
 
 import numpy as np
@@ -13,6 +14,7 @@ from crankfilm.cli import main
 from crankfilm.dynamics.orbit import read_load_table, solve_orbit
 from crankfilm.errors import InputError
 from crankfilm.film.journal import Grid, JournalBearing
+from tests.conftest import run_cli, run_process
 
 KEYS = {"min_film_um", "min_film_crank_angle_deg", "max_pressure_MPa", "power_W",
         "max_eccentricity_ratio"}
@@ -44,9 +46,8 @@ def run_main(monkeypatch, capsys, *args):
 
 
 def test_json_has_exactly_the_five_keys_and_the_library_numbers(table):
-    r = subprocess.run([sys.executable, "-m", "crankfilm", "orbit", str(table), *SIZES, *FAST,
-                        "--model", "short", "--json"], capture_output=True, text=True,
-                       timeout=120)
+    r = run_process("orbit", str(table), *SIZES, *FAST, "--model", "short", "--json",
+                    timeout=120)
     assert r.returncode == 0, r.stderr
     out = json.loads(r.stdout)
     assert set(out) == KEYS
@@ -120,8 +121,7 @@ def test_missing_load_file_is_one_line(monkeypatch, capsys, tmp_path):
 def test_a_load_the_film_cannot_carry_is_one_line_without_traceback(tmp_path):
     deg = np.arange(0.0, 360.0, 30.0)
     path = write_table(tmp_path / "heavy.csv", deg, 0 * deg, -2e5 + 0 * deg)
-    r = subprocess.run([sys.executable, "-m", "crankfilm", "orbit", str(path), *SIZES, *FAST],
-                       capture_output=True, text=True, timeout=120)
+    r = run_cli("orbit", str(path), *SIZES, *FAST)
     assert r.returncode == 2
     assert "Traceback" not in r.stderr + r.stdout
     lines = r.stderr.strip().splitlines()

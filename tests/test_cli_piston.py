@@ -1,23 +1,22 @@
-"""The ``crankfilm piston`` command: summary keys, output files, errors."""
+"""The ``crankfilm piston`` command: summary keys, output files, errors.
+
+The full run is the command's one smoke test as a process (slow); the rest in-process."""
 
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
 
+import pytest
 import xarray as xr
+
+from tests.conftest import run_cli, run_process
 
 COARSE = ["--set", "numerics.piston_grid=24x10", "--set", "numerics.steps_per_cycle=180"]
 
 
-def run_cli(*args):
-    return subprocess.run([sys.executable, "-m", "crankfilm", *args], capture_output=True,
-                          text=True, timeout=300)
-
-
+@pytest.mark.slow
 def test_piston_json_summary_and_files(tmp_path):
-    r = run_cli("piston", *COARSE, "--out", str(tmp_path), "--json")
+    r = run_process("piston", *COARSE, "--out", str(tmp_path), "--json")
     assert r.returncode == 0, r.stderr
     out = json.loads(r.stdout)
     assert set(out) == {"converged", "cycles", "power_W", "leakage_cm3_per_h",

@@ -1,12 +1,15 @@
-"""The ``crankfilm run`` command: summary.json shape, result.nc units, figures."""
+"""The ``crankfilm run`` command: summary.json shape, result.nc units, figures.
+
+The full run is the command's one smoke test as a process (slow); the rest in-process."""
 
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
 
+import pytest
 import xarray as xr
+
+from tests.conftest import run_cli, run_process
 
 COARSE = ["--set", "numerics.piston_grid=24x10", "--set", "numerics.bearing_grid=36x12",
           "--set", "numerics.steps_per_cycle=120"]
@@ -14,10 +17,10 @@ BEARING_KEYS = {"power_W", "leakage_cm3_per_h", "max_eccentricity_ratio", "min_f
                 "max_pressure_MPa"}
 
 
+@pytest.mark.slow
 def test_run_writes_summary_dataset_and_figures(tmp_path):
-    r = subprocess.run([sys.executable, "-m", "crankfilm", "run", "--bearing-model", "short",
-                        *COARSE, "--out", str(tmp_path)], capture_output=True, text=True,
-                       timeout=600)
+    r = run_process("run", "--bearing-model", "short", *COARSE, "--out", str(tmp_path),
+                    timeout=600)
     assert r.returncode == 0, r.stderr
     s = json.loads((tmp_path / "summary.json").read_text())
     assert set(s) == {"case", "bearing_model", "converged", "cycles", "wall_time_s", "piston",
@@ -42,7 +45,6 @@ def test_run_writes_summary_dataset_and_figures(tmp_path):
 
 
 def test_run_rejects_an_unknown_bearing_model():
-    r = subprocess.run([sys.executable, "-m", "crankfilm", "run", "--bearing-model", "long"],
-                       capture_output=True, text=True, timeout=120)
+    r = run_cli("run", "--bearing-model", "long")
     assert r.returncode != 0 and "Traceback" not in r.stderr
     assert "--bearing-model" in r.stderr

@@ -21,6 +21,7 @@ import pytest
 from crankfilm.cli.harness import invoke
 from crankfilm.studies.faults import sweep_lock
 from crankfilm.studies.sweeps import load_sweep, piston_job, run_sweep
+from tests.conftest import run_cli
 
 N_CASES = 6
 # Each case runs all 12 cycles (the tolerance is out of reach): ~1.5 s on one core.
@@ -43,9 +44,13 @@ FAST = """
 """
 
 
+def _args(sweep: Path, out: Path) -> list[str]:
+    return ["sweep", str(sweep), "--out", str(out), "--job", "piston", "--workers", "2"]
+
+
 def _command(sweep: Path, out: Path) -> list[str]:
-    return [sys.executable, "-m", "crankfilm", "sweep", str(sweep), "--out", str(out),
-            "--job", "piston", "--workers", "2"]
+    """The sweep as a process (what the signals are sent to)."""
+    return [sys.executable, "-m", "crankfilm", *_args(sweep, out)]
 
 
 def _done(out: Path) -> dict[str, int]:
@@ -70,7 +75,7 @@ def _start_and_wait_for_a_finished_case(tmp_path: Path):
 
 
 def _rerun_computes_only(sweep: Path, out: Path, before: dict[str, int]) -> None:
-    r = subprocess.run(_command(sweep, out), capture_output=True, text=True, timeout=300)
+    r = run_cli(*_args(sweep, out))  # in-process: the rerun needs no process of its own
     assert r.returncode == 0, r.stderr
     computed = int(re.search(r"computed now\W+(\d+)", r.stdout).group(1))
     assert computed == N_CASES - len(before)

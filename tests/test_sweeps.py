@@ -12,8 +12,6 @@ import json
 import math
 import multiprocessing
 import os
-import subprocess
-import sys
 import uuid
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
@@ -30,6 +28,7 @@ from crankfilm.studies.sweeps import (
     piston_job,
     run_sweep,
 )
+from tests.conftest import run_cli, run_process
 
 MARKS_ENV = "CRANKFILM_TEST_SWEEP_MARKS"
 
@@ -412,18 +411,13 @@ def test_paths_are_relative_to_the_sweep_file(tmp_path, monkeypatch):
 
 
 # --------------------------------------------------------------------------------------
-# the command
-
-
-def run_cli(*args, cwd=None):
-    return subprocess.run([sys.executable, "-m", "crankfilm", *args], capture_output=True,
-                          text=True, timeout=300, cwd=cwd)
+# the command (the first run is its one smoke test as a process)
 
 
 def test_cli_sweep_piston_writes_the_files_and_resumes(tmp_path):
     path = write_sweep(tmp_path / "two.toml", '"piston.clearance" = ["3 um", "5 um"]')
     out = tmp_path / "out"
-    r = run_cli("sweep", str(path), "--job", "piston", "--workers", "2", "--out", str(out))
+    r = run_process("sweep", str(path), "--job", "piston", "--workers", "2", "--out", str(out))
     assert r.returncode == 0, r.stderr
     assert "cases ok" in r.stdout and "sweep.csv" in r.stdout
     t = read_csv(out)
