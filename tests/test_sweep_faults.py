@@ -85,6 +85,7 @@ def _rerun_computes_only(sweep: Path, out: Path, before: dict[str, int]) -> None
     assert not list(out.glob("cases/*/interrupted.json"))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("signum", [signal.SIGTERM, signal.SIGINT])
 def test_signal_stops_the_workers_marks_unfinished_cases_and_the_rerun_resumes(tmp_path,
                                                                                signum):
@@ -111,6 +112,7 @@ def test_signal_stops_the_workers_marks_unfinished_cases_and_the_rerun_resumes(t
     _rerun_computes_only(sweep, out, before)
 
 
+@pytest.mark.slow
 def test_sigkilled_parent_leaves_no_workers_and_the_rerun_resumes(tmp_path):
     sweep, out, proc, children = _start_and_wait_for_a_finished_case(tmp_path)
     proc.kill()

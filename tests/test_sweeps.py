@@ -112,6 +112,7 @@ def read_csv(out: Path) -> pd.DataFrame:
 # executors
 
 
+@pytest.mark.slow
 def test_dask_local_cluster_matches_local_processes(tmp_path):
     import distributed  # a test dependency: the Dask path must be shown, not skipped
     spec = load_sweep(write_sweep(tmp_path / "four.toml", '"piston.clearance" = ["3 um", "5 um"]',
@@ -159,6 +160,7 @@ def test_dask_local_cluster_matches_local_processes(tmp_path):
 # nothing lost
 
 
+@pytest.mark.slow
 def test_resume_skips_finished_cases(tmp_path, marks, pool):
     spec = load_sweep(write_sweep(tmp_path / "s.toml",
                                   '"piston.clearance" = ["3 um", "4 um", "5 um"]'))
@@ -183,6 +185,7 @@ def test_resume_skips_finished_cases(tmp_path, marks, pool):
                                   table.drop(columns="wall_time_s"))
 
 
+@pytest.mark.slow
 def test_interrupted_sweep_resumes_without_recomputing(tmp_path, marks, pool):
     spec = load_sweep(write_sweep(tmp_path / "s.toml",
                                   '"piston.clearance" = ["3 um", "3.5 um", "4 um", "5 um"]'))
@@ -208,6 +211,7 @@ def test_interrupted_sweep_resumes_without_recomputing(tmp_path, marks, pool):
     assert read_csv(out)["piston.power_W"].notna().all()
 
 
+@pytest.mark.slow
 def test_failing_case_is_recorded_and_the_others_complete(tmp_path, marks, pool):
     # At 0.05 mPa*s the film cannot carry the side force: the piston hits the bore.
     spec = load_sweep(write_sweep(tmp_path / "s.toml",
@@ -243,6 +247,7 @@ def test_failing_case_is_recorded_and_the_others_complete(tmp_path, marks, pool)
     assert computed(marks) == [(4.0, 0.05, "short")] and retried.n_failed == 1
 
 
+@pytest.mark.slow
 def test_lost_worker_is_recorded_and_retried(tmp_path, marks):
     # A worker that dies (segfault, out of memory) is not the case's fault: the cases it
     # took down are recorded as failed but transient, and a rerun computes them again.
@@ -267,6 +272,7 @@ def test_lost_worker_is_recorded_and_retried(tmp_path, marks):
     assert len(computed(marks)) == len(lost)
 
 
+@pytest.mark.slow
 def test_edited_sweep_recomputes_only_what_changed(tmp_path, marks, pool):
     path = write_sweep(tmp_path / "s.toml", '"piston.clearance" = ["3 um", "5 um"]')
     out = tmp_path / "out"
@@ -414,6 +420,7 @@ def test_paths_are_relative_to_the_sweep_file(tmp_path, monkeypatch):
 # the command (the first run is its one smoke test as a process)
 
 
+@pytest.mark.slow
 def test_cli_sweep_piston_writes_the_files_and_resumes(tmp_path):
     path = write_sweep(tmp_path / "two.toml", '"piston.clearance" = ["3 um", "5 um"]')
     out = tmp_path / "out"

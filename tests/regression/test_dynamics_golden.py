@@ -11,6 +11,7 @@ import os
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 from crankfilm import adapters
 from crankfilm.config.case import load_case
@@ -50,6 +51,7 @@ def _compute() -> dict:
     return out
 
 
+@pytest.mark.slow
 def test_dynamics_reproduce_stored_results():
     now = _compute()
     if os.environ.get("CRANKFILM_UPDATE_GOLDEN"):

@@ -10,6 +10,7 @@ import os
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 from crankfilm.config.case import load_case
 from crankfilm.runs import run_piston
@@ -17,6 +18,7 @@ from crankfilm.runs import run_piston
 GOLDEN = Path(__file__).with_name("golden_piston.json")
 
 
+@pytest.mark.slow
 def test_piston_run_reproduces_stored_results():
     run = run_piston(load_case(None, ["numerics.piston_grid=24x10",
                                       "numerics.steps_per_cycle=180"]))

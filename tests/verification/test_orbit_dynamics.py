@@ -70,6 +70,7 @@ def _second_cycle(scheme: str, steps: int) -> np.ndarray:
     return res.position / BEARING.clearance
 
 
+@pytest.mark.slow
 def test_bdf2_converges_at_second_order_and_beats_backward_euler():
     ref = _second_cycle("bdf2", 720)
     err = {}

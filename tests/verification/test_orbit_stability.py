@@ -32,6 +32,7 @@ def test_piston_monodromy_equals_finite_differences_of_whole_cycles():
     assert np.abs(m - fd).max() <= 1e-4 * np.abs(fd).max()
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("model", ["finite", "short"])
 def test_shaft_monodromy_equals_finite_differences_of_whole_cycles(model):
     case = load_case()

@@ -102,6 +102,7 @@ def test_concentric_piston_friction_is_couette_plus_pressure_shear(baseline, p_t
     assert film.q_top == pytest.approx(q, rel=1e-9)
 
 
+@pytest.mark.slow
 def test_skirt_boundary_branches_off_the_bottom_inside_the_exit_window(baseline):
     run = run_piston(load_case(None, COARSE))
     deg = np.degrees(run.phi)
@@ -120,6 +121,7 @@ def clearance_study():
             for c in (3, 4, 5)}
 
 
+@pytest.mark.slow
 def test_larger_piston_clearance_lowers_power_and_raises_leakage(clearance_study):
     p = [clearance_study[c].power for c in (3, 4, 5)]
     q = [clearance_study[c].leakage for c in (3, 4, 5)]
@@ -127,6 +129,7 @@ def test_larger_piston_clearance_lowers_power_and_raises_leakage(clearance_study
     assert 0 < q[0] < q[1] < q[2]
 
 
+@pytest.mark.slow
 def test_smaller_piston_clearance_gives_a_smaller_orbit(clearance_study):
     size = []
     for c in (3, 4, 5):
@@ -135,6 +138,7 @@ def test_smaller_piston_clearance_gives_a_smaller_orbit(clearance_study):
     assert size[0] < size[1] < size[2]
 
 
+@pytest.mark.slow
 def test_viscosity_raises_power_lowers_leakage_and_centres_the_piston():
     """On a fixed orbit the shear scales with μ; on the attracting orbits it does not.
 

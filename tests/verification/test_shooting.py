@@ -89,6 +89,7 @@ def duffing_orbits():
     return _all_orbits(_duffing())
 
 
+@pytest.mark.slow
 def test_duffing_has_two_stable_orbits_and_a_saddle_with_liouville_multipliers(duffing_orbits):
     assert len(duffing_orbits) == 3
     assert sorted(o.attracts for o in duffing_orbits) == [False, True, True]
@@ -99,6 +100,7 @@ def test_duffing_has_two_stable_orbits_and_a_saddle_with_liouville_multipliers(d
         np.testing.assert_allclose(floquet(o.cycle.monodromy), o.multipliers)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("start", [(0.0, 0.0), (1.0, 0.0), (-1.0, 1.0), (2.0, 2.0)])
 def test_shooting_returns_the_orbit_plain_marching_reaches_from_the_start(start):
     cycle = _duffing()
@@ -110,6 +112,7 @@ def test_shooting_returns_the_orbit_plain_marching_reaches_from_the_start(start)
     np.testing.assert_allclose(res.orbit.state, x, atol=1e-6)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("side", [1.0, -1.0])
 def test_shooting_leaves_the_saddle_for_the_orbit_plain_marching_reaches(duffing_orbits, side):
     """Newton from next to the saddle converges to the saddle; the solver must leave it,

@@ -9,6 +9,9 @@ from crankfilm import adapters
 from crankfilm.config.case import load_case
 from crankfilm.runs import BEARINGS, simulate
 
+#: Every test here reads the two coupled baseline runs at the shipped numerics (~20 s).
+pytestmark = pytest.mark.slow
+
 
 @pytest.fixture(scope="module")
 def baseline_runs():
