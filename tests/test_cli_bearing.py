@@ -21,6 +21,7 @@ DIM_KEYS = {"eccentricity", "attitude_deg", "min_film_um", "max_pressure_MPa", "
             "damping_Ns_per_m"}
 
 
+@pytest.mark.slow
 def test_dimensionless_json_has_exactly_the_raimondi_boyd_keys():
     r = run_process("bearing", "--l-over-d", "0.5", "--eccentricity", "0.6", "--json",
                     timeout=120)

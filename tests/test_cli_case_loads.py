@@ -76,6 +76,7 @@ def test_case_new_writes_a_commented_baseline_copy(tmp_path):
     assert again.exit_code != 0 and "already exists" in again.stderr
 
 
+@pytest.mark.slow
 def test_case_new_then_show_as_processes(tmp_path):
     path = tmp_path / "mine.toml"
     new = run_process("case", "new", str(path), timeout=120)
@@ -86,6 +87,7 @@ def test_case_new_then_show_as_processes(tmp_path):
     assert 'name = "mine"' in show.stdout and 'viscosity = "6 mPa*s"' in show.stdout
 
 
+@pytest.mark.slow
 def test_bad_case_exits_nonzero_with_every_problem_and_no_traceback(tmp_path):
     bad = tmp_path / "bad.toml"
     runner.invoke(app, ["case", "new", str(bad)])

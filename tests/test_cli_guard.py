@@ -6,6 +6,8 @@ from __future__ import annotations
 import subprocess
 import sys
 
+import pytest
+
 from crankfilm.cli.harness import invoke
 
 
@@ -44,6 +46,7 @@ def test_input_errors_stay_one_line_with_exit_status_2():
     assert r.err.splitlines()[1].strip().startswith("oil.viscosity = thick: not a quantity")
 
 
+@pytest.mark.slow
 def test_console_entry_point_guards_an_injected_exception():
     code = ("import crankfilm.config.case, sys\n"
             "def boom(*a, **k): raise KeyError('injected')\n"

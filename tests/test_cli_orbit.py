@@ -45,6 +45,7 @@ def run_main(monkeypatch, capsys, *args):
     return info.value.code, out.out, out.err
 
 
+@pytest.mark.slow
 def test_json_has_exactly_the_five_keys_and_the_library_numbers(table):
     r = run_process("orbit", str(table), *SIZES, *FAST, "--model", "short", "--json",
                     timeout=120)
