@@ -131,8 +131,12 @@ def _root(
         "memory and time); memory beyond what is free stays refused.")] = False,
 ) -> None:
     """Lubricated piston and crankshaft of small reciprocating compressors."""
-    # The guard reads both flags before typer parses the line (they may stand anywhere);
-    # they are declared here for --help.
+    # The guard reads both flags wherever they stand, before typer parses the line; they
+    # reach here only when the app runs unguarded (standalone_mode=False).
+    if allow_large:
+        from crankfilm.config.limits import set_allow_large
+
+        set_allow_large(True)
 
 
 # The commands, in the order --help lists them.
