@@ -2,16 +2,18 @@
 
 from __future__ import annotations
 
+import subprocess
+import sys
+
 import pandas as pd
 import pytest
-
-from tests.conftest import run_cli, run_process
 
 
 @pytest.mark.slow
 def test_reproduce_quick_writes_every_figure_table_and_the_report(tmp_path):
-    r = run_process("reproduce", "--quick", "--out", str(tmp_path), "--workers", "2",
-                    timeout=1200)
+    r = subprocess.run([sys.executable, "-m", "crankfilm", "reproduce", "--quick", "--out",
+                        str(tmp_path), "--workers", "2"], capture_output=True, text=True,
+                       timeout=1200)
     assert r.returncode == 0, r.stderr[-3000:]
     for k in range(3, 13):
         png = tmp_path / f"fig{k:02d}.png"
@@ -32,5 +34,6 @@ def test_reproduce_quick_writes_every_figure_table_and_the_report(tmp_path):
     assert "Every run reached an attracting periodic orbit" in page
     assert page.count("<tr>") >= 15 + 10 + 54 // 2
     # a rerun resumes from the stored cases instead of recomputing them
-    again = run_cli("reproduce", "--quick", "--out", str(tmp_path))
+    again = subprocess.run([sys.executable, "-m", "crankfilm", "reproduce", "--quick", "--out",
+                            str(tmp_path)], capture_output=True, text=True, timeout=600)
     assert again.returncode == 0, again.stderr[-3000:]
