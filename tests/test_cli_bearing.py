@@ -1,6 +1,6 @@
 """The ``crankfilm bearing`` command: JSON shape, round trip, and clear errors on bad input.
 
-In-process (:func:`tests.conftest.run_cli`) but for one smoke test as a process."""
+In-process (:func:`tests.cli.run_cli`) but for one smoke test as a process."""
 
 from __future__ import annotations
 
@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from crankfilm.film.steady import dimensionless
-from tests.conftest import run_cli, run_process
+from tests.cli import run_cli, run_process
 
 DIMLESS_KEYS = {"model", "l_over_d", "eccentricity", "sommerfeld", "attitude_deg",
                 "friction_variable", "flow_variable", "side_flow_ratio", "p_over_pmax",

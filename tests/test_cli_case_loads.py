@@ -16,7 +16,7 @@ from crankfilm import adapters
 from crankfilm.cli import app, main
 from crankfilm.config.case import load_case
 from crankfilm.mechanism.loads import mechanism_loads
-from tests.conftest import run_process
+from tests.cli import run_process
 
 runner = CliRunner()
 

@@ -14,7 +14,7 @@ from crankfilm.cli import main
 from crankfilm.dynamics.orbit import read_load_table, solve_orbit
 from crankfilm.errors import InputError
 from crankfilm.film.journal import Grid, JournalBearing
-from tests.conftest import run_cli, run_process
+from tests.cli import run_cli, run_process
 
 KEYS = {"min_film_um", "min_film_crank_angle_deg", "max_pressure_MPa", "power_W",
         "max_eccentricity_ratio"}

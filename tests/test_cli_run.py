@@ -9,7 +9,7 @@ import json
 import pytest
 import xarray as xr
 
-from tests.conftest import run_cli, run_process
+from tests.cli import run_cli, run_process
 
 COARSE = ["--set", "numerics.piston_grid=24x10", "--set", "numerics.bearing_grid=36x12",
           "--set", "numerics.steps_per_cycle=120"]

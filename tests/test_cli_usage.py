@@ -17,7 +17,7 @@ from crankfilm.constants import (
     FEEDS,
     STEADY_CAVITATION_MODELS,
 )
-from tests.conftest import run_cli
+from tests.cli import run_cli
 
 LOADS = "loads.csv"
 

@@ -21,7 +21,7 @@ import pytest
 from crankfilm.cli.harness import invoke
 from crankfilm.studies.faults import sweep_lock
 from crankfilm.studies.sweeps import load_sweep, piston_job, run_sweep
-from tests.conftest import run_cli
+from tests.cli import run_cli
 
 N_CASES = 6
 # Each case runs all 12 cycles (the tolerance is out of reach): ~1.5 s on one core.

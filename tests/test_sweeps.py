@@ -28,7 +28,7 @@ from crankfilm.studies.sweeps import (
     piston_job,
     run_sweep,
 )
-from tests.conftest import run_cli, run_process
+from tests.cli import run_cli, run_process
 
 MARKS_ENV = "CRANKFILM_TEST_SWEEP_MARKS"
 
