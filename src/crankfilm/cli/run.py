@@ -66,7 +66,8 @@ def run(
     rows += [(f"{part}: largest Floquet multiplier |λ|", f"{s['stability'][key]:.4f}",
               "< 1: attracts") for part, key in (("piston", "piston_max_multiplier"),
                                                  ("shaft", "shaft_max_multiplier"))]
-    print_table(f"{c.name}, {model} bearings: {'converged' if s['converged'] else 'NOT converged'} "
-           f"after {s['cycles']} revolutions ({s['wall_time_s']:.1f} s)", rows)
+    state = "converged" if s["converged"] else "NOT converged"
+    print_table(f"{c.name}, {model} bearings: {state} after {s['cycles']} revolutions "
+                f"({s['wall_time_s']:.1f} s)", rows)
     typer.echo(f"wrote {out}/summary.json, result.nc, piston_orbits.png, bearing_orbits.png, "
                "loads.png")
