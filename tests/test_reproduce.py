@@ -6,8 +6,10 @@ import subprocess
 import sys
 
 import pandas as pd
+import pytest
 
 
+@pytest.mark.slow
 def test_reproduce_quick_writes_every_figure_table_and_the_report(tmp_path):
     r = subprocess.run([sys.executable, "-m", "crankfilm", "reproduce", "--quick", "--out",
                         str(tmp_path), "--workers", "2"], capture_output=True, text=True,
