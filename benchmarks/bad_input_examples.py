@@ -10,7 +10,7 @@ import random
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from crankfilm.config.case import SECTIONS, baseline_text
+from crankfilm.config import SECTIONS, baseline_text
 
 COARSE = ["--set", "numerics.piston_grid=16x4", "--set", "numerics.bearing_grid=16x4",
           "--set", "numerics.steps_per_cycle=36", "--set", "numerics.max_cycles=2"]

@@ -19,7 +19,7 @@ import time
 import numpy as np
 
 from crankfilm import adapters
-from crankfilm.config.case import load_case
+from crankfilm.config import load_case
 from crankfilm.dynamics.orbit import LoadTable, solve_orbit
 from crankfilm.film.journal import Grid, JournalBearing
 

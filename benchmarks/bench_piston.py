@@ -27,7 +27,7 @@ def main() -> None:
         walls.append(time.perf_counter() - t)
         out = json.loads(r.stdout)
     from crankfilm import adapters
-    from crankfilm.config.case import load_case
+    from crankfilm.config import load_case
     from crankfilm.runs import run_piston
 
     case = load_case(None, [])

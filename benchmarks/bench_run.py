@@ -25,7 +25,7 @@ def main() -> None:
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--profile", action="store_true")
     args = ap.parse_args()
-    from crankfilm.config.case import load_case
+    from crankfilm.config import load_case
 
     case = load_case(None, [])
     b = case.numerics.bearing_grid

@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from crankfilm import adapters
-from crankfilm.config.case import load_case
+from crankfilm.config import load_case
 from crankfilm.dynamics import crankshaft as cs
 from crankfilm.dynamics import shaft_orbit as so
 from crankfilm.dynamics.piston_orbit import piston_cycle_map

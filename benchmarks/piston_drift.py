@@ -12,7 +12,7 @@ import argparse
 import numpy as np
 
 from crankfilm import adapters
-from crankfilm.config.case import load_case
+from crankfilm.config import load_case
 from crankfilm.dynamics.piston import PistonState, piston_cycle
 
 

@@ -17,7 +17,7 @@ import time
 import numpy as np
 
 from crankfilm import adapters
-from crankfilm.config.case import load_case
+from crankfilm.config import load_case
 from crankfilm.dynamics.piston import PistonState, piston_cycle
 from crankfilm.runs import run_piston
 

@@ -10,8 +10,7 @@ from __future__ import annotations
 
 import time
 
-from crankfilm.config import limits
-from crankfilm.config.case import load_case
+from crankfilm.config import limits, load_case
 from crankfilm.film.bearing import solve_bearing
 from crankfilm.film.journal import Grid, JournalBearing, JournalState
 from crankfilm.runs import run_piston

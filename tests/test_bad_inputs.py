@@ -13,7 +13,7 @@ import time
 import pytest
 
 from crankfilm.cli.harness import invoke
-from crankfilm.config.case import baseline_text, load_case
+from crankfilm.config import baseline_text, load_case
 from crankfilm.errors import CaseError, InputError, SolverError
 
 COARSE = ["--set", "numerics.piston_grid=16x4", "--set", "numerics.bearing_grid=16x4",
@@ -282,7 +282,7 @@ def test_run_checks_its_output_directory_before_simulating(tmp_path):
 
 
 def test_one_clearance_limit_for_case_files_and_the_command_line(table):
-    from crankfilm.config.case import MAX_CLEARANCE_RATIO
+    from crankfilm.config import MAX_CLEARANCE_RATIO
 
     # 0.2 mm on an 8 mm journal: C/R = 0.025, over the one limit of 0.01.
     assert MAX_CLEARANCE_RATIO == 0.01

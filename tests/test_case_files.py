@@ -9,7 +9,7 @@ from dataclasses import fields, replace
 
 import pytest
 
-from crankfilm.config.case import (
+from crankfilm.config import (
     Case,
     apply_overrides,
     baseline_text,
@@ -118,7 +118,7 @@ def test_validate_checks_a_case_built_in_code():
 
 
 def test_numerics_choices_are_the_solvers_choices():
-    from crankfilm.config.case import Numerics
+    from crankfilm.config import Numerics
     from crankfilm.constants import BEARING_MODELS, CAVITATION_MODELS
 
     spec = {f.name: f.metadata["check"] for f in fields(Numerics)}
@@ -131,7 +131,7 @@ def test_rendered_case_with_a_non_bmp_character_is_valid_toml():
     """Found by the fuzz suite: a JSON surrogate-pair escape is not a TOML escape."""
     import tomllib
 
-    from crankfilm.config.case import case_to_text
+    from crankfilm.config import case_to_text
 
     text = case_to_text(load_case(None, ["gas.table=\U00010000é.csv"]))
     raw = tomllib.loads(text)

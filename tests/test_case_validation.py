@@ -7,7 +7,7 @@ import re
 
 import pytest
 
-from crankfilm.config.case import baseline_text, load_case
+from crankfilm.config import baseline_text, load_case
 from crankfilm.errors import CaseError, CrankfilmError, InputError
 
 

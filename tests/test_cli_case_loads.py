@@ -14,7 +14,7 @@ from typer.testing import CliRunner
 
 from crankfilm import adapters
 from crankfilm.cli import app, main
-from crankfilm.config.case import load_case
+from crankfilm.config import load_case
 from crankfilm.mechanism.loads import mechanism_loads
 from tests.cli import run_process
 

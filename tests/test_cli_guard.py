@@ -16,9 +16,9 @@ def _boom(*args, **kwargs):
 
 
 def test_unexpected_exception_is_one_line_with_the_rerun_hint(monkeypatch):
-    import crankfilm.config.case
+    import crankfilm.config
 
-    monkeypatch.setattr(crankfilm.config.case, "case_to_text", _boom)
+    monkeypatch.setattr(crankfilm.config, "case_to_text", _boom)
     r = invoke(["case", "show", "--set", "oil.viscosity=6 mPa*s"])
     assert r.code == 3
     lines = r.err.strip().splitlines()
@@ -30,9 +30,9 @@ def test_unexpected_exception_is_one_line_with_the_rerun_hint(monkeypatch):
 
 
 def test_traceback_flag_anywhere_shows_the_stack(monkeypatch):
-    import crankfilm.config.case
+    import crankfilm.config
 
-    monkeypatch.setattr(crankfilm.config.case, "case_to_text", _boom)
+    monkeypatch.setattr(crankfilm.config, "case_to_text", _boom)
     for args in (["--traceback", "case", "show"], ["case", "show", "--traceback"]):
         r = invoke(args)
         assert r.code == 3
@@ -48,9 +48,9 @@ def test_input_errors_stay_one_line_with_exit_status_2():
 
 @pytest.mark.slow
 def test_console_entry_point_guards_an_injected_exception():
-    code = ("import crankfilm.config.case, sys\n"
+    code = ("import crankfilm.config, sys\n"
             "def boom(*a, **k): raise KeyError('injected')\n"
-            "crankfilm.config.case.case_to_text = boom\n"
+            "crankfilm.config.case_to_text = boom\n"
             "from crankfilm.cli import main\n"
             "main(['case', 'show'])\n")
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,

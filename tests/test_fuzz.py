@@ -23,7 +23,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from crankfilm.cli.harness import invoke
-from crankfilm.config.case import SECTIONS, baseline_text, load_case
+from crankfilm.config import SECTIONS, baseline_text, load_case
 from crankfilm.config.quantity import MAX_LENGTH
 from crankfilm.errors import CaseError, InputError
 
@@ -275,7 +275,7 @@ VALUES = st.one_of(QUANTITY, st.integers(-5, 400), st.floats(),
     "set": st.dictionaries(st.sampled_from(SWEEP_FIELDS), VALUES, max_size=2),
     "junk": st.integers()}))
 def test_fuzz_sweep_files(tmp_path, raw):
-    from crankfilm.config.case import validate
+    from crankfilm.config import validate
     from crankfilm.studies.sweeps import SweepError, parse_sweep
 
     raw = dict(raw)

@@ -397,7 +397,7 @@ def test_example_sweep_file_loads():
 
 
 def test_paths_are_relative_to_the_sweep_file(tmp_path, monkeypatch):
-    from crankfilm.config.case import baseline_text
+    from crankfilm.config import baseline_text
 
     d = tmp_path / "study"
     d.mkdir()

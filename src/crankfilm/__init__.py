@@ -24,8 +24,8 @@ except PackageNotFoundError:  # a source tree that was never installed
 
 #: Public name -> module that defines it.
 _API = {
-    "load_case": "crankfilm.config.case",
-    "Case": "crankfilm.config.case",
+    "load_case": "crankfilm.config",
+    "Case": "crankfilm.config",
     "simulate": "crankfilm.runs",
     "Simulation": "crankfilm.runs",
     "run_piston": "crankfilm.runs",
@@ -59,7 +59,7 @@ __all__ = [
 ]
 
 if TYPE_CHECKING:
-    from crankfilm.config.case import Case, load_case
+    from crankfilm.config import Case, load_case
     from crankfilm.dynamics.orbit import LoadTable, solve_orbit
     from crankfilm.film.bearing import solve_bearing
     from crankfilm.film.journal import Grid, JournalBearing, JournalState

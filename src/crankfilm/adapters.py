@@ -11,13 +11,14 @@ from collections.abc import Callable
 
 import numpy as np
 
-from crankfilm.config.case import Case
+from crankfilm.config import Case
+from crankfilm.config.tables import read_pressure_table
 from crankfilm.dynamics.crankshaft import CrankshaftParams, FilmOptions, ShaftBearing, Unbalance
 from crankfilm.dynamics.piston import CycleInputs
 from crankfilm.dynamics.piston import cycle_inputs as _cycle_inputs
 from crankfilm.film.journal import Grid, JournalBearing
 from crankfilm.film.skirt import PistonParams
-from crankfilm.mechanism.gas import CylinderPressure, GasParams, read_pressure_table
+from crankfilm.mechanism.gas import CylinderPressure, GasParams
 from crankfilm.mechanism.gas import cylinder_pressure as _cylinder_pressure
 from crankfilm.mechanism.kinematics import SliderCrank
 from crankfilm.mechanism.loads import Mechanism, crank_pin_force

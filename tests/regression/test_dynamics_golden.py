@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 from crankfilm import adapters
-from crankfilm.config.case import load_case
+from crankfilm.config import load_case
 from crankfilm.dynamics import shaft_orbit as so
 from crankfilm.dynamics.orbit import LoadTable, solve_orbit
 from crankfilm.film.journal import Grid, JournalBearing

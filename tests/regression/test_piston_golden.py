@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from crankfilm.config.case import load_case
+from crankfilm.config import load_case
 from crankfilm.runs import run_piston
 
 GOLDEN = Path(__file__).with_name("golden_piston.json")

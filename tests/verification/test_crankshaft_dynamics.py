@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from crankfilm import adapters
-from crankfilm.config.case import load_case
+from crankfilm.config import load_case
 from crankfilm.dynamics import crankshaft as cs
 from crankfilm.dynamics import shaft_orbit as so
 from crankfilm.dynamics.journal import FilmOptions

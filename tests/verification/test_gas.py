@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from crankfilm import adapters
-from crankfilm.config.case import load_case
+from crankfilm.config import load_case
 from crankfilm.mechanism.gas import indicated_work
 
 BASE = load_case(None)

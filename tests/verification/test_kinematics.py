@@ -9,7 +9,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from crankfilm import adapters
-from crankfilm.config.case import load_case
+from crankfilm.config import load_case
 from crankfilm.mechanism import kinematics as kin
 
 BASE = load_case(None)

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from crankfilm import adapters
-from crankfilm.config.case import load_case
+from crankfilm.config import load_case
 from crankfilm.mechanism import kinematics as kin
 from crankfilm.mechanism.gas import indicated_work
 from crankfilm.mechanism.loads import crank_torque, mechanism_loads

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from crankfilm import adapters
-from crankfilm.config.case import load_case
+from crankfilm.config import load_case
 from crankfilm.dynamics.piston import PistonState, piston_cycle, skirt_film
 from crankfilm.errors import SolverError
 from crankfilm.film.journal import Grid

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from crankfilm import adapters
-from crankfilm.config.case import load_case
+from crankfilm.config import load_case
 from crankfilm.runs import BEARINGS, simulate
 
 #: Every test here reads the two coupled baseline runs at the shipped numerics (~20 s).

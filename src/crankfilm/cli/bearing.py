@@ -233,7 +233,7 @@ def _speed_range(text: str):
     lo, hi = (parse_quantity(v, "rad/s", "--speed-range") for v in parts[:2])
     if not (np.isfinite(lo) and np.isfinite(hi)) or lo <= 0.0 or hi < lo:
         raise InputError("--speed-range", text, "needs 0 < START <= STOP")
-    from crankfilm.config.case import field_check
+    from crankfilm.config import field_check
 
     check = field_check("operating", "speed")[1]  # the case files' speed range
     if (why := check(lo) or check(hi)) is not None:

@@ -15,7 +15,7 @@ from crankfilm.errors import InputError
 
 def show(case: CaseArg = None, sets: SetOpt = None) -> None:
     """Print the resolved case (defaults and overrides applied) as TOML with units."""
-    from crankfilm.config.case import case_to_text
+    from crankfilm.config import case_to_text
 
     typer.echo(case_to_text(load_cli_case(case, sets)), nl=False)
 
@@ -25,7 +25,7 @@ def new(
     force: Annotated[bool, typer.Option("--force", help="Overwrite an existing file.")] = False,
 ) -> None:
     """Write a commented copy of the baseline case to start a new one from."""
-    from crankfilm.config.case import baseline_text
+    from crankfilm.config import baseline_text
     from crankfilm.results.files import check_names, prepare_out_dir, write_atomic
 
     path = Path(name)

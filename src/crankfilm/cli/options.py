@@ -29,7 +29,7 @@ from crankfilm.constants import (
 from crankfilm.errors import InputError
 
 if TYPE_CHECKING:
-    from crankfilm.config.case import Case
+    from crankfilm.config import Case
     from crankfilm.film.journal import Grid
 
 __all__ = ["BearingModel", "CaseArg", "Cavitation", "DynamicFeed", "Feed", "SetOpt",
@@ -97,7 +97,7 @@ def load_cli_case(case: str | None, sets: list[str] | None) -> Case:
     CaseError, InputError
         Turned into a message and a non-zero exit by the command group's guard.
     """
-    from crankfilm.config.case import load_case
+    from crankfilm.config import load_case
 
     return load_case(case, sets or [])
 
@@ -110,7 +110,7 @@ def journal_quantities(given: dict[str, str]) -> dict[str, float]:
     (``main_bearing.radius``, ``oil.viscosity``, ...); the clearance obeys the same
     clearance-to-radius limit as the case files.
     """
-    from crankfilm.config.case import clearance_problem, field_check
+    from crankfilm.config import clearance_problem, field_check
     from crankfilm.config.quantity import parse_quantity, quantity_range
 
     si = {}

@@ -91,7 +91,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from crankfilm.config.case import BASELINE_NAME, SECTIONS, Case, load_case
+from crankfilm.config import BASELINE_NAME, SECTIONS, Case, load_case
 from crankfilm.constants import BEARING_MODELS
 from crankfilm.errors import CaseError, CrankfilmError, InputError
 from crankfilm.results.files import write_atomic
@@ -325,7 +325,7 @@ def _probe(base_path: Path | None, overrides: list[str]) -> tuple[Case | None, l
 
 def _mass_names(base_path: Path | None, problems: list[InputError]) -> list[str] | None:
     """Names of the base case's eccentric masses, from its raw TOML (None if unreadable)."""
-    from crankfilm.config.case import baseline_text
+    from crankfilm.config import baseline_text
     from crankfilm.textfiles import read_text
 
     try:

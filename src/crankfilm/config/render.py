@@ -1,0 +1,51 @@
+"""Case text: the shipped baseline, and a resolved case written back as commented TOML
+(``crankfilm case show``)."""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+from importlib import resources
+
+from crankfilm.config.fields import format_value
+from crankfilm.config.schema import SECTIONS, Case
+
+__all__ = ["BASELINE_NAME", "baseline_text", "case_to_text", "field_lines"]
+
+#: Name of the shipped baseline case (what ``load_case(None)`` loads).
+BASELINE_NAME = "baseline"
+
+
+def baseline_text() -> str:
+    """The commented TOML text of the baseline case shipped with crankfilm."""
+    return resources.files("crankfilm.config").joinpath("data/baseline.toml").read_text("utf-8")
+
+
+def field_lines(obj: object) -> list[str]:
+    """``field = value  # description`` lines of one section object, values in shown units."""
+    lines = []
+    for f in dataclasses.fields(obj):
+        value = getattr(obj, f.name)
+        if value is None:
+            lines.append(f"# {f.name} = (not set)  # {f.metadata['doc']}")
+            continue
+        lhs = f"{f.name} = {format_value(f.metadata, value)}"
+        lines.append(f"{lhs:<40} # {f.metadata['doc']}")
+    return lines
+
+
+def case_to_text(case: Case) -> str:
+    """The resolved case as TOML, values in readable units, one comment per field.
+
+    The text loads back with :func:`crankfilm.config.load_case` to the same case (to 10
+    significant digits).
+    """
+    lines = [f"# crankfilm case {case.name!r}, resolved (all defaults and overrides applied)",
+             f"name = {json.dumps(case.name, ensure_ascii=False)}"]
+    for section in SECTIONS:
+        obj = getattr(case, section)
+        for o in obj if section == "eccentric_masses" else [obj]:
+            lines.append("")
+            lines.append(f"[[{section}]]" if section == "eccentric_masses" else f"[{section}]")
+            lines += field_lines(o)
+    return "\n".join(lines) + "\n"

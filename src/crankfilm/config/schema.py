@@ -1,0 +1,277 @@
+"""The case schema: the sections of a case file as frozen SI dataclasses, validated by
+pydantic from the raw TOML form (:data:`CASE`).
+
+A section is a frozen standard dataclass of SI floats, ints, texts and tuples, declared
+with the field kinds of :mod:`crankfilm.config.fields` (unit, range, default, description
+and source of every field: :func:`field_table`). pydantic validates the raw form into it:
+units converted with the strict grammar, ranges as ``Field`` constraints, choices as
+``Literal``, unknown and missing fields. A dataclass built in code is not validated (sweeps
+and tests build cases that break rules on purpose; :func:`crankfilm.config.validate`
+lists what they break), so ``dataclasses.replace`` and attribute access work as on any
+frozen dataclass; cases hash, compare and pickle by value.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Annotated, Any
+
+from pydantic import ConfigDict, Field, TypeAdapter
+
+from crankfilm.config.fields import (
+    choice,
+    format_value,
+    grid,
+    number,
+    path,
+    quantity,
+    section,
+    text,
+    whole,
+)
+from crankfilm.constants import (
+    BEARING_GRID,
+    BEARING_MODELS,
+    CAVITATION_MODELS,
+    COLLAPSE_FRACTION,
+    GAS_MODELS,
+    PISTON_GRID,
+    STEPS_PER_CYCLE,
+)
+
+__all__ = ["CASE", "SECTIONS", "Bearing", "Case", "Crank", "Crankshaft", "EccentricMass",
+           "Gas", "Numerics", "Oil", "Operating", "Piston", "Rod", "field_check", "field_table",
+           "spec"]
+
+
+# --------------------------------------------------------------------------------------
+# the sections
+
+P, R = "paper", "representative"
+
+
+@section
+class Operating:
+    """Operating point."""
+
+    speed: float = quantity("rad/s", "rpm", (10, 30000), "shaft speed ω", P)
+    suction_pressure: float = quantity("Pa", "MPa", (1e-3, 50),
+                                       "suction pressure p_s (absolute)", P)
+    discharge_pressure: float = quantity("Pa", "MPa", (1e-3, 50),
+                                         "discharge pressure p_d (absolute)", P)
+    #: Optional: None (or absent from the file) means the suction pressure (a low-side shell).
+    case_pressure: float = quantity("Pa", "MPa", (1e-3, 50),
+                                    "shell pressure p_case (absolute); default p_s", R,
+                                    default=None)
+
+    def __post_init__(self) -> None:
+        if self.case_pressure is None:
+            object.__setattr__(self, "case_pressure", self.suction_pressure)
+
+
+@section
+class Gas:
+    """Refrigerant and cylinder-pressure model (DESIGN.md §3)."""
+
+    model: str = choice(GAS_MODELS, "cylinder-pressure model", R)
+    refrigerant: str = text("refrigerant, a CoolProp fluid name", R)
+    suction_temperature: float = quantity("K", "degC", (-150, 300),
+                                          "suction gas temperature T_s (real-gas)", R,
+                                          positive=False)
+    polytropic_exponent: float = number((1.0, 2.0), "polytropic exponent n (polytropic)", R)
+    clearance_volume_ratio: float = number((0.0, 1.0), "clearance volume / swept volume c_v",
+                                           R, open_lo=True, open_hi=True)
+    table: Path | None = path("measured p-phi CSV (table model): crank_angle_deg, p_cyl_Pa")
+
+
+@section
+class Oil:
+    """Lubricant (isoviscous)."""
+
+    viscosity: float = quantity("Pa*s", "mPa*s", (0.01, 1000), "dynamic viscosity μ", P)
+
+
+@section
+class Piston:
+    """Ringless piston in its bore (DESIGN.md §4)."""
+
+    diameter: float = quantity("m", "mm", (1, 500), "piston diameter 2 R_p", R)
+    skirt_length: float = quantity("m", "mm", (1, 500), "skirt length L_p", R)
+    clearance: float = quantity("m", "um", (0.1, 5000), "radial clearance C_p", P)
+    bore_length: float = quantity("m", "mm", (1, 1000),
+                                  "bore length L_c, from the piston top at TDC", R)
+    mass: float = quantity("kg", "g", (0.1, 1e5), "piston mass m_p", R)
+    com_below_top: float = quantity("m", "mm", (0, 500), "centre of mass below the top a_g", R,
+                                    positive=False)
+    pin_below_top: float = quantity("m", "mm", (0, 500), "piston pin below the top a_pin", R,
+                                    positive=False)
+    inertia: float = quantity("kg*m^2", "kg*m^2", (1e-12, 10),
+                              "moment of inertia about the centre of mass I_p", R)
+
+    @property
+    def radius(self) -> float:
+        """Piston radius R_p [m]."""
+        return 0.5 * self.diameter
+
+    @property
+    def area(self) -> float:
+        """Piston crown area A_p = π R_p² [m²]."""
+        return math.pi * self.radius**2
+
+
+@section
+class Rod:
+    """Connecting rod."""
+
+    length: float = quantity("m", "mm", (1, 2000), "rod length l, pin to pin", R)
+    mass: float = quantity("kg", "g", (0.1, 1e5), "rod mass m_r", R)
+    com_from_crank_pin: float = quantity("m", "mm", (0, 2000),
+                                         "centre of mass from the crank pin l_g", R,
+                                         positive=False)
+    inertia: float = quantity("kg*m^2", "kg*m^2", (1e-12, 10),
+                              "moment of inertia about the centre of mass I_r", R)
+
+
+@section
+class Crank:
+    """Crank throw."""
+
+    radius: float = quantity("m", "mm", (0.5, 500), "crank radius r", R)
+    pin_offset: float = quantity("m", "mm", (-500, 500), "piston-pin offset δ along Y", R,
+                                 positive=False, default=0.0)
+
+
+@section
+class Crankshaft:
+    """Rigid shaft + rotor; heights z upwards from its centre of mass O (DESIGN.md §5)."""
+
+    mass: float = quantity("kg", "kg", (1e-3, 1000), "mass of shaft + rotor M", R)
+    transverse_inertia: float = quantity("kg*m^2", "kg*m^2", (1e-9, 100),
+                                         "transverse inertia about O, I_t", R)
+    polar_inertia: float = quantity("kg*m^2", "kg*m^2", (1e-9, 100), "polar inertia I_p", R)
+    pin_height: float = quantity("m", "mm", (-5000, 5000), "crank-pin height z_pin", R,
+                                 positive=False)
+
+
+@section
+class Bearing:
+    """Journal bearing (used for ``main_bearing`` and ``sub_bearing``)."""
+
+    radius: float = quantity("m", "mm", (0.5, 500), "journal radius R", R)
+    length: float = quantity("m", "mm", (0.1, 2000), "bearing length L", R)
+    clearance: float = quantity("m", "um", (0.1, 5000), "radial clearance C", P)
+    height: float = quantity("m", "mm", (-5000, 5000), "height of the bearing centre z", R,
+                             positive=False)
+
+
+@section
+class EccentricMass:
+    """An unbalance on the crankshaft (crank web, balancer weight)."""
+
+    name: str = text("name", R)
+    mass_radius: float = quantity("kg*m", "kg*m", (1e-9, 10), "mass × radius m_i r_i", R)
+    angle: float = quantity("rad", "deg", (-360, 360), "angle ψ_i ahead of the crank pin", R,
+                            positive=False)
+    height: float = quantity("m", "mm", (-5000, 5000), "height z_i", R, positive=False)
+
+
+@section
+class Numerics:
+    """Solver settings (optional in the file; defaults are the baseline's)."""
+
+    bearing_model: str = choice(BEARING_MODELS, "journal bearing model", R, BEARING_MODELS[0])
+    cavitation: str = choice(CAVITATION_MODELS, "cavitation condition", R,
+                             CAVITATION_MODELS[0])
+    bearing_grid: tuple[int, int] = grid("journal grid, circumferential x axial", BEARING_GRID)
+    piston_grid: tuple[int, int] = grid("piston grid, circumferential x axial", PISTON_GRID)
+    steps_per_cycle: int = whole(36, "time steps per revolution", R, STEPS_PER_CYCLE)
+    max_cycles: int = whole(2, "most revolutions to find each attracting periodic orbit", R, 30)
+    orbit_tolerance: float = number(
+        (0.0, 1.0), "distance to the periodic orbit at which Newton stops, fraction of "
+        "clearance", R, open_lo=True, open_hi=True, default=1e-4)
+    collapse_fraction: float = number((0.0, 1.0), "h_min / C that counts as film collapse", R,
+                                      open_lo=True, open_hi=True, default=COLLAPSE_FRACTION)
+
+
+#: Section name → dataclass, in file order. ``eccentric_masses`` is an array of tables.
+SECTIONS: dict[str, type] = {
+    "operating": Operating,
+    "gas": Gas,
+    "oil": Oil,
+    "piston": Piston,
+    "rod": Rod,
+    "crank": Crank,
+    "crankshaft": Crankshaft,
+    "main_bearing": Bearing,
+    "sub_bearing": Bearing,
+    "eccentric_masses": EccentricMass,
+    "numerics": Numerics,
+}
+
+
+@dataclass(frozen=True)
+class Case:
+    """A complete, validated compressor description in SI units."""
+
+    __pydantic_config__ = ConfigDict(extra="forbid")
+
+    name: Annotated[str, Field(strict=True, pattern=r"\S")]
+    operating: Operating
+    gas: Gas
+    oil: Oil
+    piston: Piston
+    rod: Rod
+    crank: Crank
+    crankshaft: Crankshaft
+    main_bearing: Bearing
+    sub_bearing: Bearing
+    eccentric_masses: tuple[EccentricMass, ...] = ()
+    numerics: Numerics = dataclasses.field(default_factory=Numerics)
+
+
+#: The pydantic validator of a whole case in raw form (context: ``base_dir`` of gas.table).
+CASE = TypeAdapter(Case)
+
+
+def spec(section_name: str, name: str) -> dict[str, Any]:
+    """The metadata of the field ``section_name.name``."""
+    return next(f.metadata for f in dataclasses.fields(SECTIONS[section_name])
+                if f.name == name)
+
+
+def field_check(section_name: str, name: str):
+    """(SI unit, range check) of the case field ``section_name.name``, for CLI options.
+
+    ``check(si_value)`` returns why the value breaks the field's rules, or None.
+    """
+    md = spec(section_name, name)
+    return md["unit"], md["check"]
+
+
+def _default_text(md: dict[str, Any], default: Any) -> str:
+    if default is dataclasses.MISSING:
+        return ""
+    if default is None:
+        return "suction_pressure" if md["kind"] == "quantity" else ""
+    return format_value(md, default)
+
+
+def field_table() -> list[dict[str, str]]:
+    """Every case field with its metadata, in file order: one row per section and field.
+
+    Keys: ``section, field, unit`` (SI), ``show`` (the unit of files and ``case show``),
+    ``default`` (as written in a file; empty when required), ``range``, ``description``,
+    ``source``.
+    """
+    rows = []
+    for section_name, cls in SECTIONS.items():
+        for f in dataclasses.fields(cls):
+            md = f.metadata
+            rows.append({"section": section_name, "field": f.name, "unit": md["unit"],
+                         "show": md["show"], "default": _default_text(md, f.default),
+                         "range": md["span"], "description": md["doc"],
+                         "source": md["source"]})
+    return rows
