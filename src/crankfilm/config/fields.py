@@ -170,7 +170,8 @@ def grid(doc: str, default: tuple[int, int]):
 
 def path(doc: str):
     """A file path, relative to the case file."""
-    return _field("path", doc, "", Annotated[Path | None, BeforeValidator(_file_path)], None)
+    return _field("path", doc, "", Annotated[Path | None, BeforeValidator(_file_path)], None,
+                  span="a file; relative to the case file")
 
 
 def section(cls: type) -> type:
