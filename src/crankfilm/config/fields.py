@@ -35,6 +35,7 @@ from pydantic_core import PydanticCustomError
 
 from crankfilm.config.quantity import parse_quantity
 from crankfilm.errors import InputError
+from crankfilm.units import registry
 
 __all__ = ["choice", "fail", "format_value", "grid", "number", "path", "quantity", "section",
            "si_text", "text", "validate_field", "whole", "why"]
@@ -108,8 +109,6 @@ def _field(kind: str, doc: str, source: str, ann: Any, default: Any = _MISSING, 
 
 
 def _si_bound(x: float, show: str, unit: str) -> float:
-    from crankfilm.units import registry
-
     return float(registry().Quantity(x, show).to(unit).magnitude)
 
 
@@ -122,6 +121,8 @@ def quantity(unit: str, show: str, rng: tuple[float, float], doc: str, source: s
     values <= 0 first.
     """
     lo, hi = (_si_bound(x, show, unit) for x in rng)
+    # pydantic applies the metadata in order: the text becomes SI, then the inner float
+    # type checks gt=0 (so a negative size reads "must be positive"), then the range.
     # Bounds converted to SI may be off in the last bit: compare with a relative margin.
     ann = Annotated[float, Field(allow_inf_nan=False, **({"gt": 0.0} if positive else {})),
                     BeforeValidator(partial(_to_si, unit=unit)),
