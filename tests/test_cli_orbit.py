@@ -11,7 +11,8 @@ import numpy as np
 import pytest
 
 from crankfilm.cli import main
-from crankfilm.dynamics.orbit import read_load_table, solve_orbit
+from crankfilm.config.tables import read_load_table
+from crankfilm.dynamics.orbit import LoadTable, solve_orbit
 from crankfilm.errors import InputError
 from crankfilm.film.journal import Grid, JournalBearing
 from tests.cli import run_cli, run_process
@@ -53,7 +54,8 @@ def test_json_has_exactly_the_five_keys_and_the_library_numbers(table):
     out = json.loads(r.stdout)
     assert set(out) == KEYS
     ref = solve_orbit(JournalBearing(8e-3, 19.5e-3, 11e-6), 3570 * np.pi / 30, 5e-3,
-                      read_load_table(table), "short", grid=Grid(36, 12), steps=90).summary()
+                      LoadTable(*read_load_table(table)), "short", grid=Grid(36, 12),
+                      steps=90).summary()
     for k in KEYS:
         assert out[k] == pytest.approx(ref[k], rel=1e-9)
     assert 0.0 < out["min_film_um"] < 11.0
@@ -135,12 +137,12 @@ def test_a_load_the_film_cannot_carry_is_one_line_without_traceback(tmp_path):
 def test_load_table_interpolates_periodically_and_accepts_a_closing_row(tmp_path):
     p = write_table(tmp_path / "t.csv", [-90, 0, 90, 180, 270], [0, 10, 20, 30, 0],
                     [1, 1, 1, 1, 1])
-    t = read_load_table(p)
+    t = LoadTable(*read_load_table(p))
     got = t(np.radians([0.0, 45.0, 225.0, 315.0, 360.0 + 45.0]))
     np.testing.assert_allclose(got[:, 0], [10, 15, 15, 5, 15])  # 270 deg closes onto -90
     np.testing.assert_allclose(got[:, 1], 1.0)
     closed = write_table(tmp_path / "c.csv", [0, 120, 240, 360], [1, 2, 3, 1], [0, 0, 0, 0])
-    assert read_load_table(closed).crank_angle_deg.tolist() == [0, 120, 240]
+    assert LoadTable(*read_load_table(closed)).crank_angle_deg.tolist() == [0, 120, 240]
     bad = write_table(tmp_path / "b.csv", [0, 120, 240, 360], [1, 2, 3, 4], [0, 0, 0, 0])
     with pytest.raises(InputError, match="closes the cycle and must equal the row at 0 deg"):
-        read_load_table(bad)
+        LoadTable(*read_load_table(bad))

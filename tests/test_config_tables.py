@@ -4,14 +4,11 @@ InputError naming the file or the column."""
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 import pytest
-from hypothesis import given, settings
-from hypothesis import strategies as st
+from hypothesis import settings
 
-from crankfilm.config.tables import LOAD_COLUMNS, read_load_table, read_pressure_table
+from crankfilm.config.tables import read_load_table, read_pressure_table
 from crankfilm.errors import InputError
 
 FUZZ = settings(deadline=None, derandomize=True, database=None, max_examples=100)
@@ -78,32 +75,6 @@ def test_load_table_that_is_not_utf8_text(tmp_path):
     assert info.value.field == "LOADS"
     with pytest.raises(InputError, match="no such file"):
         read_load_table(tmp_path / "none.csv")
-
-
-CELL = st.one_of(st.floats().map(repr), st.integers(-400, 800).map(str),
-                 st.sampled_from(["", "nan", "inf", "x", "1e400", " 5 "]))
-
-
-@FUZZ
-@given(header=st.sampled_from(["crank_angle_deg,F_x_N,F_y_N", "F_y_N,crank_angle_deg,F_x_N",
-                               "crank_angle_deg,F_x_N", "", "a,b,c"]),
-       rows=st.lists(st.lists(CELL, min_size=0, max_size=4), max_size=12),
-       sorted_angles=st.booleans())
-def test_fuzz_load_tables(tmp_path_factory, header, rows, sorted_angles):
-    if sorted_angles:
-        rows = [[str(10 * i), *r[1:]] for i, r in enumerate(rows)]
-    path = tmp_path_factory.mktemp("t") / "t.csv"
-    path.write_text("\n".join([header, *(",".join(r) for r in rows)]) + "\n",
-                    encoding="utf-8")
-    try:
-        deg, force = read_load_table(path)
-    except InputError as exc:
-        assert exc.field in ("LOADS", *LOAD_COLUMNS, "F_x_N, F_y_N"), exc
-        return
-    assert force.shape[0] >= 2 and force.shape == (deg.shape[0], 2)
-    assert all(math.isfinite(v) for v in force.ravel())
-    assert all(b > a for a, b in zip(deg, deg[1:], strict=False))
-    assert deg[-1] - deg[0] < 360.0
 
 
 def test_pressure_table_is_sorted_by_crank_angle(tmp_path):

@@ -236,7 +236,8 @@ CELL = st.one_of(st.floats().map(repr), st.integers(-400, 800).map(str),
        rows=st.lists(st.lists(CELL, min_size=0, max_size=4), max_size=12),
        sorted_angles=st.booleans())
 def test_fuzz_load_tables(tmp_path, header, rows, sorted_angles):
-    from crankfilm.dynamics.orbit import LOAD_COLUMNS, read_load_table
+    from crankfilm.config.tables import LOAD_COLUMNS, read_load_table
+    from crankfilm.dynamics.orbit import LoadTable
 
     if sorted_angles:
         rows = [[str(10 * i), *r[1:]] for i, r in enumerate(rows)]
@@ -244,7 +245,7 @@ def test_fuzz_load_tables(tmp_path, header, rows, sorted_angles):
     path.write_text("\n".join([header, *(",".join(r) for r in rows)]) + "\n",
                     encoding="utf-8")
     try:
-        t = read_load_table(path)
+        t = LoadTable(*read_load_table(path))
     except InputError as exc:
         assert exc.field in ("LOADS", *LOAD_COLUMNS, "F_x_N, F_y_N"), exc
         return

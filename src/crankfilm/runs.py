@@ -61,7 +61,7 @@ def simulate(case, bearing_model: str | None = None,
 
     Parameters
     ----------
-    case : crankfilm.config.case.Case
+    case : crankfilm.config.Case
     bearing_model : {"finite", "short"}, optional
         Overrides ``case.numerics.bearing_model``.
     progress : callable, optional
@@ -98,7 +98,7 @@ def run_piston(case, progress: Callable[[int, float], None] | None = None) -> Pi
 
     Parameters
     ----------
-    case : crankfilm.config.case.Case
+    case : crankfilm.config.Case
     progress : callable, optional
         ``progress(revolution, residual)`` after each revolution.
     """

@@ -77,7 +77,8 @@ def orbit(
     prints the minimum film thickness and where it occurs, the peak pressure, the
     cycle-mean friction power and the largest eccentricity ratio.
     """
-    from crankfilm.dynamics.orbit import read_load_table
+    from crankfilm.config.tables import read_load_table
+    from crankfilm.dynamics.orbit import LoadTable
     from crankfilm.film.journal import JournalBearing
 
     g = check_grid(grid, 3.0 * steps * max_cycles)  # ~3 film solves a step
@@ -90,7 +91,7 @@ def orbit(
                              f"{_EXAMPLES[k]}")
     si = journal_quantities(given)
     m = _mass(mass)
-    table = read_load_table(loads)
+    table = LoadTable(*read_load_table(loads))
     jb = JournalBearing(si["radius"], si["length"], si["clearance"])
     res = _solve(jb, si, table, model.value, cavitation.value, feed.value, g, steps, m,
                  tolerance, max_cycles)

@@ -13,11 +13,9 @@ covering one revolution, interpolated periodically (linear in φ).
 
 from __future__ import annotations
 
-import csv
 import dataclasses
 from collections.abc import Callable
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 
@@ -36,10 +34,7 @@ from crankfilm.dynamics.step import step
 from crankfilm.errors import InputError
 from crankfilm.film.journal import Grid, JournalBearing
 
-__all__ = ["LOAD_COLUMNS", "LoadTable", "OrbitResult", "read_load_table", "solve_orbit"]
-
-#: Columns a load table must have (others are ignored).
-LOAD_COLUMNS = ("crank_angle_deg", "F_x_N", "F_y_N")
+__all__ = ["LoadTable", "OrbitResult", "solve_orbit"]
 
 #: Journal state (x, y, α, β) per unit of the two coordinates (x, y): aligned journal.
 _ALIGNED = np.array([[1.0, 0.0], [0.0, 1.0], [0.0, 0.0], [0.0, 0.0]])
@@ -71,62 +66,6 @@ class LoadTable:
     def constant(cls, force: tuple[float, float]) -> LoadTable:
         """A load that does not change over the revolution [N]."""
         return cls(np.array([0.0, 180.0]), np.array([force, force], dtype=float))
-
-
-def read_load_table(path: str | Path) -> LoadTable:
-    """Read a load table (CSV with a header; ``#`` lines are comments).
-
-    Raises
-    ------
-    InputError
-        Naming the file or the column, the offending value and what is allowed.
-    """
-    from crankfilm.textfiles import read_text
-
-    p = Path(path)
-    text = read_text(p, "LOADS", "file (a CSV with columns " + ", ".join(LOAD_COLUMNS) + ")")
-    lines = [ln for ln in text.splitlines() if ln.strip() and not ln.lstrip().startswith("#")]
-    rows = list(csv.reader(lines))
-    if not rows:
-        raise InputError("LOADS", str(path), "is empty; needs a header "
-                         + ",".join(LOAD_COLUMNS) + " and at least 2 rows")
-    header = [h.strip() for h in rows[0]]
-    for col in LOAD_COLUMNS:
-        if col not in header:
-            raise InputError(col, "<missing>", f"column required in {p.name} (have "
-                             f"{', '.join(header) or 'none'})")
-    idx = [header.index(c) for c in LOAD_COLUMNS]
-    data = np.empty((len(rows) - 1, 3))
-    for r, row in enumerate(rows[1:], start=2):
-        for k, (col, i) in enumerate(zip(LOAD_COLUMNS, idx, strict=True)):
-            text = row[i].strip() if i < len(row) else ""
-            try:
-                v = float(text)
-            except ValueError:
-                v = np.nan
-            if not np.isfinite(v):
-                raise InputError(col, text or "<empty>",
-                                 f"row {r} of {p.name}: must be a finite number")
-            data[r - 2, k] = v
-    if data.shape[0] < 2:
-        raise InputError("LOADS", str(path), f"has {data.shape[0]} data row(s); needs at least 2")
-    deg, force = data[:, 0], data[:, 1:]
-    if np.any(np.diff(deg) <= 0.0):
-        r = int(np.flatnonzero(np.diff(deg) <= 0.0)[0]) + 3
-        raise InputError("crank_angle_deg", f"{deg[r - 2]:g}",
-                         f"row {r} of {p.name}: crank angles must increase strictly")
-    span = deg[-1] - deg[0]
-    if np.isclose(span, 360.0, rtol=0.0, atol=1e-9):
-        # A closing row at first + 360 deg repeats the first: it must agree with it.
-        if not np.allclose(force[-1], force[0], rtol=1e-6, atol=1e-9):
-            raise InputError("F_x_N, F_y_N", f"{force[-1, 0]:g}, {force[-1, 1]:g}",
-                             f"the row at {deg[-1]:g} deg closes the cycle and must equal the "
-                             f"row at {deg[0]:g} deg ({force[0, 0]:g}, {force[0, 1]:g})")
-        deg, force = deg[:-1], force[:-1]
-    elif span > 360.0:
-        raise InputError("crank_angle_deg", f"{deg[0]:g} to {deg[-1]:g}",
-                         "must span one revolution at most (360 deg)")
-    return LoadTable(deg.copy(), force.copy())
 
 
 @dataclass(frozen=True, eq=False)

@@ -17,7 +17,6 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from pathlib import Path
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -31,7 +30,6 @@ __all__ = [
     "GasParams",
     "cylinder_pressure",
     "indicated_work",
-    "read_pressure_table",
 ]
 
 
@@ -129,59 +127,6 @@ class CylinderPressure:
         )
         # Clipping to [1, x_d] is the valve action: p stays at p_s or p_d beyond it.
         return self._curve(np.clip(x, 1.0, x_d))
-
-
-def read_pressure_table(path: str | Path, field_name: str = "gas.table") -> tuple[NDArray, NDArray]:
-    """Read a measured p–φ curve.
-
-    The CSV has a header naming the columns ``crank_angle_deg`` and ``p_cyl_Pa``
-    (absolute pressure; other columns are ignored), as written by ``crankfilm loads``.
-
-    Parameters
-    ----------
-    path
-        CSV file.
-    field_name
-        Field named in error messages.
-
-    Returns
-    -------
-    deg, p
-        Crank angles in [0, 360) sorted ascending [deg] and pressures [Pa].
-
-    Raises
-    ------
-    InputError
-        If the file is missing, unreadable or its values make no periodic curve.
-    """
-    from crankfilm.textfiles import check_readable
-
-    path = check_readable(path, field_name, "file")
-    try:
-        data = np.genfromtxt(path, delimiter=",", names=True, dtype=float, encoding="utf-8")
-    except (OSError, ValueError) as exc:
-        raise InputError(field_name, str(path), f"not a readable CSV ({exc})") from None
-    names = data.dtype.names or ()
-    for col in ("crank_angle_deg", "p_cyl_Pa"):
-        if col not in names:
-            raise InputError(
-                field_name, str(path), f"needs columns crank_angle_deg, p_cyl_Pa; has {names}"
-            )
-    deg = np.atleast_1d(data["crank_angle_deg"])
-    p = np.atleast_1d(data["p_cyl_Pa"])
-    if deg.size < 4:
-        raise InputError(field_name, str(path), f"needs at least 4 rows, has {deg.size}")
-    if not (np.all(np.isfinite(deg)) and np.all(np.isfinite(p))):
-        raise InputError(field_name, str(path), "has empty or non-numeric values")
-    if np.any(p <= 0):
-        raise InputError(field_name, str(path), "pressures must be positive (absolute, Pa)")
-    if np.any(deg < 0) or np.any(deg >= 360):
-        raise InputError(field_name, str(path), "crank angles must lie in [0, 360) deg")
-    order = np.argsort(deg)
-    deg, p = deg[order], p[order]
-    if np.any(np.diff(deg) <= 0):
-        raise InputError(field_name, str(path), "crank angles must be distinct")
-    return deg, p
 
 
 def _suction_state(gas: GasParams) -> tuple[float, float]:

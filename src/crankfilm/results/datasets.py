@@ -15,7 +15,7 @@ import xarray as xr
 from crankfilm.film.loads import M3S_TO_CM3H
 
 if TYPE_CHECKING:
-    from crankfilm.config.case import Case
+    from crankfilm.config import Case
     from crankfilm.dynamics.piston import PistonRun
 
 #: Units and descriptions of the piston outputs (see :mod:`crankfilm.dynamics.piston`).

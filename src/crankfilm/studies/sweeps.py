@@ -16,7 +16,7 @@ A sweep file (TOML) names a base case, the fields to vary and the bearing models
 :func:`load_sweep` validates the whole sweep before any work, in two passes: first the
 file's keys and every ``[vary]`` and ``[set]`` entry on its own (a case field? a valid value
 for it?), then every resulting case as it will run, through
-:func:`crankfilm.config.case.load_case` (the rules that tie fields together; a problem shared by
+:func:`crankfilm.config.load_case` (the rules that tie fields together; a problem shared by
 several cases is listed once, naming them). Paths in ``base``, ``[vary]`` and ``[set]`` are
 relative to the sweep file. :func:`run_sweep` then runs a *job* per case on a
 ``concurrent.futures`` executor (local worker processes, or a Dask cluster through
