@@ -27,9 +27,7 @@ from crankfilm.film.journal import (
     zeta_nodes,
 )
 from crankfilm.film.reynolds import FilmSolution
-
-#: 1 m³/s in cm³/h.
-M3S_TO_CM3H = 3.6e9
+from crankfilm.units import M3S_TO_CM3H  # noqa: F401  (re-exported: 1 m³/s in cm³/h)
 
 
 @dataclass(frozen=True)
