@@ -38,7 +38,9 @@ def test_run_writes_summary_dataset_and_figures(tmp_path):
     assert ds.attrs["main_bearing.clearance"] == 11e-6
     assert float(ds["shaft_multiplier_abs"].max()) == s["stability"]["shaft_max_multiplier"]
     assert ds["shaft_monodromy"].shape == (16, 16)
-    assert float(ds["main_bearing_power"].mean()) == __import__("pytest").approx(
+    assert list(ds["bearing"].values) == ["main", "sub"]
+    assert ds["eccentricity"].dims == ("crank_angle", "bearing", "location", "axis")
+    assert float(ds["bearing_power"].sel(bearing="main").mean()) == __import__("pytest").approx(
         s["main_bearing"]["power_W"], rel=1e-9)
     for f in ("piston_orbits.png", "bearing_orbits.png", "loads.png"):
         assert (tmp_path / f).stat().st_size > 10_000

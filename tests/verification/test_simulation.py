@@ -36,17 +36,17 @@ def test_mean_bearing_forces_balance_the_mean_applied_loads(baseline_runs, model
     force (the rotating unbalance averages out), in force and in moment about O."""
     ds = baseline_runs[model].dataset
     case = load_case(None, [])
-    s = np.array([ds["piston_S_x"].mean(), ds["piston_S_y"].mean()])
-    film = sum(np.array([ds[f"{b}_F_X"].mean(), ds[f"{b}_F_Y"].mean()]) for b in BEARINGS)
+    s = ds["piston_pin_force"].mean("crank_angle").values
+    film = ds["film_force"].mean("crank_angle").sum("bearing").values
     np.testing.assert_allclose(film, -s, rtol=0.01, atol=0.01 * np.abs(s).max())
     # moments about O: a force at height z gives (-z F_Y, z F_X)
     z_pin = case.crankshaft.pin_height
     m_pin = z_pin * np.array([-s[1], s[0]])
     m_film = np.zeros(2)
-    for b, bc in zip(BEARINGS, (case.main_bearing, case.sub_bearing), strict=True):
-        fx, fy = ds[f"{b}_F_X"].mean(), ds[f"{b}_F_Y"].mean()
-        m_film += np.array([ds[f"{b}_M_X"].mean() - bc.height * fy,
-                            ds[f"{b}_M_Y"].mean() + bc.height * fx])
+    for b, bc in zip(("main", "sub"), (case.main_bearing, case.sub_bearing), strict=True):
+        fx, fy = ds["film_force"].sel(bearing=b).mean("crank_angle").values
+        mx, my = ds["film_moment"].sel(bearing=b).mean("crank_angle").values
+        m_film += np.array([mx - bc.height * fy, my + bc.height * fx])
     np.testing.assert_allclose(m_film, -m_pin, rtol=0.01, atol=0.01 * np.abs(m_pin).max())
 
 
@@ -77,5 +77,6 @@ def test_pin_force_carries_the_piston_friction(baseline_runs):
     dry = mechanism_loads(phi, adapters.cylinder_pressure(case).p(phi), adapters.mechanism(case))
     wet = mechanism_loads(phi, adapters.cylinder_pressure(case).p(phi), adapters.mechanism(case),
                           ds["piston_friction"].values)
-    np.testing.assert_allclose(ds["piston_S_x"], wet.S_x, rtol=1e-9, atol=1e-9)
-    assert np.abs(ds["piston_S_x"].values - dry.S_x).max() > 1.0  # friction matters: > 1 N
+    s_x = ds["piston_pin_force"].sel(axis="x").values
+    np.testing.assert_allclose(s_x, wet.S_x, rtol=1e-9, atol=1e-9)
+    assert np.abs(s_x - dry.S_x).max() > 1.0  # friction matters: > 1 N

@@ -36,9 +36,10 @@ def piston(
     Prints the cycle-mean friction power and oil leakage (positive from the cylinder
     towards the crankcase), the largest eccentricity ratio and the smallest film.
     """
-    from crankfilm.film.loads import M3S_TO_CM3H
     from crankfilm.results.diagnose import check_summary, explained
     from crankfilm.results.files import prepare_out_dir, write_atomic
+    from crankfilm.results.netcdf import save_dataset
+    from crankfilm.results.summaries import piston_cli_summary
     from crankfilm.runs import run_piston
 
     c = load_cli_case(case, sets)
@@ -50,22 +51,14 @@ def piston(
                         enabled=not as_json and sys.stderr.isatty()) as on_cycle, explained(c):
         run = run_piston(c, progress=on_cycle)
     wall = time.perf_counter() - t0
-    summary = {
-        "converged": run.converged,
-        "cycles": run.cycles,
-        "power_W": run.power,
-        "leakage_cm3_per_h": run.leakage * M3S_TO_CM3H,
-        "max_eccentricity_ratio": run.max_eccentricity_ratio,
-        "min_film_um": run.min_film * 1e6,
-        "piston_max_multiplier": run.max_multiplier,
-    }
+    summary = piston_cli_summary(run)
     check_summary(summary)
     if out is not None:
         from crankfilm.results.datasets import piston_dataset
         from crankfilm.results.plots import piston_orbits
 
         ds = piston_dataset(run, c)
-        write_atomic(out / "piston.nc", ds.to_netcdf)
+        save_dataset(ds, out / "piston.nc")
         fig = piston_orbits(ds, title=f"piston orbits, {c.name} (C_p = "
                                       f"{run.params.clearance * 1e6:g} µm), {run.cycles} cycles")
         write_atomic(out / "piston_orbits.png", lambda p: fig.savefig(p, dpi=120))

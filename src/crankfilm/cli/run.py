@@ -29,6 +29,7 @@ def run(
     """
     from crankfilm.results.diagnose import check_summary, explained
     from crankfilm.results.files import prepare_out_dir, write_atomic
+    from crankfilm.results.netcdf import save_dataset
     from crankfilm.results.plots import bearing_orbits, piston_orbits, run_loads
     from crankfilm.runs import simulate
 
@@ -43,7 +44,7 @@ def run(
     check_summary(s)
     write_atomic(out / "summary.json",
                  lambda p: p.write_text(json.dumps(s, indent=2) + "\n", encoding="utf-8"))
-    write_atomic(out / "result.nc", sim.dataset.to_netcdf)
+    save_dataset(sim.dataset, out / "result.nc")
     label = f"{c.name}, {model} bearings"
     for name, fig in (
         ("piston_orbits.png", piston_orbits(sim.dataset, title=f"piston orbits, {label}")),

@@ -1,5 +1,18 @@
 """Results as xarray datasets over crank angle, each variable with a ``units`` attribute.
 
+One builder per dataset: :func:`piston_dataset` (``piston.nc``, the sweeps' piston job)
+and :func:`run_dataset` (``result.nc``, a sweep case or study point of the coupled run);
+both take their piston part from :func:`piston_variables`.
+
+Vectors and repeated places are dimensions, not parts of names:
+
+- ``axis = ["x", "y"]``: the frame's lateral axes (the piston's rod forces, the bearings'
+  journal offsets, film forces and moments);
+- ``skirt_point = ["top", "pin", "boundary", "bottom"]``: where along the piston skirt;
+- ``bearing = ["main", "sub"]``: the crankshaft's bearings;
+- ``location = ["centre", "lower_edge", "upper_edge"]``: where along a bearing
+  (ζ = 0, -L/2, +L/2).
+
 The case travels with the results: every case field becomes a dataset attribute named
 ``section.field`` with its SI value (eccentric masses as ``eccentric_masses.NAME.field``).
 """
@@ -7,25 +20,37 @@ The case travels with the results: every case field becomes a dataset attribute 
 from __future__ import annotations
 
 import dataclasses
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import xarray as xr
 
-from crankfilm.film.loads import M3S_TO_CM3H
+from crankfilm.units import to_cm3_per_h
 
 if TYPE_CHECKING:
     from crankfilm.config import Case
     from crankfilm.dynamics.piston import PistonRun
+    from crankfilm.dynamics.shaft_orbit import CrankshaftRun
 
-#: Units and descriptions of the piston outputs (see :mod:`crankfilm.dynamics.piston`).
+__all__ = ["AXES", "BEARING_NAMES", "LOCATIONS", "PISTON_VARIABLES", "SKIRT_POINTS",
+           "bearing_variables",
+           "case_attributes", "piston_dataset", "piston_variables", "run_dataset",
+           "stability_variables"]
+
+#: Coordinates of the ``axis`` dimension.
+AXES = ("x", "y")
+#: Coordinates of the ``skirt_point`` dimension, and the piston outputs they come from.
+SKIRT_POINTS = ("top", "pin", "boundary", "bottom")
+#: Coordinates of the ``bearing`` dimension (the summary's ``main_bearing``, ``sub_bearing``).
+BEARING_NAMES = ("main", "sub")
+#: Coordinates of the ``location`` dimension: the bearing centre and its two edges.
+LOCATIONS = ("centre", "lower_edge", "upper_edge")
+
+#: Units and descriptions of the piston outputs kept one variable each, ``piston_<name>``
+#: (see :mod:`crankfilm.dynamics.piston`); the offsets and the rod forces have dimensions.
 PISTON_VARIABLES = {
-    "e_top": ("m", "skirt-axis displacement (+Y) at the piston top"),
-    "e_pin": ("m", "skirt-axis displacement at the piston pin"),
-    "e_boundary": ("m", "skirt-axis displacement at the skirt boundary x' = l_p"),
-    "e_bottom": ("m", "skirt-axis displacement at the skirt bottom"),
-    "e_t_dot": ("m/s", "rate of e_top"),
-    "e_b_dot": ("m/s", "rate of e_bottom"),
+    "e_t_dot": ("m/s", "rate of the skirt-axis displacement at the top"),
+    "e_b_dot": ("m/s", "rate of the skirt-axis displacement at the bottom"),
     "min_film": ("m", "smallest film thickness over the engaged skirt"),
     "min_film_at": ("m", "distance of the smallest film below the top"),
     "friction": ("N", "axial viscous force on the piston, +X towards the head"),
@@ -35,13 +60,17 @@ PISTON_VARIABLES = {
     "force": ("N", "lateral film force F_h"),
     "moment": ("N*m", "film moment about the centre of mass (pressure + friction)"),
     "max_pressure": ("Pa", "peak film pressure (gauge)"),
-    "T_x": ("N", "rod force on the piston, X"),
-    "T_y": ("N", "rod force on the piston, Y"),
-    "S_x": ("N", "rod force on the crankshaft, X"),
-    "S_y": ("N", "rod force on the crankshaft, Y"),
     "l_p": ("m", "engaged skirt length"),
     "v_p": ("m/s", "piston axial velocity"),
     "p_top": ("Pa", "cylinder pressure above the case pressure"),
+}
+#: Piston variables with a dimension: name -> (outputs stacked along it, dim, units, text).
+_PISTON_STACKED = {
+    "piston_offset": (tuple(f"e_{p}" for p in SKIRT_POINTS), "skirt_point", "m",
+                      "skirt-axis displacement (+Y) of the piston"),
+    "piston_rod_force": (("T_x", "T_y"), "axis", "N", "rod force on the piston"),
+    "piston_pin_force": (("S_x", "S_y"), "axis", "N", "rod force on the crankshaft (at the "
+                                                      "crank pin)"),
 }
 
 
@@ -69,58 +98,122 @@ def case_attributes(case: Case) -> dict[str, float | int | str]:
     return attrs
 
 
-def piston_dataset(run: PistonRun, case: Case) -> xr.Dataset:
-    """The piston's periodic orbit, its stability and the revolutions that found it."""
-    deg = np.degrees(run.phi)
-    data = {f"piston_{k}": ("crank_angle", run.outputs[k], {"units": u, "long_name": d})
-            for k, (u, d) in PISTON_VARIABLES.items()}
-    n_steps = run.phi.size
-    step_deg = np.arange(1, run.history.shape[0] + 1) * 360.0 / n_steps
-    data["history_piston_e_top"] = ("history_angle", run.history[:, 0] * run.params.clearance,
-                             {"units": "m", "long_name": "e_top over every cycle from rest"})
-    data.update(stability_variables(run))
-    data["history_piston_e_bottom"] = ("history_angle", run.history[:, 1] * run.params.clearance,
-                                {"units": "m", "long_name": "e_bottom over every cycle"})
-    ds = xr.Dataset(
-        data,
-        coords={
-            "crank_angle": ("crank_angle", deg, {"units": "deg"}),
-            "history_angle": ("history_angle", step_deg,
-                              {"units": "deg", "long_name": "crank angle since the start"}),
-        },
-        attrs={
-            **case_attributes(case),
-            "converged": int(run.converged), "cycles": run.cycles,
-            "orbit_change": run.change, "power_W": run.power,
+def piston_variables(run: PistonRun) -> dict[str, tuple]:
+    """The piston's variables: its outputs over the orbit, the revolutions integrated and
+    the orbit's stability."""
+    o = run.outputs
+    data: dict[str, tuple] = {
+        f"piston_{k}": ("crank_angle", o[k], {"units": u, "long_name": d})
+        for k, (u, d) in PISTON_VARIABLES.items()}
+    for name, (keys, dim, unit, text) in _PISTON_STACKED.items():
+        data[name] = (("crank_angle", dim), np.stack([o[k] for k in keys], axis=-1),
+                      {"units": unit, "long_name": text})
+    data["history_piston_offset"] = (
+        ("history_angle", "skirt_end"), run.history * run.params.clearance,
+        {"units": "m", "long_name": "skirt-axis displacement at the top and the bottom over "
+         "every revolution integrated (the first from rest, then the Newton iterates)"})
+    data.update(stability_variables("piston", run.multipliers, run.monodromy))
+    return data
+
+
+def _piston_attrs(run: PistonRun) -> dict[str, Any]:
+    return {"converged": int(run.converged), "cycles": run.cycles,
             "newton_starts_after_cycles": ",".join(str(k) for k in run.restarts),
-            "piston_orbit": run.message,
-            "piston_max_multiplier": run.max_multiplier,
-            "leakage_cm3_per_h": run.leakage * M3S_TO_CM3H,
-            "leakage_sign": "positive from the cylinder towards the crankcase (minus the flow "
-                            "into the cylinder)",
-        },
-    )
-    return ds
+            "piston_orbit": run.message}
 
 
-def stability_variables(piston: PistonRun, shaft=None) -> dict:
-    """Floquet multipliers and monodromy matrices as dataset variables.
+def _coords(run: PistonRun, shaft: bool) -> dict[str, tuple]:
+    n = run.phi.size
+    hdeg = np.arange(1, run.history.shape[0] + 1) * 360.0 / n
+    coords: dict[str, tuple] = {
+        "crank_angle": ("crank_angle", np.degrees(run.phi), {"units": "deg"}),
+        "history_angle": ("history_angle", hdeg,
+                          {"units": "deg", "long_name": "crank angle since the start"}),
+        "axis": ("axis", list(AXES)),
+        "skirt_point": ("skirt_point", list(SKIRT_POINTS)),
+        "skirt_end": ("skirt_end", ["top", "bottom"]),
+    }
+    if shaft:
+        coords["bearing"] = ("bearing", list(BEARING_NAMES))
+        coords["location"] = ("location", list(LOCATIONS))
+    return coords
+
+
+def piston_dataset(run: PistonRun, case: Case) -> xr.Dataset:
+    """``piston.nc``: the piston's periodic orbit, its stability and the revolutions that
+    found it."""
+    attrs = {
+        **case_attributes(case), **_piston_attrs(run),
+        "orbit_change": run.change, "power_W": run.power,
+        "piston_max_multiplier": run.max_multiplier,
+        "leakage_cm3_per_h": to_cm3_per_h(run.leakage),
+        "leakage_sign": "positive from the cylinder towards the crankcase (minus the flow "
+                        "into the cylinder)",
+    }
+    return xr.Dataset(piston_variables(run), coords=_coords(run, shaft=False), attrs=attrs)
+
+
+def bearing_variables(shaft: CrankshaftRun) -> dict[str, tuple]:
+    """The bearings' variables over the shaft's converged cycle, along ``bearing``."""
+    cyc, sp = shaft.cycle, shaft.params
+    clearance = np.array([b.bearing.clearance for b in sp.bearings])
+    per = ("crank_angle", "bearing")
+    data: dict[str, tuple] = {
+        "eccentricity": (
+            (*per, "location", "axis"), cyc.eccentricity * clearance[:, None, None],
+            {"units": "m", "long_name": "journal offset from the bearing centre, e = ε C"}),
+        "film_force": ((*per, "axis"), cyc.force,
+                       {"units": "N", "long_name": "film force on the journal"}),
+        "film_moment": ((*per, "axis"), cyc.moment, {
+            "units": "N*m", "long_name": "film moment on the journal about the bearing centre"}),
+        "bearing_clearance": ("bearing", clearance, {"units": "m",
+                                                     "long_name": "radial clearance C"}),
+    }
+    for key, unit, text, arr in (("power", "W", "friction power", cyc.power),
+                                 ("leakage", "m^3/s", "side leakage, outward positive",
+                                  cyc.leakage),
+                                 ("min_film", "m", "minimum film", cyc.min_film),
+                                 ("max_pressure", "Pa", "peak film pressure (gauge)",
+                                  cyc.max_pressure)):
+        data[f"bearing_{key}"] = (per, arr, {"units": unit, "long_name": text})
+    return data
+
+
+def run_dataset(case: Case, model: str, piston: PistonRun, shaft: CrankshaftRun,
+                summary: dict) -> xr.Dataset:
+    """``result.nc``: every state, load, pressure, power and flow of the coupled run over
+    the converged cycle, with the orbits' stability and the summary as attributes."""
+    data = {**piston_variables(piston), **bearing_variables(shaft),
+            **stability_variables("shaft", shaft.multipliers, shaft.monodromy)}
+    attrs = {**case_attributes(case), **_piston_attrs(piston), "bearing_model": model,
+             "converged": int(summary["converged"]), "cycles": summary["cycles"],
+             "shaft_orbit": shaft.result.message}
+    for sec, values in summary.items():
+        if isinstance(values, dict):
+            attrs.update({f"summary.{sec}.{k}": float(v) for k, v in values.items()})
+    return xr.Dataset(data, coords=_coords(piston, shaft=True), attrs=attrs)
+
+
+#: What the state vector of each orbit's monodromy matrix holds.
+_STATES = {"piston": "(e_t, e_b)/C_p, (de_t/dt, de_b/dt)/(omega C_p)",
+           "shaft": "(q, v, q_prev, v_prev): bearing-edge clearances, velocities / omega"}
+
+
+def stability_variables(name: str, multipliers: np.ndarray,
+                        monodromy: np.ndarray) -> dict[str, tuple]:
+    """Floquet multipliers and the monodromy matrix of the ``name`` orbit (``"piston"`` or
+    ``"shaft"``) as dataset variables.
 
     Multipliers are stored as magnitude and argument (netCDF has no complex type).
     """
-    data = {}
-    parts = [("piston", piston.multipliers, piston.monodromy,
-              "(e_t, e_b)/C_p, (de_t/dt, de_b/dt)/(omega C_p)")]
-    if shaft is not None:
-        parts.append(("shaft", shaft.multipliers, shaft.monodromy,
-                      "(q, v, q_prev, v_prev): bearing-edge clearances, velocities / omega"))
-    for name, mult, mono, state in parts:
-        dim = f"{name}_mode"
-        data[f"{name}_multiplier_abs"] = (dim, np.abs(mult), {
+    dim = f"{name}_mode"
+    return {
+        f"{name}_multiplier_abs": (dim, np.abs(multipliers), {
             "units": "1", "long_name": f"Floquet multiplier magnitudes of the {name} orbit "
-                                       "(largest first; all below 1: it attracts)"})
-        data[f"{name}_multiplier_arg"] = (dim, np.angle(mult), {
-            "units": "rad", "long_name": f"Floquet multiplier arguments of the {name} orbit"})
-        data[f"{name}_monodromy"] = ((f"{name}_state", f"{name}_state_in"), mono, {
-            "units": "1", "long_name": f"monodromy matrix of the {name} orbit over {state}"})
-    return data
+                                       "(largest first; all below 1: it attracts)"}),
+        f"{name}_multiplier_arg": (dim, np.angle(multipliers), {
+            "units": "rad", "long_name": f"Floquet multiplier arguments of the {name} orbit"}),
+        f"{name}_monodromy": ((f"{name}_state", f"{name}_state_in"), monodromy, {
+            "units": "1",
+            "long_name": f"monodromy matrix of the {name} orbit over {_STATES[name]}"}),
+    }

@@ -138,12 +138,13 @@ def piston_orbits(ds, title: str = "") -> Figure:
     """Fig. 3 from a result dataset (``piston.nc`` or ``result.nc``)."""
     a = ds.attrs
     n = ds.sizes["crank_angle"]
-    hist = ds["history_piston_e_top"].values
+    off = ds["piston_offset"]
+    hist = ds["history_piston_offset"].sel(skirt_end="top").values
     return piston_orbit_figure(
-        ds["crank_angle"].values, ds["piston_e_top"].values, ds["piston_e_bottom"].values,
-        ds["piston_l_p"].values, float(a["piston.pin_below_top"]),
-        float(a["piston.skirt_length"]), float(a["piston.clearance"]), title=title,
-        revolutions=hist.reshape(-1, n),
+        ds["crank_angle"].values, off.sel(skirt_point="top").values,
+        off.sel(skirt_point="bottom").values, ds["piston_l_p"].values,
+        float(a["piston.pin_below_top"]), float(a["piston.skirt_length"]),
+        float(a["piston.clearance"]), title=title, revolutions=hist.reshape(-1, n),
     )
 
 
@@ -153,19 +154,20 @@ def bearing_orbits(datasets: dict, title: str = "") -> Figure:
     fig = new_figure(12.0, 4.8)
     axes = fig.subplots(1, 2)
     t = np.linspace(0, 2 * np.pi, 200)
-    for ax, name in zip(axes, ("main_bearing", "sub_bearing"), strict=True):
+    for ax, name in zip(axes, ("main", "sub"), strict=True):
         ax.plot(np.cos(t), np.sin(t), color="0.5", lw=0.8, label="clearance circle")
         for label, ds in datasets.items():
-            c = float(ds[f"{name}_clearance"])
-            x = ds[f"{name}_X_centre"].values / c
-            y = ds[f"{name}_Y_centre"].values / c
+            c = float(ds["bearing_clearance"].sel(bearing=name))
+            centre = ds["eccentricity"].sel(bearing=name, location="centre")
+            x = centre.sel(axis="x").values / c
+            y = centre.sel(axis="y").values / c
             # Short-model results dashed, so the two models stay apart when overlaid.
             ls = "--" if str(label).startswith("short") else "-"
             line, = ax.plot(np.r_[x, x[:1]], np.r_[y, y[:1]], ls=ls, label=label)
             ax.plot(x[-1], y[-1], "o", color=line.get_color(), ms=3)
         ax.set_aspect("equal")
         ax.set(xlabel="X / C [-]", ylabel="Y / C [-]", xlim=(-1.05, 1.05), ylim=(-1.05, 1.05),
-               title=name.replace("_", " ") + " centre")
+               title=f"{name} bearing centre")
         ax.axhline(0, color="0.85", lw=0.5)
         ax.axvline(0, color="0.85", lw=0.5)
     axes[1].legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize="x-small")
@@ -179,13 +181,13 @@ def run_loads(ds, title: str = "") -> Figure:
     deg = ds["crank_angle"].values
     fig = new_figure(13.0, 4.2)
     ax_s, ax_f, ax_w = fig.subplots(1, 3)
-    ax_s.plot(deg, ds["piston_S_x"], label="S_x")
-    ax_s.plot(deg, ds["piston_S_y"], label="S_y")
+    for axis in ("x", "y"):
+        ax_s.plot(deg, ds["piston_pin_force"].sel(axis=axis), label=f"S_{axis}")
     ax_s.set(xlabel="crank angle φ [deg]", ylabel="force [N]", title="crank-pin force on shaft")
-    for name in ("main_bearing", "sub_bearing"):
-        f = np.hypot(ds[f"{name}_F_X"], ds[f"{name}_F_Y"])
-        ax_f.plot(deg, f, label=name.replace("_", " "))
-        ax_w.plot(deg, ds[f"{name}_power"], label=name.replace("_", " "))
+    for name in ("main", "sub"):
+        f = ds["film_force"].sel(bearing=name)
+        ax_f.plot(deg, np.hypot(f.sel(axis="x"), f.sel(axis="y")), label=f"{name} bearing")
+        ax_w.plot(deg, ds["bearing_power"].sel(bearing=name), label=f"{name} bearing")
     ax_w.plot(deg, ds["piston_power"], label="piston")
     ax_f.set(xlabel="crank angle φ [deg]", ylabel="|F| [N]", title="bearing film force")
     ax_w.set(xlabel="crank angle φ [deg]", ylabel="power [W]", title="friction power")
@@ -204,13 +206,13 @@ def piston_orbit_comparison(datasets: dict, title: str = "") -> Figure:
     per labelled result dataset (paper Fig. 5 style)."""
     fig = new_figure(12.0, 6.0)
     axes = fig.subplots(2, 2, sharex=True).ravel()
-    where = (("top", None), ("pin", "pin"), ("skirt boundary", "boundary"), ("bottom", None))
-    for ax, (name, _) in zip(axes, where, strict=True):
+    where = (("top", "top"), ("pin", "pin"), ("skirt boundary", "boundary"),
+             ("bottom", "bottom"))
+    for ax, (name, point) in zip(axes, where, strict=True):
         for label, ds in datasets.items():
             c = float(ds.attrs["piston.clearance"])
-            key = {"top": "e_top", "pin": "e_pin", "skirt boundary": "e_boundary",
-                   "bottom": "e_bottom"}[name]
-            ax.plot(ds["crank_angle"], ds[f"piston_{key}"] / c, label=label)
+            ax.plot(ds["crank_angle"], ds["piston_offset"].sel(skirt_point=point) / c,
+                    label=label)
         ax.set(title=name, ylabel="e / C_p [-]")
         ax.grid(alpha=0.3)
         ax.set_xlim(0, 360)

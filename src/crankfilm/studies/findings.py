@@ -15,10 +15,10 @@ import pandas as pd
 import xarray as xr
 
 from crankfilm.constants import BEARING_MODELS
+from crankfilm.units import M_TO_UM, PAS_TO_MPAS, to_um
 
 if TYPE_CHECKING:
     from crankfilm.studies.reproduce import StudyResult
-
 
 
 @dataclass(frozen=True)
@@ -31,15 +31,19 @@ class Finding:
 
 
 def _orbit_size(ds: xr.Dataset, name: str) -> float:
-    """Largest journal-centre offset over the cycle [fraction of clearance]."""
-    c = float(ds[f"{name}_clearance"])
-    return float(np.hypot(ds[f"{name}_X_centre"].values, ds[f"{name}_Y_centre"].values).max() / c)
+    """Largest journal-centre offset of bearing ``name`` (``main_bearing``, ``sub_bearing``)
+    over the cycle [fraction of clearance]."""
+    b = name.removesuffix("_bearing")
+    c = float(ds["bearing_clearance"].sel(bearing=b))
+    centre = ds["eccentricity"].sel(bearing=b, location="centre")
+    return float(np.hypot(centre.sel(axis="x").values, centre.sel(axis="y").values).max() / c)
 
 
 def _piston_swing(ds: xr.Dataset) -> float:
     """Peak-to-peak lateral motion of the piston top and bottom over the cycle [µm]."""
-    return 1e6 * max(float(np.ptp(ds["piston_e_top"].values)),
-                     float(np.ptp(ds["piston_e_bottom"].values)))
+    off = ds["piston_offset"]
+    return to_um(max(float(np.ptp(off.sel(skirt_point="top").values)),
+                     float(np.ptp(off.sel(skirt_point="bottom").values))))
 
 
 def _monotone(values, sign: int) -> bool:
@@ -90,7 +94,7 @@ def _piston_findings(results: dict[str, StudyResult]) -> list[Finding]:
     out: list[Finding] = []
     out.append(_fig3_finding(results["baseline"]))
     pc = results["piston_clearance"].rows("finite")
-    cps = pc["piston.clearance"].to_numpy() * 1e6
+    cps = pc["piston.clearance"].to_numpy() * M_TO_UM
     swing = [_piston_swing(results["piston_clearance"].dataset(c)) for c in pc["case_id"]]
     out.append(Finding("Piston: a smaller C_p damps the orbit.",
                        f"piston swing at C_p = {_fmt(cps, 'µm')}: {_fmt(swing, 'µm')}",
@@ -105,8 +109,8 @@ def _piston_findings(results: dict[str, StudyResult]) -> list[Finding]:
     lin = p / mu
     inv = q * mu
     out.append(Finding("Piston: power rises about linearly with μ.",
-                       f"power {_fmt(p, 'W')} at μ = {_fmt(mu * 1e3, 'mPa·s')}; power/μ varies "
-                       f"by {np.ptp(lin) / lin.mean():.1%}",
+                       f"power {_fmt(p, 'W')} at μ = {_fmt(mu * PAS_TO_MPAS, 'mPa·s')}; "
+                       f"power/μ varies by {np.ptp(lin) / lin.mean():.1%}",
                        _monotone(p, 1) and np.ptp(lin) / lin.mean() < 0.15))
     out.append(Finding("Piston: leakage falls about as 1/μ.",
                        f"leakage {_fmt(q, 'cm³/h')}; leakage·μ varies by "
@@ -123,9 +127,9 @@ def _bearing_findings(results: dict[str, StudyResult]) -> list[Finding]:
     bc = results["bearing_clearance"]
     for model in BEARING_MODELS:
         r = bc.rows(model)
-        c = r["main_bearing.clearance"].to_numpy() * 1e6
+        c = r["main_bearing.clearance"].to_numpy() * M_TO_UM
         size = [[_orbit_size(bc.dataset(cid), b) * C for cid, C in zip(
-            r["case_id"], r[f"{b}.clearance"].to_numpy() * 1e6, strict=True)] for b in bearings]
+            r["case_id"], r[f"{b}.clearance"].to_numpy() * M_TO_UM, strict=True)] for b in bearings]
         pw = [r[f"{b}.power_W"].to_numpy() for b in bearings]
         lk = [r[f"{b}.leakage_cm3_per_h"].to_numpy() for b in bearings]
         holds = (all(_monotone(s, 1) for s in size) and all(_monotone(x, -1) for x in pw)
@@ -147,13 +151,13 @@ def _bearing_findings(results: dict[str, StudyResult]) -> list[Finding]:
         out.append(Finding(
             f"Bearings ({model} model): a higher μ gives a smaller orbit, more power, less "
             "leakage.",
-            f"μ = {_fmt(r['oil.viscosity'].to_numpy() * 1e3, 'mPa·s')}: main ε_max "
+            f"μ = {_fmt(r['oil.viscosity'].to_numpy() * PAS_TO_MPAS, 'mPa·s')}: main ε_max "
             f"{_fmt(size[0])}, power {_fmt(pw[0], 'W')}, leakage {_fmt(lk[0], 'cm³/h')}; sub "
             f"ε_max {_fmt(size[1])}, power {_fmt(pw[1], 'W')}, leakage {_fmt(lk[1], 'cm³/h')}",
             holds))
     # Finite–short gaps along the clearance: power and leakage relative, orbit in µm.
     f, s = bc.rows("finite"), bc.rows("short")
-    c = f["main_bearing.clearance"].to_numpy() * 1e6
+    c = f["main_bearing.clearance"].to_numpy() * M_TO_UM
     gaps, parts = [], []
     for b in bearings:
         for col, name in (("power_W", "power"), ("leakage_cm3_per_h", "leakage")):
@@ -201,10 +205,10 @@ def _fig3_finding(base: StudyResult) -> Finding:
     """
     ds = base.dataset(base.rows("finite").iloc[0]["case_id"])
     c = float(ds.attrs["piston.clearance"])
-    t_y = ds["piston_T_y"].values
+    t_y = ds["piston_rod_force"].sel(axis="y").values
     side = float(np.sign(t_y[np.argmax(np.abs(t_y))]))
-    top = side * ds["piston_e_top"].values / c
-    bottom = np.abs(ds["piston_e_bottom"].values) / c
+    top = side * ds["piston_offset"].sel(skirt_point="top").values / c
+    bottom = np.abs(ds["piston_offset"].sel(skirt_point="bottom").values) / c
     return Finding(
         "Fig. 3: the piston top runs close to the thrust side of the bore, the bottom near "
         "the bore axis.",

@@ -1,0 +1,46 @@
+"""netCDF files of results: every variable with its units, written atomically, read whole.
+
+The HDF5 library under netCDF4 is not thread-safe: every netCDF read or write of this
+process goes through :data:`NETCDF_LOCK` (sweeps may run side by side in threads).
+"""
+
+from __future__ import annotations
+
+import os
+import threading
+from pathlib import Path
+
+import xarray as xr
+
+from crankfilm.results.files import write_atomic
+
+__all__ = ["ENGINE", "NETCDF_LOCK", "open_dataset", "save_dataset"]
+
+#: Every netCDF read or write of this process holds this lock.
+NETCDF_LOCK = threading.RLock()
+#: The netCDF library used for results.
+ENGINE = "netcdf4"
+
+
+def save_dataset(ds: xr.Dataset, path: str | os.PathLike) -> Path:
+    """Write ``ds`` to ``path`` atomically (a reader sees the old file or the whole new one).
+
+    Raises
+    ------
+    ValueError
+        If a data variable has no ``units`` attribute (every result names its units), or
+        netCDF cannot hold an attribute.
+    """
+    missing = [str(k) for k, v in ds.data_vars.items() if "units" not in v.attrs]
+    if missing:
+        raise ValueError(f"variables without a units attribute: {', '.join(missing)}")
+    path = Path(path)
+    with NETCDF_LOCK:
+        write_atomic(path, lambda p: ds.to_netcdf(p, engine=ENGINE))
+    return path
+
+
+def open_dataset(path: str | os.PathLike) -> xr.Dataset:
+    """The dataset at ``path``, loaded into memory (the file is closed on return)."""
+    with NETCDF_LOCK:
+        return xr.load_dataset(path, engine=ENGINE)

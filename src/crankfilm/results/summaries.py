@@ -1,0 +1,95 @@
+"""Summaries: the few numbers of a run, built once for every command that reports them.
+
+:func:`run_summary` is ``summary.json`` of ``crankfilm run``, a sweep case's summary and
+a study point's (with the bearing sections NaN when only the piston ran, as in the sweeps'
+piston job); :func:`piston_cli_summary` is what ``crankfilm piston --json`` prints. Units
+follow the key names (:mod:`crankfilm.units`): films in µm, pressures in MPa, flows in
+cm³/h, powers in W.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from crankfilm.units import to_cm3_per_h, to_mpa, to_um
+
+if TYPE_CHECKING:
+    from crankfilm.config.case import Case
+    from crankfilm.dynamics.piston import PistonRun
+    from crankfilm.dynamics.shaft_orbit import CrankshaftRun
+
+__all__ = ["BEARINGS", "BEARING_KEYS", "PISTON_KEYS", "bearing_summary", "piston_cli_summary",
+           "piston_summary", "run_summary"]
+
+#: Bearing sections of a summary, in the order of the crankshaft's bearings.
+BEARINGS: tuple[str, ...] = ("main_bearing", "sub_bearing")
+#: Keys of the piston section.
+PISTON_KEYS = ("power_W", "leakage_cm3_per_h", "max_eccentricity_ratio", "min_film_um")
+#: Keys of each bearing section.
+BEARING_KEYS = ("power_W", "leakage_cm3_per_h", "max_eccentricity_ratio", "min_film_um",
+                "max_pressure_MPa")
+
+
+def piston_summary(run: PistonRun) -> dict[str, float]:
+    """The piston section: cycle-mean power [W] and leakage [cm³/h], the largest |e|/C_p
+    and the smallest film [µm] over the orbit."""
+    return {"power_W": run.power, "leakage_cm3_per_h": to_cm3_per_h(run.leakage),
+            "max_eccentricity_ratio": run.max_eccentricity_ratio,
+            "min_film_um": to_um(run.min_film)}
+
+
+def bearing_summary(shaft: CrankshaftRun | None, i: int) -> dict[str, float]:
+    """Bearing ``i``'s section (all NaN without a shaft run): cycle-mean power [W] and
+    leakage [cm³/h], the largest centre eccentricity ratio, the smallest film [µm] and the
+    peak pressure [MPa]."""
+    if shaft is None:
+        return dict.fromkeys(BEARING_KEYS, math.nan)
+    cyc = shaft.cycle
+    centre = cyc.eccentricity[:, i, 0, :]
+    return {"power_W": float(cyc.power[:, i].mean()),
+            "leakage_cm3_per_h": to_cm3_per_h(cyc.leakage[:, i].mean()),
+            "max_eccentricity_ratio": float(np.hypot(centre[:, 0], centre[:, 1]).max()),
+            "min_film_um": to_um(cyc.min_film[:, i].min()),
+            "max_pressure_MPa": to_mpa(cyc.max_pressure[:, i].max())}
+
+
+def run_summary(case: Case, model: str, piston: PistonRun, shaft: CrankshaftRun | None,
+                wall: float) -> dict[str, Any]:
+    """``summary.json``: the case, the model, convergence, and the piston, bearing and
+    stability sections.
+
+    Parameters
+    ----------
+    case, model
+        The case and the bearing model it ran under.
+    piston
+        The piston's orbit.
+    shaft
+        The shaft's orbit; None when only the piston ran (bearing sections NaN, the
+        shaft's multiplier NaN, ``converged`` and ``cycles`` the piston's).
+    wall
+        Wall time of the run [s].
+    """
+    converged = piston.converged and (shaft is None or shaft.converged)
+    return {
+        "case": case.name,
+        "bearing_model": model,
+        "converged": bool(converged),
+        "cycles": int(piston.cycles + (shaft.cycles if shaft is not None else 0)),
+        "wall_time_s": float(wall),
+        "piston": piston_summary(piston),
+        **{name: bearing_summary(shaft, i) for i, name in enumerate(BEARINGS)},
+        "stability": {"piston_max_multiplier": piston.max_multiplier,
+                      "shaft_max_multiplier": (shaft.max_multiplier if shaft is not None
+                                               else math.nan)},
+    }
+
+
+def piston_cli_summary(run: PistonRun) -> dict[str, Any]:
+    """What ``crankfilm piston --json`` prints: convergence, the piston section and the
+    largest Floquet multiplier."""
+    return {"converged": run.converged, "cycles": run.cycles, **piston_summary(run),
+            "piston_max_multiplier": run.max_multiplier}
