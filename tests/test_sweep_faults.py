@@ -126,10 +126,10 @@ def test_sigkilled_parent_leaves_no_workers_and_the_rerun_resumes(tmp_path):
 
 def test_signal_during_a_record_write_is_held_until_the_write_is_done(tmp_path, monkeypatch):
     # Raised inside to_netcdf, the interrupt would leave HDF5's lock taken: a hang at exit.
-    from crankfilm.studies import sweeps
+    from crankfilm.results import netcdf
     from crankfilm.studies.faults import SweepInterrupted
 
-    real, sent = sweeps.write_atomic, []
+    real, sent = netcdf.write_atomic, []
 
     def signalled_while_writing(path, write):
         if not sent and path.name == "result.nc":
@@ -137,7 +137,7 @@ def test_signal_during_a_record_write_is_held_until_the_write_is_done(tmp_path, 
             os.kill(os.getpid(), signal.SIGTERM)
         return real(path, write)
 
-    monkeypatch.setattr(sweeps, "write_atomic", signalled_while_writing)
+    monkeypatch.setattr(netcdf, "write_atomic", signalled_while_writing)
     sweep = tmp_path / "s.toml"
     sweep.write_text(FAST)
     out = tmp_path / "out"
@@ -182,20 +182,21 @@ def test_damaged_records_are_detected_on_resume_and_recomputed(tmp_path):
 def test_resume_key_follows_the_package_version_and_the_pressure_table(tmp_path, monkeypatch):
     import importlib.metadata
 
-    from crankfilm.studies import sweeps
+    from crankfilm.studies.store import sweep_key
+
     table = tmp_path / "p.csv"
     table.write_text("crank_angle_deg,p_cyl_Pa\n0,1e6\n90,5e5\n180,1.3e5\n270,5e5\n")
     sweep = tmp_path / "s.toml"
     sweep.write_text('[vary]\n"oil.viscosity" = ["5 mPa*s"]\n[set]\n"gas.model" = "table"\n'
                      '"gas.table" = "p.csv"\n')
     sc = load_sweep(sweep).cases[0]
-    key = sweeps._sweep_key(sc, "job")
-    assert sweeps._sweep_key(sc, "job") == key
+    key = sweep_key(sc, "job")
+    assert sweep_key(sc, "job") == key
     table.write_text("crank_angle_deg,p_cyl_Pa\n0,1.1e6\n90,5e5\n180,1.3e5\n270,5e5\n")
-    edited = sweeps._sweep_key(sc, "job")
+    edited = sweep_key(sc, "job")
     assert edited != key
     monkeypatch.setattr(importlib.metadata, "version", lambda name: "99.0")
-    assert sweeps._sweep_key(sc, "job") != edited
+    assert sweep_key(sc, "job") != edited
 
 
 @pytest.mark.parametrize("address", ["ucx://host:8786", "nonsense", "tcp://host:99999"])

@@ -435,7 +435,7 @@ def test_cli_sweep_piston_writes_the_files_and_resumes(tmp_path):
     for cid in t["case_id"]:
         assert (out / "cases" / cid / "result.nc").is_file()
         rec = json.loads((out / "cases" / cid / "summary.json").read_text())
-        assert rec["job"] == "crankfilm.studies.sweeps:piston_job"
+        assert rec["job"] == "crankfilm.studies.jobs:piston_job"
     with xr.open_dataset(out / "sweep.nc") as ds:
         assert ds.sizes["case"] == 2 and ds.sizes["crank_angle"] == 90
 

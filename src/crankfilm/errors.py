@@ -66,9 +66,12 @@ class CaseError(CrankfilmError, ValueError):
         Name of the case (file stem, or ``baseline``).
     """
 
+    #: What the message's first line calls the thing that has the problems.
+    kind = "case"
+
     def __init__(self, problems: list[InputError], name: str = "case") -> None:
         self.problems = list(problems)
         self.name = name
         n = len(self.problems)
-        head = f"case {name!r} has {n} problem{'s' if n != 1 else ''}:"
+        head = f"{self.kind} {name!r} has {n} problem{'s' if n != 1 else ''}:"
         super().__init__("\n".join([head, *(f"  {p}" for p in self.problems)]))

@@ -17,7 +17,7 @@ import numpy as np
 from crankfilm.units import to_cm3_per_h, to_mpa, to_um
 
 if TYPE_CHECKING:
-    from crankfilm.config.case import Case
+    from crankfilm.config import Case
     from crankfilm.dynamics.piston import PistonRun
     from crankfilm.dynamics.shaft_orbit import CrankshaftRun
 

@@ -21,8 +21,9 @@ import xarray as xr
 
 from crankfilm.constants import BEARING_MODELS
 from crankfilm.results import plots
+from crankfilm.results.netcdf import open_dataset
 from crankfilm.studies.findings import Finding, findings, stability_table
-from crankfilm.studies.sweeps import NETCDF_LOCK, SweepSpec, parse_sweep, run_sweep
+from crankfilm.studies.sweeps import SweepSpec, parse_sweep, run_sweep
 
 #: Coarse numerics of ``--quick`` (a report in a few minutes, not for conclusions).
 QUICK_NUMERICS = {"numerics.bearing_grid": "36x12", "numerics.piston_grid": "18x8",
@@ -105,10 +106,8 @@ class StudyResult:
 def run_studies(out_dir: Path, quick: bool = False, workers: int = 2,
                 progress: Callable[[int, int], None] | None = None) -> dict[str, StudyResult]:
     """Run (or resume) every study; all share one pool of ``workers`` processes."""
-    import multiprocessing
-    from concurrent.futures import ProcessPoolExecutor
-
     from crankfilm.runs import run_case
+    from crankfilm.studies.executors import local_pool
 
     specs = {s.key: (s, _spec(s, quick)) for s in studies(quick)}
     total = sum(len(sp.cases) for _, sp in specs.values())
@@ -121,7 +120,7 @@ def run_studies(out_dir: Path, quick: bool = False, workers: int = 2,
                 counts["done"] += 1
                 progress(counts["done"], total)
 
-    pool = ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn"))
+    pool = local_pool(workers)
     try:
         # One thread per study keeps the shared pool full across study boundaries.
         with ThreadPoolExecutor(max_workers=len(specs)) as threads:
@@ -135,10 +134,8 @@ def run_studies(out_dir: Path, quick: bool = False, workers: int = 2,
     for key, (study, _) in specs.items():
         res = results[key]
         table = res.table
-        dsets = {}
-        for cid in table.loc[table["status"] == "ok", "case_id"]:
-            with NETCDF_LOCK, xr.open_dataset(res.out_dir / "cases" / cid / "result.nc") as ds:
-                dsets[cid] = ds.load()
+        dsets = {cid: open_dataset(res.out_dir / "cases" / cid / "result.nc")
+                 for cid in table.loc[table["status"] == "ok", "case_id"]}
         out[key] = StudyResult(study, table, dsets)
     return out
 
