@@ -183,7 +183,8 @@ def _mass_findings(results: dict[str, StudyResult]) -> list[Finding]:
     r = ms.rows("finite")
     swing = [_piston_swing(ms.dataset(c)) for c in r["case_id"]]
     out.append(Finding("Lighter piston and rod: the piston orbit is calmer.",
-                       f"piston swing at mass ×0.7, ×1, ×1.3: {_fmt(swing, 'µm')}",
+                       f"piston swing at mass {', '.join(ms.labels('finite'))}: "
+                       f"{_fmt(swing, 'µm')}",
                        _monotone(swing, 1)))
     for model in BEARING_MODELS:
         r = ms.rows(model)
@@ -192,7 +193,8 @@ def _mass_findings(results: dict[str, StudyResult]) -> list[Finding]:
             out.append(Finding(
                 f"Lighter piston and rod: the crankshaft orbit is larger ({model} model, "
                 f"{b.replace('_', ' ')}).",
-                f"ε_max at mass ×0.7, ×1, ×1.3: {_fmt(size)}", _monotone(size, -1)))
+                f"ε_max at mass {', '.join(ms.labels(model))}: {_fmt(size)}",
+                _monotone(size, -1)))
     return out
 
 

@@ -14,6 +14,7 @@ import threading
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
+from functools import cache
 from pathlib import Path
 
 import pandas as pd
@@ -24,10 +25,16 @@ from crankfilm.results import plots
 from crankfilm.results.netcdf import open_dataset
 from crankfilm.studies.findings import Finding, findings, stability_table
 from crankfilm.studies.sweeps import SweepSpec, parse_sweep, run_sweep
+from crankfilm.units import KG_TO_G, M_TO_UM, PAS_TO_MPAS
 
 #: Coarse numerics of ``--quick`` (a report in a few minutes, not for conclusions).
 QUICK_NUMERICS = {"numerics.bearing_grid": "36x12", "numerics.piston_grid": "18x8",
                   "numerics.steps_per_cycle": 90, "numerics.max_cycles": 30}
+#: Factors of the mass study on the baseline's piston and rod masses and inertias.
+MASS_SCALES = (0.7, 1.0, 1.3)
+#: The fields the mass study scales together, with their SI units.
+MASS_FIELDS = (("piston.mass", "kg"), ("piston.inertia", "kg*m^2"), ("rod.mass", "kg"),
+               ("rod.inertia", "kg*m^2"))
 
 
 @dataclass(frozen=True)
@@ -45,12 +52,34 @@ def _um(values) -> list[str]:
     return [f"{v} um" for v in values]
 
 
+@cache
+def baseline():
+    """The built-in baseline case, as loaded (the studies vary it)."""
+    from crankfilm.config import load_case
+
+    return load_case(None, [])
+
+
+def _baseline_value(key: str) -> float:
+    section, field = key.split(".")
+    return float(getattr(getattr(baseline(), section), field))
+
+
+def _um_of(key: str) -> str:
+    """The baseline's length ``key`` in µm, as text."""
+    return f"{_baseline_value(key) * M_TO_UM:g}"
+
+
+def _scaled(key: str, unit: str) -> list[str]:
+    """The baseline's ``key`` times each of :data:`MASS_SCALES`, as text in SI ``unit``."""
+    return [f"{_baseline_value(key) * s!r} {unit}" for s in MASS_SCALES]
+
+
 def studies(quick: bool = False) -> list[Study]:
     """The paper's studies (BASELINE.md), with fewer points when ``quick``."""
     cp = [3, 4, 5] if quick else [3, 3.5, 4, 4.5, 5]
     mu = [3, 5, 10] if quick else [3, 4, 5, 6.5, 8, 10]
     cb = [7, 11, 13] if quick else [7, 9, 11, 13]
-    scale = [0.7, 1.0, 1.3]
     return [
         Study("baseline", "baseline, finite vs short bearings", ("fig03", "fig04"), {}),
         Study("piston_clearance", "piston clearance C_p", ("fig05", "fig06"),
@@ -63,11 +92,8 @@ def studies(quick: bool = False) -> list[Study]:
               {"main_bearing.clearance": _um(cb)}),
         Study("sub_clearance", "sub-bearing clearance C₂", ("fig10",),
               {"sub_bearing.clearance": _um(cb)}),
-        Study("masses", "piston and rod mass and inertia ×0.7, ×1, ×1.3", ("fig12",), {},
-              {"piston.mass": [f"{35 * s:.4g} g" for s in scale],
-               "piston.inertia": [f"{2.2e-6 * s:.4g} kg*m^2" for s in scale],
-               "rod.mass": [f"{30 * s:.4g} g" for s in scale],
-               "rod.inertia": [f"{5.0e-6 * s:.4g} kg*m^2" for s in scale]}),
+        Study("masses", f"piston and rod mass and inertia {_factors()}", ("fig12",), {},
+              {key: _scaled(key, unit) for key, unit in MASS_FIELDS}),
     ]
 
 
@@ -100,7 +126,13 @@ class StudyResult:
         return t.sort_values(f) if f else t
 
     def dataset(self, case_id: str) -> xr.Dataset:
+        """The result dataset of one case."""
         return self.datasets[case_id]
+
+    def labels(self, model: str) -> list[str]:
+        """How the figures label the ok points of one model (``11 µm``, ``×0.7``)."""
+        f = self.field()
+        return [_label(v, f) for v in self.rows(model)[f]] if f else [model]
 
 
 def run_studies(out_dir: Path, quick: bool = False, workers: int = 2,
@@ -144,13 +176,19 @@ def run_studies(out_dir: Path, quick: bool = False, workers: int = 2,
 # figures
 
 
+def _factors() -> str:
+    return ", ".join(f"×{s:g}" for s in MASS_SCALES)
+
+
 def _label(value: float, field: str) -> str:
     if field.endswith("clearance"):
-        return f"{value * 1e6:g} µm"
+        return f"{value * M_TO_UM:g} µm"
     if field.endswith("viscosity"):
-        return f"{value * 1e3:g} mPa·s"
+        return f"{value * PAS_TO_MPAS:g} mPa·s"
+    if field == "piston.mass":  # the mass study: the factor on the baseline
+        return f"×{value / _baseline_value(field):.2g}"
     if field.endswith("mass"):
-        return f"×{value / 0.035:.2g}" if field.startswith("piston") else f"{value * 1e3:g} g"
+        return f"{value * KG_TO_G:g} g"
     return f"{value:g}"
 
 
@@ -168,7 +206,8 @@ def figures(results: dict[str, StudyResult]) -> dict[str, object]:
     figs = {
         "fig03": plots.piston_orbits(base.dataset(fin),
                                      title="Fig. 3: piston orbits at 4 locations, baseline "
-                                           "(C_p = 4 µm), attracting periodic orbit"),
+                                           f"(C_p = {_um_of('piston.clearance')} µm), "
+                                           "attracting periodic orbit"),
         "fig04": plots.bearing_orbits({"finite": base.dataset(fin), "short": base.dataset(sho)},
                                       title="Fig. 4: crankshaft orbits, finite vs short bearing "
                                             "model"),
@@ -176,18 +215,15 @@ def figures(results: dict[str, StudyResult]) -> dict[str, object]:
     pc = results["piston_clearance"]
     figs["fig05"] = plots.piston_orbit_comparison(
         _by_point(pc, "finite"), title="Fig. 5: piston orbits for C_p (converged cycle)")
-    figs["fig06"] = plots.trend_figure(
-        {m: pc.rows(m) for m in BEARING_MODELS}, "piston.clearance", 1e6,
-        "piston clearance C_p [µm]",
-        [("piston.power_W", "piston friction power [W]"),
-         ("piston.leakage_cm3_per_h", "piston oil leakage [cm³/h]")],
-        title="Fig. 6: piston friction power and leakage against C_p")
     vi = results["viscosity"]
-    figs["fig07"] = plots.trend_figure(
-        {m: vi.rows(m) for m in BEARING_MODELS}, "oil.viscosity", 1e3, "oil viscosity μ [mPa·s]",
-        [("piston.power_W", "piston friction power [W]"),
-         ("piston.leakage_cm3_per_h", "piston oil leakage [cm³/h]")],
-        title="Fig. 7: piston friction power and leakage against μ")
+    for fig, res, field, scale, axis, sym in (
+            ("fig06", pc, "piston.clearance", M_TO_UM, "piston clearance C_p [µm]", "C_p"),
+            ("fig07", vi, "oil.viscosity", PAS_TO_MPAS, "oil viscosity μ [mPa·s]", "μ")):
+        figs[fig] = plots.trend_figure(
+            {m: res.rows(m) for m in BEARING_MODELS}, field, scale, axis,
+            [("piston.power_W", "piston friction power [W]"),
+             ("piston.leakage_cm3_per_h", "piston oil leakage [cm³/h]")],
+            title=f"Fig. {int(fig[3:])}: piston friction power and leakage against {sym}")
     bc = results["bearing_clearance"]
     figs["fig08"] = plots.bearing_orbits(
         {f"{m}, C = {k}": d for m in BEARING_MODELS for k, d in _by_point(bc, m).items()},
@@ -196,7 +232,7 @@ def figures(results: dict[str, StudyResult]) -> dict[str, object]:
                                 ("sub_clearance", "fig10", "sub_bearing", "C₂")):
         r = results[key]
         figs[fig] = plots.trend_figure(
-            {m: r.rows(m) for m in BEARING_MODELS}, f"{name}.clearance", 1e6,
+            {m: r.rows(m) for m in BEARING_MODELS}, f"{name}.clearance", M_TO_UM,
             f"{name.replace('_', ' ')} clearance {sym} [µm]",
             [(f"{name}.power_W", f"{name.replace('_', ' ')} friction power [W]"),
              (f"{name}.leakage_cm3_per_h", f"{name.replace('_', ' ')} side leakage [cm³/h]")],
@@ -204,11 +240,11 @@ def figures(results: dict[str, StudyResult]) -> dict[str, object]:
                   f"against {sym}")
     figs["fig11"] = plots.bearing_orbits(
         {f"{m}, μ = {k}": d for m in BEARING_MODELS for k, d in _by_point(vi, m).items()},
-        title="Fig. 11: crankshaft orbits for μ (C = 11 µm)")
+        title=f"Fig. 11: crankshaft orbits for μ (C = {_um_of('main_bearing.clearance')} µm)")
     ms = results["masses"]
     figs["fig12"] = plots.bearing_orbits(
         {f"{m}, mass {k}": d for m in BEARING_MODELS for k, d in _by_point(ms, m).items()},
-        title="Fig. 12: crankshaft orbits, piston and rod mass and inertia ×0.7, ×1, ×1.3")
+        title=f"Fig. 12: crankshaft orbits, piston and rod mass and inertia {_factors()}")
     return figs
 
 
