@@ -8,7 +8,7 @@ report lists every run's largest Floquet multipliers beside them.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import Protocol
 
 import numpy as np
 import pandas as pd
@@ -17,8 +17,21 @@ import xarray as xr
 from crankfilm.constants import BEARING_MODELS
 from crankfilm.units import M_TO_UM, PAS_TO_MPAS, to_um
 
-if TYPE_CHECKING:
-    from crankfilm.studies.reproduce import StudyResult
+
+class StudyResult(Protocol):
+    """What a finding reads of a finished study
+    (:class:`crankfilm.studies.reproduce.StudyResult` provides it)."""
+
+    table: pd.DataFrame
+
+    def rows(self, model: str) -> pd.DataFrame:
+        """Ok rows of one model, sorted along the varied field."""
+
+    def dataset(self, case_id: str) -> xr.Dataset:
+        """The result dataset of one case."""
+
+    def labels(self, model: str) -> list[str]:
+        """The figures' labels of the ok points of one model."""
 
 
 @dataclass(frozen=True)
