@@ -1,32 +1,11 @@
-"""Shared fixtures: reference data and a baseline-like bearing."""
+"""Shared fixtures: a baseline-like bearing, its speed and viscosity."""
 
 from __future__ import annotations
-
-import csv
-from pathlib import Path
 
 import numpy as np
 import pytest
 
 from crankfilm.film.journal import JournalBearing
-
-HERE = Path(__file__).resolve().parent
-SHARED = HERE.parent.parent / "shared" / "reference"
-LOCAL = HERE / "data"
-
-
-def reference_file(name: str) -> Path:
-    """A reference file from ../shared/reference, or the copy kept beside the tests."""
-    for d in (SHARED, LOCAL):
-        if (d / name).exists():
-            return d / name
-    raise FileNotFoundError(name)
-
-
-def raimondi_boyd_rows() -> list[dict[str, float]]:
-    with reference_file("raimondi_boyd.csv").open() as fh:
-        lines = [ln for ln in fh if not ln.startswith("#")]
-    return [{k: float(v) for k, v in r.items()} for r in csv.DictReader(lines)]
 
 
 @pytest.fixture
@@ -36,3 +15,4 @@ def main_bearing() -> JournalBearing:
 
 OMEGA = 3570 * 2 * np.pi / 60
 MU = 5e-3
+

@@ -7,7 +7,7 @@ import dataclasses
 import numpy as np
 import pytest
 
-from crankfilm import adapters
+from crankfilm import adapters, validation
 from crankfilm.config import load_case
 from crankfilm.dynamics import crankshaft as cs
 from crankfilm.dynamics import shaft_orbit as so
@@ -32,22 +32,16 @@ def free_rotor(polar_inertia: float, omega: float = 373.85) -> cs.CrankshaftPara
 
 def test_spinning_rotor_given_a_tilt_rate_precesses_forward_at_omega_ip_over_it():
     """Free gyroscopic rotor: the tilt rate turns with the spin at Ω = ω I_p / I_t."""
+    c = validation.gyroscopic_precession()  # the row of the validation page
+    assert c.computed > 0.0  # forward: the same sense as the spin about +Z
+    assert (c.tolerance, c.kind) == (2e-3, "rel") and c.holds, c
     par = free_rotor(1.9e-4)
-    omega_n = par.omega * par.polar_inertia / par.transverse_inertia
     dt = 2 * np.pi / (par.omega * 360)
     state = dataclasses.replace(cs.at_rest(par), v=np.array([0.0, 0.0, 0.05, 0.0]))
-    angle, rate = [], []
+    rate = []
     for _ in range(720):
         state, _, _ = cs.step_crankshaft(par, state, dt, (0.0, 0.0))
-        da, db = state.v[2:]
-        # The shaft axis at height z moves at z (β̇, -α̇): its direction, in the X-Y plane.
-        angle.append(np.arctan2(-da, db))
-        rate.append(np.hypot(da, db))
-    angle = np.unwrap(angle)
-    t = dt * np.arange(1, 721)
-    slope = np.polyfit(t, angle, 1)[0]
-    assert slope > 0.0  # forward: the same sense as the spin about +Z
-    assert slope == pytest.approx(omega_n, rel=2e-3)
+        rate.append(np.hypot(*state.v[2:]))
     assert np.ptp(rate) < 1e-3 * rate[0]  # a free rotor keeps its nutation amplitude
     np.testing.assert_array_equal(state.q[:2], 0.0)  # tilting does not translate O
 

@@ -9,14 +9,19 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from crankfilm import adapters
+from crankfilm import adapters, validation
 from crankfilm.config import load_case
 from crankfilm.mechanism import kinematics as kin
-from crankfilm.mechanism.gas import indicated_work
 from crankfilm.mechanism.loads import crank_torque, mechanism_loads
 
 BASE = load_case(None)
 OFFSET = replace(BASE, crank=replace(BASE.crank, pin_offset=1.5e-3))
+
+
+@pytest.fixture(scope="module")
+def work():
+    """The work-balance rows of the validation page, by case."""
+    return {c.case: c for c in validation.work_balance(20000)}
 
 
 def _massless(case):
@@ -68,18 +73,17 @@ def test_power_into_piston_and_rod_is_the_rate_of_their_kinetic_energy(case):
     np.testing.assert_allclose(power_in, de_dt, rtol=0, atol=1e-6 * scale)
 
 
-def test_gas_force_only_crank_torque_is_the_indicated_work():
+def test_gas_force_only_crank_torque_is_the_indicated_work(work):
     case = _massless(BASE)
     pressure = adapters.cylinder_pressure(case)
     n = 20000
     phi = np.linspace(0, 2 * np.pi, n + 1)
     f = mechanism_loads(phi, pressure.p(phi), adapters.mechanism(case))
     torque = crank_torque(phi, f.S_x, f.S_y, case.crank.radius)
-    shaft_work = np.trapezoid(torque, phi)
-    # Independent: the area of the p–V loop.
-    loop = -indicated_work(pressure, points=n)
-    assert loop < 0  # a compressor: work is done on the gas
-    assert shaft_work == pytest.approx(loop, rel=1e-5)
+    # Independent: the area of the p–V loop (the row of the validation page).
+    c = work["gas force only (massless piston and rod)"]
+    assert c.reference < 0  # a compressor: work is done on the gas
+    assert (c.tolerance, c.kind) == (1e-5, "rel") and c.holds, c
     # Pointwise too: with no masses the torque is (p − p_case) dV/dφ.
     v = pressure.volume(phi)
     dv = np.gradient(v, phi)
@@ -89,31 +93,24 @@ def test_gas_force_only_crank_torque_is_the_indicated_work():
                                atol=2e-4 * np.max(np.abs(torque)))
 
 
-def test_inertia_does_no_net_work_over_a_cycle():
+def test_inertia_does_no_net_work_over_a_cycle(work):
     """With the real masses the cycle integral of the crank torque is still ∮ p dV."""
-    pressure = adapters.cylinder_pressure(BASE)
+    c = work["baseline masses"]
+    assert (c.tolerance, c.kind) == (1e-5, "rel") and c.holds, c
+    # ...while inertia alone reverses the torque within the cycle.
     n = 20000
     phi = np.linspace(0, 2 * np.pi, n + 1)
-    f = mechanism_loads(phi, pressure.p(phi), adapters.mechanism(BASE))
-    torque = crank_torque(phi, f.S_x, f.S_y, BASE.crank.radius)
-    assert np.trapezoid(torque, phi) == pytest.approx(-indicated_work(pressure, n), rel=1e-5)
-    # ...while inertia alone reverses the torque within the cycle.
     inertia_only = mechanism_loads(phi, BASE.operating.case_pressure, adapters.mechanism(BASE))
     t_inertia = crank_torque(phi, inertia_only.S_x, inertia_only.S_y, BASE.crank.radius)
     assert t_inertia.max() > 0.1 and t_inertia.min() < -0.1
     assert abs(np.trapezoid(t_inertia, phi)) < 1e-9
 
 
-def test_mean_gas_power_on_the_piston_is_minus_indicated_work_times_speed():
-    """DESIGN.md §9: mean of −(p − p_case) A_p V_p = −W_ind N."""
-    pressure = adapters.cylinder_pressure(BASE)
-    n = 20000
-    phi = np.linspace(0, 2 * np.pi, n, endpoint=False)
-    m = kin.motion(phi, adapters.slider_crank(BASE))
-    gauge = pressure.p(phi) - BASE.operating.case_pressure
-    mean_power = np.mean(-gauge * BASE.piston.area * m.v_P)
-    rev_per_s = BASE.operating.speed / (2 * np.pi)
-    assert mean_power == pytest.approx(-indicated_work(pressure, n) * rev_per_s, rel=1e-5)
+def test_mean_gas_power_on_the_piston_is_minus_indicated_work_times_speed(work):
+    """Theory, 'Mechanism loads': mean of −(p − p_case) A_p V_p = −W_ind N."""
+    c = work["baseline"]
+    assert c.quantity == "mean gas power on the piston"
+    assert (c.tolerance, c.kind) == (1e-5, "rel") and c.holds, c
 
 
 def test_axial_pin_force_at_tdc_balances_gas_and_piston_inertia():

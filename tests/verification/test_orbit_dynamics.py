@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from crankfilm import validation
 from crankfilm.dynamics.journal import (
     BodyState,
     FilmBody,
@@ -15,7 +16,6 @@ from crankfilm.dynamics.journal import (
 from crankfilm.dynamics.orbit import _ALIGNED, LoadTable, solve_orbit
 from crankfilm.dynamics.step import step
 from crankfilm.errors import SolverError
-from crankfilm.film import steady
 from crankfilm.film.journal import Grid, JournalBearing
 from tests.conftest import MU, OMEGA
 
@@ -23,12 +23,7 @@ GRID = Grid(36, 12)
 BEARING = JournalBearing(radius=8e-3, length=19.5e-3, clearance=11e-6)
 
 
-def rotating_load(scale: float = 1.0) -> LoadTable:
-    """A compressor-like load: a rotating part, a second harmonic and a steady part [N]."""
-    deg = np.arange(0.0, 360.0, 2.0)
-    ph = np.radians(deg)
-    w = np.stack([600 * np.cos(ph) + 200 * np.cos(2 * ph), -800 * np.sin(ph) - 300], axis=-1)
-    return LoadTable(deg, scale * w)
+rotating_load = validation.rotating_load  # a rotating part, a second harmonic, a steady part
 
 
 @pytest.mark.parametrize(("model", "feed", "mass"), [
@@ -36,30 +31,25 @@ def rotating_load(scale: float = 1.0) -> LoadTable:
     ("finite", "none", 0.5),
 ])
 def test_constant_load_orbit_settles_at_the_steady_equilibrium(model, feed, mass):
-    """DESIGN §9: under a steady load the dynamic solution ends where the steady solver is."""
-    load = 300.0
-    eq = steady.equilibrium(BEARING, OMEGA, MU, load, model, "reynolds", feed, GRID)
-    res = solve_orbit(BEARING, OMEGA, MU, LoadTable.constant((0.0, -load)), model, "reynolds",
-                      feed, GRID, steps=180, mass=mass, tol=1e-4)
-    assert res.periodic.converged
-    x, y = res.position[-1]
-    e = np.hypot(x, y)
-    attitude = np.degrees(np.arccos(-y / e))  # between the load (-Y) and the line of centres
-    assert e / BEARING.clearance == pytest.approx(eq.eccentricity, rel=0.01)
-    assert attitude == pytest.approx(eq.attitude_deg, abs=1.0)
+    """Under a steady load the dynamic solution ends where the steady solver is: ε within
+    1 %, attitude within 1° (the rows of the validation page)."""
+    rows = validation.constant_load_orbit(model, feed, mass)  # raises if it did not settle
+    assert [(c.tolerance, c.kind) for c in rows] == [(0.01, "rel"), (1.0, "abs")]
+    for c in rows:
+        assert c.holds, c
     # The journal sits ahead of the load in the direction of rotation (+X side for -Y load).
-    assert x > 0.0
+    res = solve_orbit(BEARING, OMEGA, MU, LoadTable.constant((0.0, -300.0)), model,
+                      "reynolds", feed, GRID, steps=180, mass=mass, tol=1e-4)
+    assert res.position[-1][0] > 0.0
 
 
 def test_mean_film_force_balances_the_mean_load_over_a_periodic_cycle():
     """Periodic motion: the cycle mean of m q̈ vanishes, so the film carries the mean load."""
+    c = validation.rotating_load_balance()  # raises if the orbit is not periodic
+    assert (c.reference, c.tolerance, c.kind) == (0.0, 0.01, "abs") and c.holds, c
+    # ... while at each instant the journal's inertia takes part of the load.
     res = solve_orbit(BEARING, OMEGA, MU, rotating_load(), "finite", grid=GRID, steps=180,
                       mass=2.0)
-    assert res.periodic.converged
-    mean_load = res.load.mean(axis=0)
-    imbalance = res.force.mean(axis=0) + mean_load
-    assert np.hypot(*imbalance) <= 0.01 * np.hypot(*mean_load)
-    # ... while at each instant the journal's inertia takes part of the load.
     assert np.abs(res.force + res.load).max() > 0.1
 
 

@@ -5,12 +5,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from crankfilm import adapters
+from crankfilm import adapters, validation
 from crankfilm.config import load_case
 from crankfilm.dynamics import crankshaft as cs
 from crankfilm.dynamics import shaft_orbit as so
-from crankfilm.dynamics.piston import PistonState, piston_cycle
-from crankfilm.dynamics.piston_orbit import periodic_piston, piston_cycle_map, piston_run
+from crankfilm.dynamics.piston_orbit import piston_cycle_map
 from crankfilm.dynamics.shaft_orbit import shaft_cycle_map
 from crankfilm.film.journal import Grid
 
@@ -53,28 +52,14 @@ def test_piston_orbit_equals_the_end_of_a_long_plain_march():
     """The orbit a real piston settles on: plain marching from concentric at rest.
 
     On a grid where the search starts on the coarse level (12x6, 90 steps), so the
-    coarse-to-fine path is the one checked.
+    coarse-to-fine path is the one checked. The rows are the validation page's.
     """
-    case = load_case(None, ["numerics.piston_grid=24x12", "numerics.steps_per_cycle=180"])
-    par = adapters.piston_params(case)
-    inputs = adapters.cycle_inputs(case, 180)
-    res, revs = periodic_piston(par, inputs)
-    run = piston_run(par, inputs, res, revs)
+    check = validation.long_plain_march("24x12", 180)
+    run = check.run
     assert run.converged and run.max_multiplier < 1.0
     assert "started from the attracting orbit on 12x6, 90 steps" in run.message
-    carry, prev, changes = (PistonState.at_rest(), None), None, []
-    for _ in range(4000):
-        carry, orbit, out = piston_cycle(par, inputs, *carry)
-        if prev is not None:
-            changes.append(np.abs(orbit - prev).max())
-            if changes[-1] < 1e-6:
-                break
-        prev = orbit
-    assert changes[-1] < 1e-6
-    shot = np.stack([run.outputs["e_top"], run.outputs["e_bottom"]], -1) / par.clearance
-    assert np.abs(shot - orbit).max() <= 2e-3
-    assert abs(run.power / np.mean(out["power"]) - 1) <= 5e-3
-    assert abs(run.leakage / np.mean(out["q_top"]) - 1) <= 5e-3
-    late = np.array(changes[-40:])
-    ratio = float(np.exp(np.polyfit(np.arange(late.size), np.log(late), 1)[0]))
-    assert abs(run.max_multiplier - ratio) <= 0.01
+    assert check.changes[-1] < 1e-6
+    assert [(c.tolerance, c.kind) for c in check.rows] == [
+        (2e-3, "abs"), (5e-3, "rel"), (5e-3, "rel"), (0.01, "abs")]
+    for c in check.rows:
+        assert c.holds, c

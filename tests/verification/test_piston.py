@@ -7,7 +7,7 @@ import dataclasses
 import numpy as np
 import pytest
 
-from crankfilm import adapters
+from crankfilm import adapters, validation
 from crankfilm.config import load_case
 from crankfilm.dynamics.piston import PistonState, piston_cycle, skirt_film
 from crankfilm.errors import SolverError
@@ -40,21 +40,18 @@ def test_centred_piston_without_side_load_stays_centred(baseline):
 
 
 def _sleeve_squeeze(par, edot):
-    """Full-film squeeze force of a concentric sleeve moving sideways at ``edot``.
-
-    p = P(x) cos θ with P'' - P/R² = -12 μ ė / C³, P(0) = P(L) = 0, so
-    F = -π R (12 μ ė R² / C³) (L - 2 R tanh(L / 2R)).
-    """
-    R, L, C, mu = par.radius, par.skirt_length, par.clearance, par.viscosity
-    return -np.pi * R * (12 * mu * edot * R**2 / C**3) * (L - 2 * R * np.tanh(L / (2 * R)))
+    return validation.sleeve_squeeze_force(par, edot)
 
 
 def test_squeeze_film_of_concentric_sleeve_matches_closed_form(baseline):
+    # Half-Sommerfeld keeps the positive half of p = P cos θ: half the full-film force
+    # (the row of the validation page).
+    c = validation.squeeze_film_half()
+    assert (c.tolerance, c.kind) == (0.01, "rel") and c.holds, c
     par = _params(baseline, Grid(96, 48), "gumbel")
     L, edot = par.skirt_length, 1e-4
-    # Half-Sommerfeld keeps the positive half of p = P cos θ: half the full-film force.
     film = skirt_film(par, np.zeros(2), np.array([edot, edot]), 0.0, L, 0.0)
-    assert film.force == pytest.approx(0.5 * _sleeve_squeeze(par, edot), rel=0.01)
+    assert film.force == c.computed
     # the damping fields give the same force per unit velocity
     assert film.jacobian[0].sum() * edot == pytest.approx(film.force, rel=1e-9)
     # symmetric about mid-skirt: no moment about the middle
@@ -64,14 +61,11 @@ def test_squeeze_film_of_concentric_sleeve_matches_closed_form(baseline):
 
 
 @pytest.mark.parametrize("cavitation", ["reynolds", "gumbel"])
-def test_uncavitated_squeeze_film_matches_the_full_film_closed_form(baseline, cavitation):
+def test_uncavitated_squeeze_film_matches_the_full_film_closed_form(cavitation):
     # A top pressure far above the squeeze pressures keeps the whole film positive; the
     # problem is linear, so the lateral force is the full-film squeeze force.
-    par = _params(baseline, Grid(96, 48), cavitation)
-    edot = 1e-4
-    film = skirt_film(par, np.zeros(2), np.array([edot, edot]), 0.0, par.skirt_length, 1e10)
-    assert film.solution.cavitated.sum() == 0
-    assert film.force == pytest.approx(_sleeve_squeeze(par, edot), rel=0.01)
+    c = validation.squeeze_film_full(cavitation)  # raises if the film cavitated
+    assert (c.tolerance, c.kind) == (0.01, "rel") and c.holds, c
 
 
 def test_reynolds_squeeze_film_carries_more_than_half_sommerfeld(baseline):
@@ -87,19 +81,15 @@ def test_reynolds_squeeze_film_carries_more_than_half_sommerfeld(baseline):
 
 
 @pytest.mark.parametrize("p_top", [0.0, 1.2e6])
-def test_concentric_piston_friction_is_couette_plus_pressure_shear(baseline, p_top):
+def test_concentric_piston_friction_is_couette_plus_pressure_shear(p_top):
     """τ = μ V_p / C - (C/2) ∂p/∂x′ with p falling linearly from p_top to 0 over l_p:
-    F_f = -(μ V_p A / C + π R C p_top), A = 2 π R l_p."""
-    par = _params(baseline, Grid(36, 20))
-    R, C, mu = par.radius, par.clearance, par.viscosity
-    v_p, l_p = 3.0, 0.8 * par.skirt_length
-    film = skirt_film(par, np.zeros(2), np.zeros(2), v_p, l_p, p_top)
-    area = 2 * np.pi * R * l_p
-    assert film.friction == pytest.approx(-(mu * v_p * area / C + np.pi * R * C * p_top),
-                                          rel=1e-9)
-    # flow past the top: Couette drag plus Poiseuille, h³ Δp / (12 μ l_p) per unit width
-    q = 2 * np.pi * R * (v_p * C / 2 + C**3 * p_top / (12 * mu * l_p))
-    assert film.q_top == pytest.approx(q, rel=1e-9)
+    F_f = -(μ V_p A / C + π R C p_top), A = 2 π R l_p; the flow past the top is Couette
+    drag plus Poiseuille, h³ Δp / (12 μ l_p) per unit width."""
+    rows = validation.concentric_sliding_film(p_top)
+    assert [c.quantity for c in rows] == ["friction force", "flow past the top"]
+    assert {(c.tolerance, c.kind) for c in rows} == {(1e-9, "rel")}
+    for c in rows:
+        assert c.holds, c
 
 
 @pytest.mark.slow

@@ -7,6 +7,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from crankfilm import validation
 from crankfilm.film import _kernels, _reynolds_twin, reynolds
 from crankfilm.film.bearing import solve_bearing
 from crankfilm.film.journal import Grid, JournalBearing, JournalState, journal_problem
@@ -126,13 +127,13 @@ def test_tilted_journal_moment_follows_the_more_eccentric_end(main_bearing, mode
     assert ld.moment[0] < 0.0
 
 
-def test_petroff_friction_at_vanishing_eccentricity(main_bearing):
-    bf = solve_bearing(main_bearing, Grid(), JournalState(x=1e-4 * main_bearing.clearance),
-                       OMEGA, MU)
-    R, L, C = main_bearing.radius, main_bearing.length, main_bearing.clearance
-    petroff = 2 * np.pi * MU * OMEGA * R**3 * L / C
-    assert bf.loads.friction_torque == pytest.approx(petroff, rel=1e-4)
-    assert bf.loads.power == pytest.approx(petroff * OMEGA, rel=1e-4)
+def test_petroff_friction_at_vanishing_eccentricity():
+    # torque and power within 1e-4 of Petroff's: the rows of the validation page
+    rows = validation.petroff_friction()
+    assert [c.quantity for c in rows] == ["friction torque", "friction power"]
+    assert {(c.tolerance, c.kind) for c in rows} == {(1e-4, "rel")}
+    for c in rows:
+        assert c.holds, c
 
 
 def test_side_leakage_converges_with_the_grid(main_bearing):
