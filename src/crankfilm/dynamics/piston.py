@@ -282,7 +282,7 @@ class PistonRun:
 
     @property
     def max_eccentricity_ratio(self) -> float:
-        """Largest |e| / C_p over the skirt (top and bottom) in the converged cycle."""
+        """Largest ``|e|`` / C_p over the skirt (top and bottom) in the converged cycle."""
         o = self.outputs
         return float(max(np.abs(o["e_top"]).max(), np.abs(o["e_bottom"]).max())
                      / self.params.clearance)
