@@ -1,0 +1,68 @@
+"""
+A clearance sweep on a Dask cluster
+===================================
+
+``clearance_sweep.toml`` (beside this script) is a sweep file: the main-bearing clearance
+at 7, 11 and 13 µm times the oil viscosity at 3 and 5 mPa·s, under both bearing models,
+12 coupled runs. ``crankfilm sweep clearance_sweep.toml --scheduler tcp://host:port`` runs
+it on a Dask cluster; here the same sweep runs from Python on a
+:class:`distributed.LocalCluster` of two worker processes, with coarse numerics added to
+the file's ``[set]`` table (those of ``crankfilm reproduce --quick``) so the sweep
+takes about a minute on two cores.
+
+Each case is stored under ``OUT/cases/<case_id>/`` as it finishes, so a rerun into the
+same directory computes only what is missing; ``sweep.csv`` has one row per case and
+``sweep.nc`` every case's dataset along a ``case`` dimension.
+"""
+
+import tempfile
+import tomllib
+from pathlib import Path
+
+import matplotlib.pyplot as plt
+from distributed import Client, LocalCluster
+
+import crankfilm
+from crankfilm.runs import run_case
+from crankfilm.studies.sweeps import parse_sweep
+
+
+def run(out: Path):
+    """The sweep file, coarsened, on a two-process LocalCluster; returns sweep.csv's table."""
+    try:
+        here = Path(__file__).resolve().parent
+    except NameError:  # pasted into an interactive session
+        here = Path.cwd()
+    raw = tomllib.loads((here / "clearance_sweep.toml").read_text())
+    raw["set"].update({"numerics.piston_grid": "18x8", "numerics.bearing_grid": "36x12",
+                       "numerics.steps_per_cycle": 90})
+    spec = parse_sweep(raw, base_dir=here, name="clearance_sweep")
+    print(f"{len(spec.cases)} cases")
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                      dashboard_address=None) as cluster, Client(cluster) as client:
+        return crankfilm.run_sweep(spec, out, run_case, executor=client).table
+
+
+# Dask starts its workers as fresh processes that import this file: run only when it is
+# the main program.
+if __name__ == "__main__":
+    table = run(Path(tempfile.mkdtemp(prefix="clearance_sweep_")))
+    print(table[["bearing_model", "main_bearing.clearance", "oil.viscosity",
+                 "main_bearing.power_W", "main_bearing.leakage_cm3_per_h"]].to_string())
+
+# %%
+# Main-bearing friction power and side leakage against its clearance.
+if __name__ == "__main__":
+    fig, (ax_p, ax_q) = plt.subplots(1, 2, figsize=(10, 3.8), layout="constrained")
+    for (model, mu), rows in table.groupby(["bearing_model", "oil.viscosity"]):
+        rows = rows.sort_values("main_bearing.clearance")
+        c_um = rows["main_bearing.clearance"] * 1e6
+        style = "-o" if model == "finite" else "--s"
+        label = f"{model}, μ = {mu * 1e3:g} mPa·s"
+        ax_p.plot(c_um, rows["main_bearing.power_W"], style, label=label)
+        ax_q.plot(c_um, rows["main_bearing.leakage_cm3_per_h"], style, label=label)
+    ax_p.set(xlabel="main-bearing clearance C₁ [µm]", ylabel="friction power [W]")
+    ax_q.set(xlabel="main-bearing clearance C₁ [µm]", ylabel="side leakage [cm³/h]")
+    ax_p.legend(fontsize=8)
+    fig.suptitle("Main bearing: a clearance sweep on a Dask LocalCluster")
+    plt.show()
