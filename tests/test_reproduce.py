@@ -45,9 +45,10 @@ def _models(table: pd.DataFrame, point: str) -> tuple[pd.DataFrame, pd.DataFrame
 
 
 @pytest.mark.slow
-def test_reproduce_quick_writes_every_figure_table_and_the_report(tmp_path):
-    r = _reproduce(tmp_path, "--workers", "2")
-    assert r.returncode == 0, r.stderr[-3000:]
+def test_reproduce_quick_writes_every_figure_table_and_the_report(quick_reproduce):
+    # the run itself (``--quick --workers 2``) is the session fixture of tests/conftest.py,
+    # shared with the browser test of its report
+    tmp_path = quick_reproduce
     for k in range(3, 13):
         png = tmp_path / f"fig{k:02d}.png"
         assert png.stat().st_size > 20_000, png
