@@ -1,9 +1,10 @@
 """The coupled simulation: piston on its film and crankshaft in its two bearings.
 
-One coupled time step (DESIGN.md §8) advances the piston first (implicit, Newton on its
-velocities, its skirt friction fed back into the pin forces), then the crankshaft under
-the crank-pin force that this friction changed; the shaft's micron motion does not act
-back on the piston (DESIGN.md §2), so this order is the exact coupling, not a splitting.
+One coupled time step (Theory, "Periodic orbit and stability") advances the piston first
+(implicit, Newton on its velocities, its skirt friction fed back into the pin forces), then
+the crankshaft under the crank-pin force that this friction changed; the shaft's micron
+motion does not act back on the piston (Theory, "Mechanism loads"), so this order is the
+exact coupling, not a splitting.
 Whole cycles are marched from rest until the orbits of both repeat.
 """
 

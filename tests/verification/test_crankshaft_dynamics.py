@@ -58,7 +58,7 @@ def test_without_spin_inertia_a_tilt_rate_does_not_turn():
 
 @pytest.mark.parametrize("direction", [0, 1])
 def test_pin_force_above_the_centre_of_mass_accelerates_and_tilts_the_free_shaft(direction):
-    """M Ẍ0 = F; a force at height z adds M_X = -z F_Y, M_Y = z F_X (DESIGN §5)."""
+    """M Ẍ0 = F; a force at height z adds M_X = -z F_Y, M_Y = z F_X (Theory, "Crankshaft whirl")."""
     par = free_rotor(0.0)
     force = np.zeros(2)
     force[direction] = 50.0

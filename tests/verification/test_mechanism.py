@@ -107,7 +107,7 @@ def test_inertia_does_no_net_work_over_a_cycle(work):
 
 
 def test_mean_gas_power_on_the_piston_is_minus_indicated_work_times_speed(work):
-    """Theory, 'Mechanism loads': mean of −(p − p_case) A_p V_p = −W_ind N."""
+    """Theory, "Mechanism loads": mean of −(p − p_case) A_p V_p = −W_ind N."""
     c = work["baseline"]
     assert c.quantity == "mean gas power on the piston"
     assert (c.tolerance, c.kind) == (1e-5, "rel") and c.holds, c

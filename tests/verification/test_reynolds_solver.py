@@ -103,7 +103,7 @@ def test_squeeze_damping_is_dissipative(main_bearing):
 
 @pytest.mark.parametrize("model", ["finite", "short"])
 def test_tilted_journal_moment_follows_the_more_eccentric_end(main_bearing, model):
-    """DESIGN §5: a force at height ζ adds M_X = -ζ F_Y, M_Y = ζ F_X.
+    """Theory, "Loads, friction and leakage": a force at height ζ adds M_X = -ζ F_Y, M_Y = ζ F_X.
 
     With the journal offset along +X and tilted by β > 0 the upper end (ζ > 0) runs closer
     to the wall, carries most of the load, and so M_Y has the sign of F_X (pushing back,

@@ -61,7 +61,7 @@ def test_finite_bearings_give_larger_orbits_and_more_friction_than_short(baselin
 
 
 def test_piston_results_do_not_depend_on_the_bearing_model(baseline_runs):
-    # The shaft's micron motion does not act back on the piston (DESIGN.md §2).
+    # The shaft's micron motion does not act back on the piston (Theory, "Mechanism loads").
     a = baseline_runs["finite"].summary["piston"]
     b = baseline_runs["short"].summary["piston"]
     for k in ("power_W", "leakage_cm3_per_h", "max_eccentricity_ratio", "min_film_um"):

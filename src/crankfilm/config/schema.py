@@ -74,7 +74,7 @@ class Operating:
 
 @section
 class Gas:
-    """Refrigerant and cylinder-pressure model (DESIGN.md §3)."""
+    """Refrigerant and cylinder-pressure model (Theory, "Cylinder pressure")."""
 
     model: str = choice(GAS_MODELS, "cylinder-pressure model", R)
     refrigerant: str = text("refrigerant, a CoolProp fluid name", R)
@@ -96,7 +96,7 @@ class Oil:
 
 @section
 class Piston:
-    """Ringless piston in its bore (DESIGN.md §4)."""
+    """Ringless piston in its bore (Theory, "Skirt film")."""
 
     diameter: float = quantity("m", "mm", (1, 500), "piston diameter 2 R_p", R)
     skirt_length: float = quantity("m", "mm", (1, 500), "skirt length L_p", R)
@@ -146,7 +146,8 @@ class Crank:
 
 @section
 class Crankshaft:
-    """Rigid shaft + rotor; heights z upwards from its centre of mass O (DESIGN.md §5)."""
+    """Rigid shaft + rotor; heights z upwards from its centre of mass O (Theory, "Crankshaft
+    whirl")."""
 
     mass: float = quantity("kg", "kg", (1e-3, 1000), "mass of shaft + rotor M", R)
     transverse_inertia: float = quantity("kg*m^2", "kg*m^2", (1e-9, 100),

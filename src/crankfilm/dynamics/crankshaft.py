@@ -1,4 +1,4 @@
-"""Rigid crankshaft + rotor whirling in its journal bearings (DESIGN.md §5).
+"""Rigid crankshaft + rotor whirling in its journal bearings (Theory, "Crankshaft whirl").
 
 Degrees of freedom ``q = (X0, Y0, α, β)``: translation of the centre of mass O [m] and
 small rotations about X and Y [rad]; the shaft axis at height z is at

@@ -1,6 +1,6 @@
 """A rigid body carried by journal-bearing films: its options, supports and state.
 
-The implicit step itself is :func:`crankfilm.dynamics.step.step` (DESIGN.md §8).
+The implicit step itself is :func:`crankfilm.dynamics.step.step` (Theory, "Time integration").
 
 The body has ``n`` generalised coordinates ``q`` (translations [m], small rotations
 [rad]) with velocities ``v``; its equations of motion are

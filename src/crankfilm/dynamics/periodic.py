@@ -1,4 +1,4 @@
-"""Periodic solution by marching whole cycles (DESIGN.md §8).
+"""Periodic solution by marching whole cycles (Theory, "Periodic orbit and stability").
 
 A model supplies ``one_cycle(state) -> (state, orbit)``: it integrates one crank
 revolution from ``state`` and returns the state at its end together with the orbit

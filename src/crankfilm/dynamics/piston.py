@@ -1,4 +1,5 @@
-"""Secondary motion of the ringless piston on its oil film (DESIGN.md §4, §8).
+"""Secondary motion of the ringless piston on its oil film (Theory, "Skirt film" and "Time
+integration").
 
 Coordinates on the skirt: θ from +Y around the piston, x′ from the piston top
 downwards. The two degrees of freedom are the Y displacements of the skirt axis at the

@@ -1,4 +1,5 @@
-"""The attracting periodic orbit by Newton shooting on the cycle map (DESIGN.md §8).
+"""The attracting periodic orbit by Newton shooting on the cycle map (Theory, "Periodic
+orbit and stability").
 
 A model supplies ``cycle(x, tangent) -> CycleEval``: one revolution from the start state
 ``x`` (a vector of scaled coordinates), the state at its end ``P(x)``, and, when

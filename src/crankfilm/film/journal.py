@@ -1,4 +1,4 @@
-"""Film geometry of a journal bearing with a tilted journal (DESIGN.md §5).
+"""Film geometry of a journal bearing with a tilted journal (Theory, "Journal films").
 
 Frames: θ is measured from +X in the direction of rotation; ζ is the axial coordinate
 from the bearing centre, ζ ∈ [-L/2, L/2]. The journal centre at ζ is

@@ -1,4 +1,5 @@
-"""Loads of a journal-bearing film, one integration routine for both models (DESIGN.md §5).
+"""Loads of a journal-bearing film, one integration routine for both models (Theory,
+"Loads, friction and leakage").
 
 Sign conventions (on the journal, fixed frame):
 

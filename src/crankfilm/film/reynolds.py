@@ -9,12 +9,12 @@ a finite-volume form of ``div(h^3 grad p) = 6 mu U dh/dx + 12 mu dh/dt`` scaled 
 cell area. The caller (``crankfilm.film.journal`` for bearings, the piston model for the skirt)
 supplies the face conductances ``g`` and one or more source fields ``f``: field 0 is
 the film at its actual state, the others the responses to unit velocities, which are
-solved on field 0's final cavitation set with the same factorisation (DESIGN.md §8).
+solved on field 0's final cavitation set with the same factorisation (Theory, "Journal films").
 
-Cavitation (DESIGN.md §6): ``"reynolds"`` solves the linear complementarity problem
-``p >= 0, A p - b >= 0, p (A p - b) = 0`` exactly by a primal-dual active-set method on
-a banded Cholesky factorisation; ``"gumbel"`` solves without constraint and clips
-``p < 0`` to 0. Pressures are gauge, cavitation at 0.
+Cavitation (Theory, "Cavitation and feed"): ``"reynolds"`` solves the linear
+complementarity problem ``p >= 0, A p - b >= 0, p (A p - b) = 0`` exactly by a primal-dual
+active-set method on a banded Cholesky factorisation; ``"gumbel"`` solves without
+constraint and clips ``p < 0`` to 0. Pressures are gauge, cavitation at 0.
 """
 
 from __future__ import annotations

@@ -1,4 +1,5 @@
-"""Short-bearing solver (DESIGN.md §5): the θ-diffusion term dropped, one 1-D problem per θ.
+"""Short-bearing solver (Theory, "Journal films"): the θ-diffusion term dropped, one 1-D
+problem per θ.
 
 For each circumferential node the pressure solves ``d/dζ(h³ dp/dζ) = f(ζ)`` with the
 edge pressures at ζ = ±L/2. On the grid and film of the finite model:

@@ -1,4 +1,4 @@
-"""The oil film between the piston skirt and the bore (DESIGN.md §4).
+"""The oil film between the piston skirt and the bore (Theory, "Skirt film").
 
 Coordinates on the skirt: θ from +Y around the piston, x′ from the piston top downwards.
 The skirt axis is displaced laterally by ``e(x′) = e_t + (e_b - e_t) x′/L_p`` and the film

@@ -1,10 +1,10 @@
 """Steadily loaded, aligned journal bearing: Raimondi–Boyd numbers and the equilibrium position.
 
-Definitions (DESIGN.md §7): ε = e/C; attitude angle between the load line and the line
-of centres; Sommerfeld number ``S = (R/C)² μ N / P`` with N [rev/s] and ``P = W/(2RL)``;
-friction variable ``(R/C) f`` with ``f = (T_f / R) / W``; flow variable ``Q/(R C N L)``
-with Q the circumferential flow entering the film just past the line of maximum film;
-side-flow ratio ``Q_s/Q``; ``P/p_max``.
+Definitions (Theory, "Loads, friction and leakage"): ε = e/C; attitude angle between the
+load line and the line of centres; Sommerfeld number ``S = (R/C)² μ N / P`` with N [rev/s]
+and ``P = W/(2RL)``; friction variable ``(R/C) f`` with ``f = (T_f / R) / W``; flow
+variable ``Q/(R C N L)`` with Q the circumferential flow entering the film just past the
+line of maximum film; side-flow ratio ``Q_s/Q``; ``P/p_max``.
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""Cylinder gas pressure p_cyl(φ) with instantaneous valves (DESIGN.md §3).
+"""Cylinder gas pressure p_cyl(φ) with instantaneous valves (Theory, "Cylinder pressure").
 
 The swept volume is V(φ) = V_c + A_p s(φ) with V_c = c_v A_p × stroke. The cycle,
 starting at TDC: re-expansion of the clearance gas from p_d until p falls to p_s,

@@ -1,4 +1,5 @@
-"""Exact slider-crank kinematics of the piston and the connecting rod (DESIGN.md §1).
+"""Exact slider-crank kinematics of the piston and the connecting rod (Theory, "Frames and
+kinematics").
 
 Frame: X along the cylinder axis towards the head, Y = Z × X, Z the shaft axis. The
 crank pin is at C = r (cos φ, sin φ) with φ = ωt (φ = 0: crank pin on +X); the piston
@@ -121,7 +122,7 @@ def stroke_position(phi: ArrayLike, r: float, rod_length: float, delta: float = 
     """Distance of the piston below its top dead centre position, s(φ) ≥ 0 [m].
 
     Measured from the true TDC (the largest x_P), which is φ = 0 when ``delta`` = 0
-    and then equals DESIGN.md's s(φ) = x_P(0) − x_P(φ).
+    and then equals s(φ) = x_P(0) − x_P(φ) (Theory, "Frames and kinematics").
     """
     x, _, _ = piston_pin(phi, r, rod_length, delta)
     return top_position(r, rod_length, delta) - x
@@ -245,7 +246,7 @@ def motion(phi: ArrayLike, crank: SliderCrank) -> Motion:
 
 def engaged_length(phi: ArrayLike, crank: SliderCrank, skirt_length: float,
                    bore_length: float) -> NDArray:
-    """Wetted skirt length l_p(φ) = min(L_p, L_c − s(φ)) [m] (DESIGN.md §4).
+    """Wetted skirt length l_p(φ) = min(L_p, L_c − s(φ)) [m] (Theory, "Skirt film").
 
     Parameters
     ----------

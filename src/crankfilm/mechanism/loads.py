@@ -1,4 +1,4 @@
-"""Newton–Euler loads of the piston and connecting rod (DESIGN.md §2).
+"""Newton–Euler loads of the piston and connecting rod (Theory, "Mechanism loads").
 
 T = (T_x, T_y) is the force of the rod on the piston at the piston pin P;
 S = (S_x, S_y) is the force of the rod on the crankshaft at the crank pin C.
@@ -8,7 +8,7 @@ S = (S_x, S_y) is the force of the rod on the crankshaft at the crank pin C.
   P − G = (l − l_g) e and C − G = −l_g e (e the unit vector C → P), eliminating S gives
   e × T = −(I_r β̈ + m_r l_g e × a_G)/l, hence T_y; then S = −T − m_r a_G.
 
-The piston's lateral (secondary) motion is microns and is not fed back (DESIGN.md §2);
+The piston's lateral (secondary) motion is microns and is not fed back (Theory, "Mechanism loads");
 T_y is what the piston film and the piston's own inertia must carry.
 """
 
