@@ -1,11 +1,13 @@
 """Sphinx extension of the crankfilm docs: writes the generated pages before the build.
 
 ``_generated/validation.md`` comes from :mod:`crankfilm.validation` (the functions the
-verification tests call) and ``_generated/case_fields.md`` from the case schema.
+verification tests call), ``_generated/case_fields.md`` from the case schema and
+``_generated/public_api.md`` from ``crankfilm.__all__``.
 """
 
 from __future__ import annotations
 
+import inspect
 from pathlib import Path
 
 
@@ -15,12 +17,30 @@ def _write_if_changed(path: Path, text: str) -> None:
         path.write_text(text)
 
 
+def public_api() -> str:
+    """A table of ``crankfilm.__all__``: each name, what it is (its docstring's first line)
+    and where it is defined (a link to its page in the package reference)."""
+    import crankfilm
+
+    rows = ["| name | what it is | defined in |", "|---|---|---|"]
+    for name in sorted(n for n in crankfilm.__all__ if not n.startswith("_")):
+        obj = getattr(crankfilm, name)
+        first = (inspect.getdoc(obj) or "").split("\n\n")[0].replace("\n", " ")
+        first = first.replace("|", "\\|")
+        target = f"{obj.__module__}.{obj.__qualname__}"
+        role = "class" if inspect.isclass(obj) else "func"
+        rows.append(f"| `crankfilm.{name}` | {first} | "
+                    f"{{py:{role}}}`{target}` |")
+    return "\n".join(rows) + "\n"
+
+
 def _generate(app) -> None:
     import case_reference
     import gen_validation
 
     out = Path(app.srcdir) / "_generated"
     _write_if_changed(out / "case_fields.md", case_reference.markdown())
+    _write_if_changed(out / "public_api.md", public_api())
     _write_if_changed(out / "validation.md", gen_validation.markdown(out / "validation.json"))
 
 
