@@ -29,7 +29,7 @@ print(f"friction power {run.power:.2f} W, leakage {run.leakage * 3.6e9:.2f} cm³
 fig, ax = plt.subplots(figsize=(7, 4), layout="constrained")
 deg = ds["crank_angle"]
 for name in ("top", "pin", "boundary", "bottom"):
-    ax.plot(deg, ds[f"piston_e_{name}"] / c_p, label=name)
+    ax.plot(deg, ds["piston_offset"].sel(skirt_point=name) / c_p, label=name)
 ax.axhline(1, color="k", lw=0.8)
 ax.axhline(-1, color="k", lw=0.8)
 ax.set(xlabel="crank angle [deg]", ylabel="e / C_p (+: thrust side)", xlim=(0, 360),

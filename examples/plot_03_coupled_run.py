@@ -29,10 +29,10 @@ print(ds)
 # %%
 # Orbits of the journal centres, as fractions of each bearing's clearance.
 fig, ax = plt.subplots(figsize=(5, 5), layout="constrained")
-for name in ("main_bearing", "sub_bearing"):
-    c = float(ds[f"{name}_clearance"])
-    ax.plot(ds[f"{name}_X_centre"] / c, ds[f"{name}_Y_centre"] / c,
-            label=name.replace("_", " "))
+for bearing in ("main", "sub"):
+    e = ds["eccentricity"].sel(bearing=bearing, location="centre")
+    c = float(ds["bearing_clearance"].sel(bearing=bearing))
+    ax.plot(e.sel(axis="x") / c, e.sel(axis="y") / c, label=f"{bearing} bearing")
 ax.add_patch(plt.Circle((0, 0), 1, fill=False, color="k", lw=0.8))
 ax.set(xlabel="X / C", ylabel="Y / C", aspect="equal", xlim=(-1.05, 1.05),
        ylim=(-1.05, 1.05), title="Journal orbits, short bearings")

@@ -24,7 +24,7 @@ from distributed import Client, LocalCluster
 
 import crankfilm
 from crankfilm.runs import run_case
-from crankfilm.studies.sweeps import parse_sweep
+from crankfilm.studies.spec import parse_sweep
 
 
 def run(out: Path):
@@ -40,7 +40,11 @@ def run(out: Path):
     print(f"{len(spec.cases)} cases")
     with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
                       dashboard_address=None) as cluster, Client(cluster) as client:
-        return crankfilm.run_sweep(spec, out, run_case, executor=client).table
+        table = crankfilm.run_sweep(spec, out, run_case, executor=client).table
+    failed = table[table["status"] != "ok"]
+    if len(failed):  # a failed case is recorded, not raised: say so here
+        raise RuntimeError(f"{len(failed)} cases failed:\n{failed.to_string()}")
+    return table
 
 
 # Dask starts its workers as fresh processes that import this file: run only when it is
