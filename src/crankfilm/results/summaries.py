@@ -34,7 +34,7 @@ BEARING_KEYS = ("power_W", "leakage_cm3_per_h", "max_eccentricity_ratio", "min_f
 
 
 def piston_summary(run: PistonRun) -> dict[str, float]:
-    """The piston section: cycle-mean power [W] and leakage [cm³/h], the largest |e|/C_p
+    """The piston section: cycle-mean power [W] and leakage [cm³/h], the largest ``|e|``/C_p
     and the smallest film [µm] over the orbit."""
     return {"power_W": run.power, "leakage_cm3_per_h": to_cm3_per_h(run.leakage),
             "max_eccentricity_ratio": run.max_eccentricity_ratio,
