@@ -1,4 +1,5 @@
-"""Secondary motion of the ringless piston on its oil film (DESIGN.md §4, §8).
+"""Secondary motion of the ringless piston on its oil film (Theory, "Skirt film" and "Time
+integration").
 
 Coordinates on the skirt: θ from +Y around the piston, x′ from the piston top
 downwards. The two degrees of freedom are the Y displacements of the skirt axis at the
@@ -282,7 +283,7 @@ class PistonRun:
 
     @property
     def max_eccentricity_ratio(self) -> float:
-        """Largest |e| / C_p over the skirt (top and bottom) in the converged cycle."""
+        """Largest ``|e|`` / C_p over the skirt (top and bottom) in the converged cycle."""
         o = self.outputs
         return float(max(np.abs(o["e_top"]).max(), np.abs(o["e_bottom"]).max())
                      / self.params.clearance)
