@@ -18,7 +18,7 @@ import numpy as np
 
 from crankfilm import adapters
 from crankfilm.config import load_case
-from crankfilm.dynamics.piston import PistonState, piston_cycle
+from crankfilm.dynamics.piston_orbit import plain_march
 from crankfilm.runs import run_piston
 
 
@@ -33,15 +33,8 @@ def main() -> None:
     t_shoot = time.perf_counter() - t0
     par = adapters.piston_params(case)
     inputs = adapters.cycle_inputs(case, case.numerics.steps_per_cycle)
-    carry, prev, changes = (PistonState.at_rest(), None), None, []
     t0 = time.perf_counter()
-    for c in range(1, args.max_cycles + 1):  # noqa: B007 (c is reported)
-        carry, orbit, out = piston_cycle(par, inputs, *carry)
-        if prev is not None:
-            changes.append(float(np.abs(orbit - prev).max()))
-            if changes[-1] < 1e-6:
-                break
-        prev = orbit
+    orbit, out, changes, c = plain_march(par, inputs, args.max_cycles)
     t_march = time.perf_counter() - t0
     shot = np.stack([run.outputs["e_top"], run.outputs["e_bottom"]], -1) / par.clearance
     late = np.array(changes[-40:])

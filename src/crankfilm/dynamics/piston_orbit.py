@@ -126,3 +126,31 @@ def piston_run(par: PistonParams, inputs: CycleInputs, result: ShootingResult,
     return PistonRun(inputs.phi, ev.extra, hist, len(revs), result.converged, result.residual,
                      par, tuple(range(1, len(revs))), mult, mono,
                      tuple(o.max_multiplier for o in result.repelling), result.message)
+
+
+def plain_march(par: PistonParams, inputs: CycleInputs, max_revolutions: int,
+                tol: float = 1e-6) -> tuple[np.ndarray, dict, np.ndarray, int]:
+    """March revolutions from concentric at rest until the orbit changes by < ``tol`` C_p.
+
+    The reference the shooting solver is checked against (no acceleration at all).
+
+    Returns
+    -------
+    orbit : ndarray, shape (steps, 2)
+        The last revolution's (e_top, e_bottom) / C_p.
+    out : dict
+        The last revolution's per-step outputs.
+    changes : ndarray
+        Largest orbit change from each revolution to the next [C_p].
+    revolutions : int
+    """
+    carry, prev, changes = (PistonState.at_rest(), None), None, []
+    orbit = out = None
+    for _ in range(max_revolutions):
+        carry, orbit, out = piston_cycle(par, inputs, *carry)
+        if prev is not None:
+            changes.append(float(np.abs(orbit - prev).max()))
+            if changes[-1] < tol:
+                break
+        prev = orbit
+    return orbit, out, np.array(changes), len(changes) + 1

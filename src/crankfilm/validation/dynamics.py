@@ -164,27 +164,18 @@ def long_plain_march(grid: str = "24x12", steps: int = 180,
     """
     from crankfilm import adapters
     from crankfilm.config import load_case
-    from crankfilm.dynamics.piston import PistonState, piston_cycle
-    from crankfilm.dynamics.piston_orbit import periodic_piston, piston_run
+    from crankfilm.dynamics.piston_orbit import periodic_piston, piston_run, plain_march
 
     case = load_case(None, [f"numerics.piston_grid={grid}", f"numerics.steps_per_cycle={steps}"])
     par = adapters.piston_params(case)
     inputs = adapters.cycle_inputs(case, steps)
     res, revs = periodic_piston(par, inputs)
     run = piston_run(par, inputs, res, revs)
-    carry, prev, changes = (PistonState.at_rest(), None), None, []
-    orbit = out = None
-    for _ in range(max_revolutions):
-        carry, orbit, out = piston_cycle(par, inputs, *carry)
-        if prev is not None:
-            changes.append(float(np.abs(orbit - prev).max()))
-            if changes[-1] < 1e-6:
-                break
-        prev = orbit
+    orbit, out, changes, revolutions = plain_march(par, inputs, max_revolutions)
     shot = np.stack([run.outputs["e_top"], run.outputs["e_bottom"]], -1) / par.clearance
     late = np.array(changes[-40:])
     ratio = float(np.exp(np.polyfit(np.arange(late.size), np.log(late), 1)[0]))
-    case_name = f"baseline piston, {grid}, {steps} steps, march of {len(changes) + 1} revolutions"
+    case_name = f"baseline piston, {grid}, {steps} steps, march of {revolutions} revolutions"
     src = "plain march from concentric at rest until the orbit changes < 1e-6 C_p"
     rows = [
         Comparison("Periodic solver", case_name, "orbit (top and bottom), largest difference",
@@ -197,4 +188,4 @@ def long_plain_march(grid: str = "24x12", steps: int = 180,
                    run.max_multiplier, ratio, 0.01, "abs",
                    "late decay ratio of the march's orbit change per revolution"),
     ]
-    return MarchCheck(rows, run, len(changes) + 1, np.array(changes))
+    return MarchCheck(rows, run, revolutions, changes)
