@@ -157,7 +157,7 @@ def _dimensional_mode(si, model, cavitation, fd, g, speed_range, table, as_json)
     from crankfilm.film.bearing import cavitated_fraction, supply_flow
     from crankfilm.film.coefficients import PAIRS, film_coefficients, speed_table, write_ross_table
     from crankfilm.film.journal import JournalBearing
-    from crankfilm.film.loads import M3S_TO_CM3H
+    from crankfilm.units import to_cm3_per_h, to_mpa, to_um
 
     jb = JournalBearing(si["radius"], si["length"], si["clearance"])
     eq = steady.equilibrium(jb, si["speed"], si["viscosity"], si["load"], model, cavitation,
@@ -170,11 +170,11 @@ def _dimensional_mode(si, model, cavitation, fd, g, speed_range, table, as_json)
     out = {
         "eccentricity": eq.eccentricity,
         "attitude_deg": eq.attitude_deg,
-        "min_film_um": ld.min_film * 1e6,
-        "max_pressure_MPa": ld.max_pressure * 1e-6,
+        "min_film_um": to_um(ld.min_film),
+        "max_pressure_MPa": to_mpa(ld.max_pressure),
         "power_W": ld.power,
-        "leakage_cm3_per_h": ld.leakage * M3S_TO_CM3H,
-        "supply_cm3_per_h": supply * M3S_TO_CM3H,
+        "leakage_cm3_per_h": to_cm3_per_h(ld.leakage),
+        "supply_cm3_per_h": to_cm3_per_h(supply),
         "cavitated_fraction": cavitated_fraction(eq.film),
         "stiffness_N_per_m": co.stiffness.tolist(),
         "damping_Ns_per_m": co.damping.tolist(),

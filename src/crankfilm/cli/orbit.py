@@ -100,7 +100,7 @@ def orbit(
         typer.echo(json.dumps(out))
         return
     run = res.periodic
-    from crankfilm.film.loads import M3S_TO_CM3H
+    from crankfilm.units import M3S_TO_CM3H
 
     print_table(f"Periodic journal orbit ({model.value} model, {cavitation.value} cavitation, "
                 f"{'massless' if m == 0.0 else f'{m:g} kg'} journal)", [

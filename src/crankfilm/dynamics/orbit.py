@@ -33,6 +33,7 @@ from crankfilm.dynamics.recorder import Recorder
 from crankfilm.dynamics.step import step
 from crankfilm.errors import InputError
 from crankfilm.film.journal import Grid, JournalBearing
+from crankfilm.units import to_mpa, to_um
 
 __all__ = ["LoadTable", "OrbitResult", "solve_orbit"]
 
@@ -113,9 +114,9 @@ class OrbitResult:
         """The headline numbers: the keys of ``crankfilm orbit --json``."""
         i = int(np.argmin(self.min_film))
         return {
-            "min_film_um": float(self.min_film[i] * 1e6),
+            "min_film_um": to_um(self.min_film[i]),
             "min_film_crank_angle_deg": float(self.crank_angle_deg[i] % 360.0),
-            "max_pressure_MPa": float(self.max_pressure.max() * 1e-6),
+            "max_pressure_MPa": to_mpa(self.max_pressure.max()),
             "power_W": float(self.power.mean()),
             "max_eccentricity_ratio": float(self.eccentricity.max()),
         }

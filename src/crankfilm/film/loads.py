@@ -28,7 +28,6 @@ from crankfilm.film.journal import (
     zeta_nodes,
 )
 from crankfilm.film.reynolds import FilmSolution
-from crankfilm.units import M3S_TO_CM3H  # noqa: F401  (re-exported: 1 m³/s in cm³/h)
 
 
 @dataclass(frozen=True)
