@@ -48,3 +48,10 @@ STEPS_PER_CYCLE: int = 360
 
 #: Largest radial clearance of any film, as a fraction of its radius: C / R ≤ this [-].
 MAX_CLEARANCE_RATIO: float = 0.01
+
+#: Sliding speed below which asperity (boundary) friction is regularised,
+#: μ_b p_c tanh(u / u_s) [m/s]: small beside the piston's mean speed (a few m/s), so the
+#: friction reverses within about a degree of crank angle at the dead centres.
+BOUNDARY_SLIP_SPEED: float = 0.01
+#: Peklenik numbers γ the Patir–Cheng flow-factor tables cover [-].
+PATTERN_RATIO_RANGE: tuple[float, float] = (1.0 / 9.0, 9.0)
