@@ -189,7 +189,7 @@ def test_factor_derivatives_match_finite_differences(gamma):
 def test_mean_gap_is_the_expected_open_gap():
     # h_T = E[max(h - δ, 0)] for Gaussian heights δ of r.m.s. σ (here σ = 1).
     for H in (0.0, 0.7, 2.0, 4.0):
-        want, _ = integrate.quad(lambda d: (H - d) * math.exp(-0.5 * d * d), -np.inf, H)
+        want, _ = integrate.quad(lambda d, H=H: (H - d) * math.exp(-0.5 * d * d), -np.inf, H)
         assert mean_gap(np.array([H]))[0][0] == pytest.approx(want / math.sqrt(2 * math.pi),
                                                               rel=1e-10)
 
