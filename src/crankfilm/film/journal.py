@@ -17,6 +17,7 @@ import numpy as np
 from crankfilm.constants import BEARING_GRID, MAX_CLEARANCE_RATIO
 from crankfilm.errors import ContactError, InputError
 from crankfilm.film.reynolds import FilmProblem
+from crankfilm.film.rough.surface import Roughness
 
 #: Names of the journal velocity components, in the order of the unit-velocity fields.
 VELOCITIES = ("dx", "dy", "dalpha", "dbeta")
@@ -34,11 +35,15 @@ class JournalBearing:
         Bearing length L [m].
     clearance : float
         Radial clearance C [m].
+    surface : Roughness or None
+        The journal and bushing surfaces (asperity contact, rough-film flow, boundary
+        friction); None: smooth surfaces, the smooth film exactly.
     """
 
     radius: float
     length: float
     clearance: float
+    surface: Roughness | None = None
 
     def __post_init__(self) -> None:
         for name in ("radius", "length", "clearance"):

@@ -31,6 +31,8 @@ from crankfilm.film import jfo, reynolds, skirt_jfo
 from crankfilm.film.jfo import JFOTerms
 from crankfilm.film.journal import Grid
 from crankfilm.film.reynolds import FilmProblem, FilmSolution
+from crankfilm.film.rough.profile import SkirtProfile
+from crankfilm.film.rough.surface import Roughness
 
 
 @dataclass(frozen=True)
@@ -59,6 +61,11 @@ class PistonParams:
     wall_film : float or None
         Oil layer left on the bore wall that feeds the skirt film under ``"jfo"`` [m];
         None: fully flooded.
+    surface : Roughness or None
+        The skirt and bore surfaces (asperity contact, rough-film flow, boundary
+        friction); None: smooth surfaces, the smooth film exactly.
+    profile : SkirtProfile or None
+        Barrel, taper and ovality of the skirt; None: the straight cylinder.
     """
 
     radius: float
@@ -74,6 +81,8 @@ class PistonParams:
     cavitation: str = "reynolds"
     collapse_fraction: float = COLLAPSE_FRACTION
     wall_film: float | None = None
+    surface: Roughness | None = None
+    profile: SkirtProfile | None = None
 
     def __post_init__(self) -> None:
         if self.cavitation not in CAVITATION_MODELS:
