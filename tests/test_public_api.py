@@ -46,3 +46,13 @@ def test_a_steady_bearing_through_the_api_carries_its_load():
     film = crankfilm.solve_bearing(bearing, crankfilm.Grid(), eq.film_state,
                                    2 * math.pi * 3570 / 60, 5e-3, feed="hmax")
     assert math.isclose(math.hypot(*film.loads.force), 800.0, rel_tol=1e-6)
+
+
+def test_asperity_contact_from_a_notebook():
+    # Greenwood–Tripp on the nominal area: K'E' F_5/2(H), F_5/2(1) = 0.0805623.
+    surface = crankfilm.Roughness(sigma=0.3e-6, density_radius=0.04, asperity_ratio=1e-3,
+                                  modulus=crankfilm.composite_modulus(110e9, 0.26, 110e9, 0.26))
+    p_c, dp_dh = crankfilm.asperity_pressure([0.3e-6], surface)
+    assert math.isclose(p_c[0], surface.contact_scale * 0.0805623, rel_tol=1e-6)
+    assert dp_dh[0] < 0.0
+    assert 0.0 < crankfilm.contact_area_ratio([0.3e-6], surface)[0] < 1.0

@@ -38,6 +38,12 @@ _API = {
     "Grid": "crankfilm.film.journal",
     "load_sweep": "crankfilm.studies.sweeps",
     "run_sweep": "crankfilm.studies.sweeps",
+    "Roughness": "crankfilm.film.rough",
+    "SkirtProfile": "crankfilm.film.rough",
+    "asperity_pressure": "crankfilm.film.rough",
+    "contact_area_ratio": "crankfilm.film.rough",
+    "composite_modulus": "crankfilm.film.rough",
+    "flow_factors": "crankfilm.film.rough",
 }
 
 __all__ = [
@@ -46,9 +52,15 @@ __all__ = [
     "JournalBearing",
     "JournalState",
     "LoadTable",
+    "Roughness",
     "Simulation",
+    "SkirtProfile",
     "__version__",
+    "asperity_pressure",
+    "composite_modulus",
+    "contact_area_ratio",
     "equilibrium",
+    "flow_factors",
     "load_case",
     "load_sweep",
     "run_piston",
@@ -63,6 +75,14 @@ if TYPE_CHECKING:
     from crankfilm.dynamics.orbit import LoadTable, solve_orbit
     from crankfilm.film.bearing import solve_bearing
     from crankfilm.film.journal import Grid, JournalBearing, JournalState
+    from crankfilm.film.rough import (
+        Roughness,
+        SkirtProfile,
+        asperity_pressure,
+        composite_modulus,
+        contact_area_ratio,
+        flow_factors,
+    )
     from crankfilm.film.steady import equilibrium
     from crankfilm.runs import Simulation, run_piston, simulate
     from crankfilm.studies.sweeps import load_sweep, run_sweep

@@ -11,6 +11,7 @@ them with their own film thickness.
 
 from __future__ import annotations
 
+from crankfilm.film.rough import flow_factors
 from crankfilm.film.rough.asperity import (
     asperity_pressure,
     boundary_shear,
@@ -34,6 +35,7 @@ __all__ = [
     "boundary_shear",
     "composite_modulus",
     "contact_area_ratio",
+    "flow_factors",
     "gt_integral",
     "gt_integrals",
     "mean_gap",
