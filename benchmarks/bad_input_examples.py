@@ -89,6 +89,20 @@ def case_field_examples() -> list[Example]:
     for k, values in numerics.items():
         ex += [Example("case field (--set)", ["case", "show", "--set", f"numerics.{k}={v}"],
                        (f"numerics.{k}",)) for v in values]
+    # the dimensionless fields of the rough surfaces (the dimensional ones are above)
+    surfaces = {
+        "asperity_density_radius": ["0", "-0.04", "2", "nan", "0.04 um", "1e400"],
+        "asperity_ratio": ["0", "1", "0.5", "inf", "0.001 m"],
+        "pattern_ratio": ["0", "0.1", "10", "-1", "1/9", "nan"],
+        "skirt_poisson_ratio": ["0.5", "-0.1", "1", "0.3 GPa"],
+        "boundary_friction": ["1", "-0.1", "2", "inf", "0.1 N"],
+    }
+    for k, values in surfaces.items():
+        for section in ("piston", "main_bearing"):
+            name = k.replace("skirt", "journal") if section != "piston" else k
+            ex += [Example("case field (--set)", ["case", "show", "--set",
+                                                  f"{section}.{name}={v}"],
+                           (f"{section}.{name}",)) for v in values]
     cross = {"piston.skirt_length=200 mm": "piston.skirt_length",
              "piston.clearance=0.5 mm": "piston.clearance",
              "main_bearing.clearance=0.2 mm": "main_bearing.clearance",
@@ -99,7 +113,11 @@ def case_field_examples() -> list[Example]:
              "piston.com_below_top=25 mm": "piston.com_below_top",
              "gas.polytropic_exponent=nan": "gas.polytropic_exponent",
              "gas.clearance_volume_ratio=inf": "gas.clearance_volume_ratio",
-             "gas.model=table": "gas.table"}
+             "gas.model=table": "gas.table",
+             "piston.roughness=4 um": "piston.roughness",
+             "piston.crown_height=30 um": "piston.crown_height",
+             "piston.taper=-30 um": "piston.taper", "piston.ovality=0.1 mm": "piston.ovality",
+             "piston.crown_position=25 mm": "piston.crown_position"}
     ex += [Example("case rule (--set)", ["case", "show", "--set", s], (f,))
            for s, f in cross.items()]
     return ex

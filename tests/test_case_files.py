@@ -63,7 +63,9 @@ def test_baseline_holds_the_values_of_baseline_md():
 def test_every_baseline_value_says_paper_or_representative():
     physical = baseline_text().split("[numerics]")[0]
     values = [ln for ln in physical.splitlines() if re.match(r"^(?!name =)[a-z_]+ = ", ln)]
-    assert len(values) == 50  # every physical field, names of eccentric masses aside
+    # every physical field, names of eccentric masses aside: 50, and the rough surfaces
+    # and skirt profile (12 on the piston, 9 in each bearing)
+    assert len(values) == 80
     unsourced = [ln for ln in values if not re.search(r"#.*\b(paper|representative)\b", ln)]
     assert unsourced == []
 

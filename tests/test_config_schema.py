@@ -50,7 +50,9 @@ def test_sources_are_those_the_baseline_file_states():
             section = m.group(1)
         elif (m := re.match(r"^([a-z_]+) = .*#\s*(paper|representative)\b", line)) and section:
             stated.append(((section, m.group(1)), m.group(2)))
-    assert len(stated) == 50  # every physical field of the baseline, names aside
+    # every physical field of the baseline, names aside: 50, and the rough surfaces and
+    # skirt profile (12 on the piston, 9 in each bearing; the optional ones left out)
+    assert len(stated) == 80
     sources = {(r["section"], r["field"]): r["source"] for r in field_table()}
     assert [(k, sources[k]) for k, _ in stated] == stated
     assert {k for k, v in stated if v == "paper"} == {

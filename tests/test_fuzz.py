@@ -98,6 +98,11 @@ def _assert_case_sound(case) -> None:
     for g in (n.piston_grid, n.bearing_grid):
         assert g[0] % 2 == 0 and g[0] >= 8 and g[1] >= 4
     assert case.piston.skirt_length <= case.piston.bore_length
+    for film in (case.piston, case.main_bearing, case.sub_bearing):
+        assert 0.0 <= film.roughness < film.clearance
+    p = case.piston
+    assert p.crown_position is None or 0.0 <= p.crown_position <= p.skirt_length
+    assert max(p.crown_height, abs(p.taper), p.ovality) <= 5.0 * p.clearance * (1 + 1e-12)
 
 
 # --------------------------------------------------------------------------------------
@@ -260,9 +265,10 @@ def test_fuzz_load_tables(tmp_path, header, rows, sorted_angles):
 
 SWEEP_FIELDS = ["piston.clearance", "oil.viscosity", "numerics.piston_grid", "rod.length",
                 "eccentric_masses.balancer.angle", "numerics.bearing_model", "piston.nope",
-                "nope.x", "piston.skirt_length"]
+                "nope.x", "piston.skirt_length", "piston.roughness"]
 VALUES = st.one_of(QUANTITY, st.integers(-5, 400), st.floats(),
-                   st.sampled_from(["4 um", "5 mPa*s", "24x8", "36 mm", "180 deg", "200 mm"]))
+                   st.sampled_from(["4 um", "5 mPa*s", "24x8", "36 mm", "180 deg", "200 mm",
+                                    "0.3 um", "0 um"]))
 
 
 @settings(FUZZ, max_examples=80)

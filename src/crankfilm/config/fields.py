@@ -134,12 +134,19 @@ def quantity(unit: str, show: str, rng: tuple[float, float], doc: str, source: s
 
 
 def number(rng: tuple[float, float], doc: str, source: str, *, open_lo: bool = False,
-           open_hi: bool = False, default: Any = _MISSING):
-    """A dimensionless number within ``rng`` (ends open or closed)."""
+           open_hi: bool = False, default: Any = _MISSING, span: str = ""):
+    """A dimensionless number within ``rng`` (ends open or closed).
+
+    ``span`` words the range where ``rng`` reads badly as decimals (``"[1/9, 9]"``); the
+    closed ends then take a relative margin of 1e-9, so that a value written to ten
+    digits (``0.1111111111``) is inside.
+    """
     lo, hi = rng
+    if span:
+        lo, hi = (lo if open_lo else lo - 1e-9 * abs(lo)), (hi if open_hi else hi + 1e-9 * abs(hi))
     bounds = {"gt" if open_lo else "ge": lo, "lt" if open_hi else "le": hi}
     ann = Annotated[float, BeforeValidator(partial(_to_si, unit="")), Field(**bounds)]
-    span = f"{'(' if open_lo else '['}{lo:g}, {hi:g}{')' if open_hi else ']'}"
+    span = span or f"{'(' if open_lo else '['}{lo:g}, {hi:g}{')' if open_hi else ']'}"
     return _field("quantity", doc, source, ann, default, span=span)
 
 

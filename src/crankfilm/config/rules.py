@@ -1,4 +1,5 @@
-"""The rules that tie case fields together: geometry, clearances, the shaft, sizes, the gas.
+"""The rules that tie case fields together: geometry, clearances, surfaces, the shaft, sizes,
+the gas.
 
 Each rule is a validator ``rule(c: Checker) -> None`` over the SI values of the fields
 that passed their own checks (:class:`Checker`): it reads them with :meth:`Checker.get`
@@ -21,7 +22,8 @@ from crankfilm.constants import MAX_CLEARANCE_RATIO
 from crankfilm.errors import InputError
 from crankfilm.mechanism.kinematics import stroke
 
-__all__ = ["RULES", "Checker", "check", "clearance_problem", "feed_kind"]
+__all__ = ["FILMS", "MAX_PROFILE_RATIO", "RULES", "Checker", "check", "clearance_problem",
+           "feed_kind"]
 
 
 @dataclass
@@ -111,6 +113,37 @@ def clearances(c: Checker) -> None:
     for b in ("main_bearing", "sub_bearing"):
         if (v := c.get(f"{b}.clearance", f"{b}.radius")) and (why := clearance_problem(*v)):
             c.blame(f"{b}.clearance", v[0], why)
+
+
+#: Largest skirt profile (crown height, |taper|, ovality) in clearances [-]: a profile
+#: several clearances deep leaves a film only near the crown (a typo, or a unit mistake).
+MAX_PROFILE_RATIO = 5.0
+#: The films whose surfaces a case describes.
+FILMS = ("piston", "main_bearing", "sub_bearing")
+
+
+def _um(x: float) -> str:
+    return f"{x * 1e6:.4g} um"
+
+
+def surfaces(c: Checker) -> None:
+    """Each film's roughness is below its clearance; the skirt profile is a few clearances
+    deep at most, and its crown lies on the skirt."""
+    for film in FILMS:
+        if (v := c.get(f"{film}.roughness", f"{film}.clearance")) and v[0] >= v[1]:
+            c.blame(f"{film}.roughness", v[0], f"must be below the clearance: {film}.clearance "
+                    f"= {_um(v[1])} (at σ >= C the surfaces touch all round even when centred)")
+    if v := c.get("piston.clearance"):
+        most = MAX_PROFILE_RATIO * v[0]
+        for name in ("crown_height", "taper", "ovality"):
+            # a relative margin: the bound in other units may be off in the last bit
+            if (w := c.get(f"piston.{name}")) and abs(w[0]) > most * (1.0 + 1e-12):
+                size = "|taper|" if name == "taper" else name.replace("_", " ")
+                c.blame(f"piston.{name}", w[0], f"too deep: {size} must be at most "
+                        f"{MAX_PROFILE_RATIO:g} x piston.clearance = {_um(most)}")
+    if (v := c.get("piston.crown_position", "piston.skirt_length")) and v[0] > v[1]:
+        c.blame("piston.crown_position", v[0],
+                f"must lie on the skirt, within skirt_length = {_mm(v[1])}")
 
 
 def parts_in_place(c: Checker) -> None:
@@ -309,8 +342,9 @@ def mass_names(c: Checker) -> None:
 
 
 #: Every rule, in the order its problems are listed.
-RULES: tuple[Callable[[Checker], None], ...] = (slider_crank, clearances, parts_in_place,
-                                                 shaft, sizes, gas, feeds, mass_names)
+RULES: tuple[Callable[[Checker], None], ...] = (slider_crank, clearances, surfaces,
+                                                 parts_in_place, shaft, sizes, gas, feeds,
+                                                 mass_names)
 
 
 def check(values: Mapping[str, Any], bad: set[str], shown: Mapping[str, str]

@@ -39,6 +39,7 @@ from crankfilm.constants import (
     COLLAPSE_FRACTION,
     FEEDS,
     GAS_MODELS,
+    PATTERN_RATIO_RANGE,
     PISTON_GRID,
     STEPS_PER_CYCLE,
 )
@@ -55,6 +56,58 @@ __all__ = ["CASE", "FEED_CHOICES", "SECTIONS", "Bearing", "Case", "Crank", "Cran
 FEED_CHOICES: tuple[str, ...] = ("auto", *FEEDS)
 
 P, R = "paper", "representative"
+
+
+# --------------------------------------------------------------------------------------
+# the fields of a film's rough surfaces (piston and bearings; Theory, "Mixed lubrication").
+# Each call makes a new dataclass field. The defaults are representative of a small hermetic
+# compressor; the case-file reference ("Rough surfaces and skirt profile") gives their sources.
+
+
+def _roughness(pair: str) -> Any:
+    """σ [m] of the surface pair ``pair``; 0 switches contact and rough flow off."""
+    return quantity("m", "um", (0, 5), f"composite r.m.s. roughness σ of {pair}; 0: smooth", R,
+                    positive=False, default=0.3e-6)
+
+
+def _density_radius() -> Any:
+    """σβη [-] (Greenwood–Tripp)."""
+    return number((1e-3, 0.5), "σβη: asperity density η × summit radius β × σ", R, default=0.04)
+
+
+def _asperity_ratio() -> Any:
+    """σ/β [-] (Greenwood–Tripp)."""
+    return number((1e-5, 0.1), "σ/β: roughness over asperity summit radius", R, default=1e-3)
+
+
+def _pattern_ratio() -> Any:
+    """Peklenik γ [-] within the Patir–Cheng tables."""
+    return number(PATTERN_RATIO_RANGE, "Peklenik number γ of the roughness; 1: isotropic", R,
+                  default=1.0, span="[1/9, 9]")
+
+
+def _modulus(surface: str, default: float) -> Any:
+    """Young's modulus [Pa] of one surface."""
+    return quantity("Pa", "GPa", (1, 1000), f"Young's modulus of the {surface}", R,
+                    default=default)
+
+
+def _poisson(surface: str, default: float) -> Any:
+    """Poisson ratio [-] of one surface."""
+    return number((0.0, 0.5), f"Poisson ratio of the {surface}", R, open_hi=True,
+                  default=default)
+
+
+def _composite_modulus() -> Any:
+    """E′ [Pa], optional: None (absent) computes it from the moduli and Poisson ratios."""
+    return quantity("Pa", "GPa", (1, 1000), "composite modulus E′ of the contact; default "
+                    "from the moduli", R, default=None, unset="from the moduli")
+
+
+def _boundary_friction() -> Any:
+    """μ_b [-] of the asperity contacts."""
+    return number((0.0, 1.0), "boundary friction coefficient μ_b of the asperities", R,
+                  open_hi=True, default=0.1)
 
 
 @section
@@ -118,6 +171,29 @@ class Piston:
     wall_oil_film: float | None = quantity(
         "m", "um", (0.001, 5000), "oil layer on the bore wall (jfo skirt); default flooded", R,
         default=None, unset="flooded")
+    roughness: float = _roughness("skirt and bore")
+    asperity_density_radius: float = _density_radius()
+    asperity_ratio: float = _asperity_ratio()
+    pattern_ratio: float = _pattern_ratio()
+    skirt_modulus: float = _modulus("skirt E_1", 110e9)
+    skirt_poisson_ratio: float = _poisson("skirt ν_1", 0.26)
+    bore_modulus: float = _modulus("bore E_2", 110e9)
+    bore_poisson_ratio: float = _poisson("bore ν_2", 0.26)
+    #: Optional: None (or absent from the file) means E′ from the moduli.
+    composite_modulus: float | None = _composite_modulus()
+    boundary_friction: float = _boundary_friction()
+    crown_height: float = quantity("m", "um", (0, 1000), "barrel: radius drop δ_c from the "
+                                   "crown to the farther skirt end", R,
+                                   positive=False, default=0.0)
+    #: Optional: None (or absent from the file) means the middle of the skirt.
+    crown_position: float | None = quantity(
+        "m", "mm", (0, 500), "barrel: crown x_c below the top; default mid-skirt", R,
+        positive=False, default=None, unset="mid-skirt")
+    taper: float = quantity("m", "um", (-1000, 1000), "taper δ_t: clearance added at the "
+                            "skirt bottom (signed)", R,
+                            positive=False, default=0.0)
+    ovality: float = quantity("m", "um", (0, 1000), "ovality δ_o: clearance added at the "
+                              "pin bosses", R, positive=False, default=0.0)
 
     @property
     def radius(self) -> float:
@@ -183,6 +259,17 @@ class Bearing:
     supply_pressure: float = quantity("Pa", "MPa", (0, 50),
                                       "oil supply pressure, gauge (above the crankcase)", R,
                                       positive=False, default=0.0)
+    roughness: float = _roughness("journal and bushing")
+    asperity_density_radius: float = _density_radius()
+    asperity_ratio: float = _asperity_ratio()
+    pattern_ratio: float = _pattern_ratio()
+    journal_modulus: float = _modulus("journal E_1", 170e9)
+    journal_poisson_ratio: float = _poisson("journal ν_1", 0.28)
+    bushing_modulus: float = _modulus("bushing E_2", 110e9)
+    bushing_poisson_ratio: float = _poisson("bushing ν_2", 0.26)
+    #: Optional: None (or absent from the file) means E′ from the moduli.
+    composite_modulus: float | None = _composite_modulus()
+    boundary_friction: float = _boundary_friction()
 
 
 @section

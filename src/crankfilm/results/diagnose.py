@@ -26,12 +26,12 @@ def _bearing_hint(case, exc) -> str:
     import numpy as np
 
     from crankfilm.film.bearing import solve_bearing
-    from crankfilm.film.journal import Grid, JournalBearing, JournalState
+    from crankfilm.film.journal import Grid, JournalState
 
     name = "sub_bearing" if "sub" in str(getattr(exc, "bearing", "")) else "main_bearing"
     b = getattr(case, name)
     n = case.numerics
-    jb = JournalBearing(b.radius, b.length, b.clearance)
+    jb = adapters.journal_bearing(b)  # the case's bearing, its surfaces included
     eps = 1.0 - n.collapse_fraction
     try:
         film = solve_bearing(jb, Grid(*n.bearing_grid), JournalState(x=eps * b.clearance),
