@@ -336,3 +336,26 @@ def test_surface_defaults_are_finite_and_in_the_physics_ranges():
     s = adapters.piston_surface(BASE)
     assert s.active and math.isfinite(s.contact_scale) and s.contact_scale > 0.0
     assert PATTERN_RATIO_RANGE[0] <= s.pattern_ratio <= PATTERN_RATIO_RANGE[1]
+
+
+def test_collapse_hint_solves_the_case_bearing_with_its_surfaces(monkeypatch):
+    import crankfilm.film.bearing as film_bearing
+    from crankfilm.errors import SolverError
+    from crankfilm.results.diagnose import explain
+
+    solved = []
+    solve = film_bearing.solve_bearing
+
+    def recording(bearing, *args, **kwargs):
+        solved.append(bearing)
+        return solve(bearing, *args, **kwargs)
+
+    monkeypatch.setattr(film_bearing, "solve_bearing", recording)
+    case = load_case(None, ["numerics.bearing_grid=24x8", "sub_bearing.roughness=0.4 um"])
+    exc = SolverError("sub bearing film collapse at crank angle 10 deg")
+    exc.bearing = "sub bearing"
+    text = str(explain(case, exc))
+    assert "the load on the sub bearing exceeds its film's capacity" in text
+    assert "carries at most about" in text  # the steady solve on the case's bearing ran
+    assert solved == [adapters.journal_bearing(case.sub_bearing)]
+    assert solved[0].surface.sigma == pytest.approx(0.4e-6, rel=1e-12)

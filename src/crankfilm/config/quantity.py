@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import math
 import re
+from functools import lru_cache
 from typing import Any
 
 from crankfilm.errors import InputError
@@ -74,17 +75,27 @@ def _split(text: str, field: str) -> tuple[float, str]:
     return number, m.group(2) or ""
 
 
-def _unit(ureg, unit_text: str, text: str, field: str):
+@lru_cache(maxsize=512)
+def _parse_units(unit_text: str):
+    """pint's unit of ``unit_text``, cached: parsing units is most of the time validating a
+    case takes (a case has some eighty fields, and a sweep validates hundreds of cases).
+    A text that fails raises each time (exceptions are not cached)."""
+    from crankfilm.units import registry
+
+    return registry().parse_units(unit_text)
+
+
+def _unit(unit_text: str, text: str, field: str):
     import pint
 
     for name in _NAMES.findall(unit_text):
         try:
-            ureg.parse_units(name)
+            _parse_units(name)
         except (pint.errors.PintError, AttributeError, ValueError, TypeError):
             raise InputError(field, _shown(text), f"not a quantity: unknown unit {name!r}"
                              ) from None
     try:
-        return ureg.parse_units(unit_text.replace("^", "**"))
+        return _parse_units(unit_text.replace("^", "**"))
     except (pint.errors.PintError, AttributeError, ValueError, TypeError, SyntaxError) as exc:
         raise InputError(field, _shown(text), f"not a quantity ({type(exc).__name__})"
                          ) from None
@@ -120,7 +131,7 @@ def parse_quantity(text: Any, unit: str, field: str) -> float:
     from crankfilm.units import registry
 
     ureg = registry()
-    target = ureg.parse_units(unit or "dimensionless")
+    target = _parse_units(unit or "dimensionless")
     angular = "rad" in unit
     need = f"needs a unit convertible to {target:~P}" if not target.dimensionless else ""
     if isinstance(text, bool) or not isinstance(text, str | int | float):
@@ -143,7 +154,7 @@ def parse_quantity(text: Any, unit: str, field: str) -> float:
         if not target.dimensionless:
             raise InputError(field, _shown(text), need)
         return number
-    u = _unit(ureg, unit_text, text, field)
+    u = _unit(unit_text, text, field)
     try:
         q = ureg.Quantity(number, u)
         if q.dimensionless and not target.dimensionless:
