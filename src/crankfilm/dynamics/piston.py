@@ -126,7 +126,11 @@ def step_piston(par: PistonParams, state: PistonState, k: int, inputs: CycleInpu
         except SolverError as exc:
             if mode == modes[-1]:
                 raise exc from None
-    if film.min_film <= par.collapse_fraction * par.clearance:
+    if film.contact is not None:
+        if film.min_film <= 0.0:
+            raise SolverError(f"{where}: rough skirt pressed through the bore, h_min/sigma = "
+                              f"{film.contact.min_parameter:.3f}")
+    elif film.min_film <= par.collapse_fraction * par.clearance:
         raise SolverError(f"{where}: piston film collapse, h_min = {film.min_film * 1e6:.3f} um")
     S = inputs.S0[k] + film.friction * inputs.dS[k]
     return PistonState(q, v, v - state.v), PistonStep(film, T, S, it)
@@ -197,7 +201,9 @@ def cycle_inputs(mech: Mechanism, pressure: CylinderPressure, skirt_length: floa
 #: Names of the per-step outputs collected over a cycle.
 OUTPUTS = ("e_top", "e_pin", "e_boundary", "e_bottom", "e_t_dot", "e_b_dot", "min_film",
            "min_film_at", "friction", "power", "q_top", "q_bottom", "force", "moment",
-           "max_pressure", "T_x", "T_y", "S_x", "S_y", "l_p", "v_p", "p_top")
+           "max_pressure", "T_x", "T_y", "S_x", "S_y", "l_p", "v_p", "p_top",
+           "contact_force", "contact_moment", "boundary_friction", "boundary_power",
+           "min_film_parameter")
 
 
 @dataclass(frozen=True)
@@ -272,6 +278,29 @@ class PistonRun:
         """Smallest film over the converged cycle [m]."""
         return float(np.min(self.outputs["min_film"]))
 
+    @property
+    def contact_power(self) -> float:
+        """Cycle-mean boundary (asperity) friction power [W], part of :attr:`power`."""
+        return float(np.mean(self.outputs["boundary_power"]))
+
+    @property
+    def max_contact_force(self) -> float:
+        """Largest lateral asperity force over the cycle, ``max |contact_force|`` [N]."""
+        return float(np.abs(self.outputs["contact_force"]).max())
+
+    @property
+    def contact_fraction(self) -> float:
+        """Share of the steps whose asperity force exceeds 1 % of the lateral load,
+        ``|F_c| > 0.01 (|F_h| + |F_c|)`` [-]."""
+        fc, fh = np.abs(self.outputs["contact_force"]), np.abs(self.outputs["force"])
+        return float(np.mean(fc > 0.01 * (fh + fc)))
+
+    @property
+    def min_film_parameter(self) -> float | None:
+        """Smallest h/σ over the cycle [-]; None for smooth surfaces."""
+        h = self.outputs["min_film_parameter"]
+        return None if np.isnan(h).all() else float(np.nanmin(h))
+
 
 def piston_cycle(par: PistonParams, inputs: CycleInputs, state: PistonState,
                  warm: FilmSolution | None = None, tangent: bool = False,
@@ -343,12 +372,18 @@ def step_outputs(k: int, par: PistonParams, inputs: CycleInputs, state: PistonSt
     e = eccentricity_at(state.q, np.array([0.0, par.pin, lp, par.skirt_length]),
                         par.skirt_length)
     f = st.film
+    c = f.contact
+    rough = ((0.0, 0.0, 0.0, 0.0, np.nan) if c is None else
+             (c.force, c.moment, c.friction, -c.friction * inputs.v_p[k], c.min_parameter))
     vals = (e[0], e[1], e[2], e[3], state.v[0], state.v[1], f.min_film, f.min_film_at,
             f.friction, -f.friction * inputs.v_p[k], f.q_top, f.q_bottom, f.force,
             f.moment, f.max_pressure, st.T[0], st.T[1], st.S[0], st.S[1], lp,
-            inputs.v_p[k], inputs.p_top[k])
-    return {**dict(zip(OUTPUTS, (float(v) for v in vals), strict=True)),
-            "cavitated_share": f.cavitated_share}
+            inputs.v_p[k], inputs.p_top[k], *rough)
+    out = {**dict(zip(OUTPUTS, (float(v) for v in vals), strict=True)),
+           "cavitated_share": f.cavitated_share}
+    if c is not None:
+        out["contact_pressure"] = f.geometry.rough.p_c
+    return out
 
 
 def piston_vector(par: PistonParams, st: PistonState) -> np.ndarray:

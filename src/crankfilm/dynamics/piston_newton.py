@@ -10,7 +10,8 @@ from __future__ import annotations
 import numpy as np
 
 from crankfilm.errors import SolverError
-from crankfilm.film.skirt import eccentricity_at, skirt_film
+from crankfilm.film.rough.surface import is_rough
+from crankfilm.film.skirt import Penetration, eccentricity_at, skirt_film
 from crankfilm.film.skirt_tangent import step_derivatives
 
 __all__ = ["newton", "trust_newton"]
@@ -36,14 +37,17 @@ def newton(par, state, k, inputs, dt, warm, v, newton_tol, max_newton, mode, whe
         while film is None:
             back += 1
             if back > 30:
-                raise SolverError(f"{where}: piston film collapse (no admissible position "
-                                  f"found, |e| -> C_p)")
+                raise SolverError(_no_admissible(par, where))
             v = 0.5 * (v + v_prev)
             q = state.q + dt * v
             film = _film_or_none(par, q, v, inputs, k, warm, where, dt, start)
         warm = film.solution
         T = inputs.T0[k] + film.friction * inputs.dT[k]
-        G = np.array([film.force + T[1], film.moment + lever * T[1]])
+        if film.contact is None:
+            G = np.array([film.force + T[1], film.moment + lever * T[1]])
+        else:
+            F, Mo = film.lateral
+            G = np.array([F + T[1], Mo + lever * T[1]])
         r = M @ (v - state.v) / dt - G
         # Relative to the loads in play (the pin force), so a nearly unloaded piston at
         # rest converges too.
@@ -56,7 +60,11 @@ def newton(par, state, k, inputs, dt, warm, v, newton_tol, max_newton, mode, whe
             lam *= 0.5  # Armijo on |r| in velocity units
             v = base[1] + lam * base[2]
             continue
-        dv = -np.linalg.solve(M / dt - film.jacobian, r)
+        if film.contact is None:
+            dv = -np.linalg.solve(M / dt - film.jacobian, r)
+        else:  # the asperities' stiffness is large and local: it belongs in the matrix
+            dv = -np.linalg.solve(M / dt - film.jacobian - dt * _contact_stiffness(
+                par, film, inputs, k), r)
         base, lam, v_prev = (merit, v, dv), 1.0, v
         v = v + dv
     raise SolverError(f"{where}: Newton on the piston velocities did not converge "
@@ -74,7 +82,8 @@ def trust_newton(par, state, k, inputs, dt, warm, v, newton_tol, max_newton, mod
         if film is None:
             return None
         T = inputs.T0[k] + film.friction * inputs.dT[k]
-        G = np.array([film.force + T[1], film.moment + lever * T[1]])
+        F, Mo = film.lateral
+        G = np.array([F + T[1], Mo + lever * T[1]])
         r = M @ (v - state.v) / dt - G
         scale = np.abs(G).max() + np.abs(T).max() + np.abs(M @ (v - state.v) / dt).max()
         return film, T, r, np.abs(r).max() <= newton_tol * scale
@@ -84,8 +93,7 @@ def trust_newton(par, state, k, inputs, dt, warm, v, newton_tol, max_newton, mod
         v = np.zeros(2)  # standing still is admissible, unless the start is not
         cur = evaluate(v, warm)
     if cur is None:
-        raise SolverError(f"{where}: piston film collapse (no admissible position found, "
-                          "|e| -> C_p)")
+        raise SolverError(_no_admissible(par, where))
     radius = 0.05 * par.clearance / dt
     for it in range(1, 3 * max_newton + 1):
         film, T, r, done = cur
@@ -130,8 +138,27 @@ def _newton_matrix(par, film, inputs, k, dt):
     return par.mass_matrix / dt - g_v - dt * g_q
 
 
+def _contact_stiffness(par, film, inputs, k):
+    """∂G/∂q of the asperities (lateral loads and boundary friction via the pin force)."""
+    arm = inputs.dT[k][1] * np.array([1.0, par.pin - par.com])
+    return film.contact.stiffness + np.outer(arm, film.contact.friction_q)
+
+
+def _no_admissible(par, where):
+    if is_rough(par.surface):
+        return (f"{where}: rough skirt pressed through the bore (no Newton trial with "
+                f"h > 0 found, h/sigma -> 0)")
+    return f"{where}: piston film collapse (no admissible position found, |e| -> C_p)"
+
+
 def _film_or_none(par, q, v, inputs, k, warm, where, dt, start):
     lp = inputs.l_p[k]
+    if is_rough(par.surface):  # the asperities push back: only h <= 0 is cut back
+        try:
+            return skirt_film(par, q, v, inputs.v_p[k], lp, inputs.p_top[k], warm, where,
+                              dt=dt, start=start)
+        except Penetration:
+            return None
     e = np.abs(eccentricity_at(q, np.array([0.0, lp]), par.skirt_length))
     if e.max() >= (1.0 - par.collapse_fraction) * par.clearance:
         return None

@@ -21,18 +21,26 @@ from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass
-from functools import lru_cache
 
 import numpy as np
 
 from crankfilm.constants import CAVITATION_MODELS, COLLAPSE_FRACTION
 from crankfilm.errors import InputError, SolverError
-from crankfilm.film import jfo, reynolds, skirt_jfo
+from crankfilm.film import jfo, reynolds, skirt_jfo, skirt_rough
 from crankfilm.film.jfo import JFOTerms
 from crankfilm.film.journal import Grid
 from crankfilm.film.reynolds import FilmProblem, FilmSolution
 from crankfilm.film.rough.profile import SkirtProfile
 from crankfilm.film.rough.surface import Roughness
+from crankfilm.film.skirt_geometry import (
+    _field_integrals,
+    _Geometry,
+    _geometry,
+    _weights,
+    eccentricity_at,  # noqa: F401 (re-exported: crankfilm.dynamics.piston)
+    shear_through_gap,
+)
+from crankfilm.film.skirt_rough import ContactLoads
 
 
 @dataclass(frozen=True)
@@ -106,20 +114,6 @@ class PistonParams:
 
 
 @dataclass(frozen=True)
-class _Geometry:
-    """Film thickness at nodes and faces of one skirt position, and its q-derivatives."""
-
-    x: np.ndarray
-    dx: float
-    h: np.ndarray
-    h_tf: np.ndarray
-    h_af: np.ndarray
-    shape_n: np.ndarray  # ∂h/∂(e_t, e_b) at the nodes, (2, n_t, n_x)
-    shape_tf: np.ndarray
-    shape_af: np.ndarray
-
-
-@dataclass(frozen=True)
 class PistonFilm:
     """Film of the skirt at one instant and its loads on the piston.
 
@@ -158,6 +152,12 @@ class PistonFilm:
     start_stiffness, friction_q0 : ndarray or None
         Under jfo (a time step), ∂(F_h, M_h + M_f)/∂q_n and ∂F_f,X/∂q_n at fixed end
         velocity [N/m, N] (only when asked for; see :func:`with_stiffness`).
+    contact : ContactLoads or None
+        Rough surfaces: the asperities' force, moment and boundary friction and their
+        position derivatives (:mod:`crankfilm.film.skirt_rough`); None when smooth.
+        ``friction`` is then the total (viscous + boundary), ``force`` and ``moment``
+        stay the film's, and ``stiffness``/``friction_q`` (when asked for) include the
+        contact's.
     """
 
     solution: FilmSolution
@@ -180,43 +180,20 @@ class PistonFilm:
     terms: JFOTerms | None = None
     start_stiffness: np.ndarray | None = None
     friction_q0: np.ndarray | None = None
+    contact: ContactLoads | None = None
+    velocity: np.ndarray | None = None
 
+    @property
+    def lateral(self) -> tuple[float, float]:
+        """(lateral force, moment) on the piston, film and asperities [N, N m]."""
+        if self.contact is None:
+            return self.force, self.moment
+        return self.force + self.contact.force, self.moment + self.contact.moment
 
-def eccentricity_at(q: np.ndarray, x: float | np.ndarray, skirt_length: float):
-    """Skirt-axis displacement e(x′) = e_t + (e_b - e_t) x′/L_p [m]."""
-    return q[..., 0] + (q[..., 1] - q[..., 0]) * np.asarray(x) / skirt_length
-
-
-@lru_cache(maxsize=2048)
-def _shapes(grid: Grid, skirt_length: float, l_p: float) -> tuple[np.ndarray, ...]:
-    """x′ nodes and ∂h/∂(e_t, e_b) at nodes, θ-faces and x′-faces of one engaged length.
-
-    Cached: the same few hundred engaged lengths recur every revolution and every Newton
-    iteration.
-    """
-    L = skirt_length
-    x = grid.s * l_p
-    xf = grid.s_face * l_p
-    cos_n, cos_f = np.cos(grid.theta)[:, None], np.cos(grid.theta_face)[:, None]
-
-    def shapes(xs, cos):
-        # h = C - [(1 - x/L) e_t + (x/L) e_b] cos θ
-        return np.stack([-(1.0 - xs / L)[None, :] * cos, -(xs / L)[None, :] * cos])
-
-    out = (x, shapes(x, cos_n), shapes(x, cos_f), shapes(xf, cos_n))
-    for a in out:
-        a.flags.writeable = False
-    return out
-
-
-def _geometry(par: PistonParams, q: np.ndarray, l_p: float) -> _Geometry:
-    x, s_n, s_tf, s_af = _shapes(par.grid, par.skirt_length, float(l_p))
-    C = par.clearance
-    return _Geometry(x=x, dx=l_p / par.grid.n_axial,
-                     h=C + q[0] * s_n[0] + q[1] * s_n[1],
-                     h_tf=C + q[0] * s_tf[0] + q[1] * s_tf[1],
-                     h_af=C + q[0] * s_af[0] + q[1] * s_af[1],
-                     shape_n=s_n, shape_tf=s_tf, shape_af=s_af)
+    @property
+    def boundary_friction(self) -> float:
+        """Axial asperity friction F_b,X [N] (0 when smooth)."""
+        return 0.0 if self.contact is None else self.contact.friction
 
 
 def skirt_film(par: PistonParams, q: np.ndarray, v: np.ndarray, v_p: float, l_p: float,
@@ -257,21 +234,31 @@ def skirt_film(par: PistonParams, q: np.ndarray, v: np.ndarray, v_p: float, l_p:
     R, L, C, mu = par.radius, par.skirt_length, par.clearance, par.viscosity
     geo = _geometry(par, q, l_p)
     h_min = float(geo.h.min())
-    if h_min <= par.collapse_fraction * C:
+    if geo.rough is not None:
+        if h_min <= 0.0:
+            raise Penetration(f"{where}: skirt pressed through the bore, h_min/sigma = "
+                              f"{h_min / geo.rough.surface.sigma:.3f}")
+    elif h_min <= par.collapse_fraction * C:
         i, j = np.unravel_index(np.argmin(geo.h), geo.h.shape)
         raise SolverError(
             f"{where}: piston film collapse, h_min = {h_min * 1e6:.3f} um at x' = "
             f"{geo.x[j] * 1e3:.2f} mm below the top, theta = {np.degrees(g.theta[i]):.0f} deg "
             f"from +Y (limit {par.collapse_fraction:g} C_p)")
-    cos_n = np.cos(g.theta)[:, None]
-    gt = geo.h_tf**3 / (R * g.dtheta) ** 2
-    ga = geo.h_af**3 / geo.dx**2
-    # Field k + 1 is the source per unit ė_k: 12 μ ∂h/∂ė_k.
-    f = np.empty((3, g.n_theta, g.n_axial + 1))
-    f[1:] = 12.0 * mu * geo.shape_n
-    tilt = (q[1] - q[0]) / L
-    f[0] = 6.0 * mu * v_p * (-tilt * cos_n) + v[0] * f[1] + v[1] * f[2]
     n_t = g.n_theta
+    if geo.rough is None:
+        cos_n = np.cos(g.theta)[:, None]
+        gt = geo.h_tf**3 / (R * g.dtheta) ** 2
+        ga = geo.h_af**3 / geo.dx**2
+        # Field k + 1 is the source per unit ė_k: 12 μ ∂h/∂ė_k.
+        f = np.empty((3, g.n_theta, g.n_axial + 1))
+        f[1:] = 12.0 * mu * geo.shape_n
+        tilt = (q[1] - q[0]) / L
+        f[0] = 6.0 * mu * v_p * (-tilt * cos_n) + v[0] * f[1] + v[1] * f[2]
+        if geo.slope is not None:  # the profile's own wedge, 6 μ V_p ∂δ/∂x′
+            f[0] += 6.0 * mu * v_p * geo.slope[None, :]
+    else:
+        gt, ga = skirt_rough.conductances(geo, R * g.dtheta)[:2]
+        f = skirt_rough.reynolds_sources(geo, mu, v, v_p)
     prob = FilmProblem(gt=gt, ga=ga, f=f, p_lo=np.full(n_t, p_top), p_hi=np.zeros(n_t),
                        held=np.zeros((n_t, g.n_axial - 1), dtype=bool))
     if par.cavitation == "jfo":
@@ -281,7 +268,16 @@ def skirt_film(par: PistonParams, q: np.ndarray, v: np.ndarray, v_p: float, l_p:
         sol, terms, swept = reynolds.solve(prob, par.cavitation, warm=warm, where=where), None, 0.
     fields = np.concatenate([sol.p[None], sol.dp])
     film = _skirt_loads(par, sol, geo, fields, v_p, h_min, terms)
-    return dataclasses.replace(film, problem=prob, geometry=geo, terms=terms, swept=swept)
+    contact = None
+    if geo.rough is not None:
+        contact = skirt_rough.contact_loads(par, geo, v_p)
+        film = dataclasses.replace(film, friction=film.friction + contact.friction)
+    return dataclasses.replace(film, problem=prob, geometry=geo, terms=terms, swept=swept,
+                               contact=contact, velocity=v)
+
+
+class Penetration(SolverError):
+    """A rough skirt pressed through the bore (h ≤ 0): a Newton trial to cut back."""
 
 
 def with_stiffness(par: PistonParams, film: PistonFilm, v_p: float,
@@ -306,63 +302,41 @@ def with_stiffness(par: PistonParams, film: PistonFilm, v_p: float,
     """
     g, geo, prob, sol = par.grid, film.geometry, film.problem, film.solution
     R, L, mu = par.radius, par.skirt_length, par.viscosity
-    cos_n = np.cos(g.theta)[:, None]
-    dgt = 3.0 * geo.h_tf**2 * geo.shape_tf / (R * g.dtheta) ** 2
-    dga = 3.0 * geo.h_af**2 * geo.shape_af / geo.dx**2
+    rough = geo.rough is not None
+    if rough:
+        dgt, dga = skirt_rough.conductances(geo, R * g.dtheta)[2:]
+    else:
+        dgt = 3.0 * geo.h_tf**2 * geo.shape_tf / (R * g.dtheta) ** 2
+        dga = 3.0 * geo.h_af**2 * geo.shape_af / geo.dx**2
     theta, extra = 1.0, {}
     if film.terms is None:
-        # Couette source 6 μ V_p ∂h/∂x′ = -6 μ V_p (e_b - e_t)/L cos θ.
-        df = np.broadcast_to(np.stack([6.0 * mu * v_p / L * cos_n,
-                                       -6.0 * mu * v_p / L * cos_n]),
-                             (2, g.n_theta, g.n_axial + 1))
+        if rough:
+            df = skirt_rough.reynolds_source_derivative(geo, mu, film.velocity, v_p)
+        else:
+            # Couette source 6 μ V_p ∂h/∂x′ = -6 μ V_p (e_b - e_t)/L cos θ.
+            cos_n = np.cos(g.theta)[:, None]
+            df = np.broadcast_to(np.stack([6.0 * mu * v_p / L * cos_n,
+                                           -6.0 * mu * v_p / L * cos_n]),
+                                 (2, g.n_theta, g.n_axial + 1))
         dq = reynolds.position_derivative(prob, sol, dgt, dga, np.ascontiguousarray(df),
                                           par.cavitation)
     else:
         terms, theta = film.terms, sol.theta
-        pad = np.zeros((2, g.n_theta, 1))
-        dc = 6.0 * mu * abs(v_p) * geo.shape_af / geo.dx
-        dc = np.concatenate([dc, pad] if terms.direction == "+axial" else [pad, dc], axis=2)
-        dq = jfo.position_derivative(prob, terms, sol, dgt, dga, dc, None)
+        dc = skirt_jfo.couette_derivative(geo, mu, v_p, terms)
+        ds = skirt_jfo.steady_squeeze_derivative(geo, mu, sol, film.velocity)
+        dq = jfo.position_derivative(prob, terms, sol, dgt, dga, dc, ds)
         if sol.dt is not None:
             dq0 = skirt_jfo.start_position_fields(prob, terms, sol, terms.unit, sol.dt)
             f0, m0, fr0 = _field_integrals(par, geo, dq0)
             extra = {"start_stiffness": np.array([f0, m0]), "friction_q0": fr0}
     force, moment, fr_p = _field_integrals(par, geo, dq)
     # The shear also changes through h itself (Couette μ V_p θ/h, Poiseuille lever h/2).
-    dth, w = g.dtheta, _weights(geo)
-    dpdx0 = np.gradient(sol.p, geo.dx, axis=1)
-    dtau = (-mu * v_p * theta / geo.h[None] ** 2 - 0.5 * dpdx0[None]) * geo.shape_n
-    fr_geo = -R * dth * (dtau @ w).sum(axis=1)
-    mf_geo = -R**2 * dth * ((dtau @ w) @ np.cos(g.theta))
-    return dataclasses.replace(film, stiffness=np.array([force, moment + mf_geo]),
-                               friction_q=fr_p + fr_geo, **extra)
-
-
-def _weights(geo: _Geometry) -> np.ndarray:
-    """Trapezoid weights along x′ [m]."""
-    w = np.full(geo.x.size, geo.dx)
-    w[0] = w[-1] = 0.5 * geo.dx
-    return w
-
-
-def _field_integrals(par: PistonParams, geo: _Geometry, fields: np.ndarray):
-    """Lateral force, moment (pressure + its shear) and axial shear force of pressure fields.
-
-    Linear in the fields, so the same integrals give the loads of the actual pressure and
-    their derivatives from the unit and position fields. Returns arrays over the fields
-    [N, N m, N].
-    """
-    R, a_g = par.radius, par.com
-    dth = par.grid.dtheta
-    cos_n = np.cos(par.grid.theta)
-    w = _weights(geo)
-    force = -R * dth * ((fields @ w) @ cos_n)
-    m_h = -R * dth * ((fields @ (w * (geo.x - a_g))) @ cos_n)
-    # τ = μ V_p / h - (h/2) ∂p/∂x′ along +x′: the pressure part, per field.
-    tau_w = (-0.5 * geo.h[None] * np.gradient(fields, geo.dx, axis=2)) @ w
-    fr_p = -R * dth * tau_w.sum(axis=1)
-    m_f_p = -R**2 * dth * (tau_w @ cos_n)
-    return force, m_h + m_f_p, fr_p
+    fr_geo, mf_geo = shear_through_gap(par, geo, sol.p, theta, v_p)
+    stiffness, friction_q = np.array([force, moment + mf_geo]), fr_p + fr_geo
+    if film.contact is not None:
+        stiffness = stiffness + film.contact.stiffness
+        friction_q = friction_q + film.contact.friction_q
+    return dataclasses.replace(film, stiffness=stiffness, friction_q=friction_q, **extra)
 
 
 def _skirt_loads(par: PistonParams, sol: FilmSolution, geo: _Geometry, fields: np.ndarray,
@@ -378,14 +352,19 @@ def _skirt_loads(par: PistonParams, sol: FilmSolution, geo: _Geometry, fields: n
     h, x = geo.h, geo.x
     w = _weights(geo)
     force, moment, fr_p = _field_integrals(par, geo, fields)
-    couette = mu * v_p / h
+    rg = geo.rough
+    couette = mu * v_p / h if rg is None else mu * v_p * rg.shear
     if terms is None:
-        flux = v_p * h / 2.0 - h**3 / (12.0 * mu) * np.gradient(sol.p, geo.dx, axis=1)
-        q_edges = R * dth * flux.sum(axis=0)
+        if rg is None:
+            flux = v_p * h / 2.0 - h**3 / (12.0 * mu) * np.gradient(sol.p, geo.dx, axis=1)
+            q_edges = R * dth * flux.sum(axis=0)
+        else:
+            q_edges = skirt_rough.edge_flows(geo, sol.p, mu, v_p, R * dth)
         share = sol.cavitated.sum() / (sol.cavitated.shape[0] * par.grid.n_axial)
     else:
         couette = couette * sol.theta
-        q_edges = skirt_jfo.face_flows(mu, sol, terms, geo.h_af, geo.dx, v_p, R * dth)
+        q_edges = skirt_jfo.face_flows(mu, sol, terms, geo.h_af, geo.dx, v_p, R * dth,
+                                       geo.rough)
         share = skirt_jfo.cavitated_share(sol, par.grid.n_axial)
     friction = float(-R * dth * (couette @ w).sum() + fr_p[0])
     moment[0] += float(-R**2 * dth * ((couette @ w) @ cos_n))

@@ -32,6 +32,7 @@ transfer makes is reported as the swept flow, so that over any run
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
@@ -39,6 +40,7 @@ import numpy as np
 from crankfilm.film.jfo import JFOSolution, JFOTerms, solve_jfo
 from crankfilm.film.jfo_split import SplitSolver
 from crankfilm.film.problem import FilmProblem, FilmSolution
+from crankfilm.film.rough.flow_factors import mean_gap
 
 
 @dataclass(frozen=True)
@@ -65,6 +67,7 @@ class SkirtJFOSolution(JFOSolution):
     content_start: np.ndarray = None  # type: ignore[assignment]
     h_start: np.ndarray = None  # type: ignore[assignment]
     dt: float | None = None
+    unit_start: np.ndarray | None = None
 
 
 def edge_fraction(wall_film: float | None, h_edge: np.ndarray) -> np.ndarray:
@@ -178,17 +181,42 @@ def solve_step(problem: FilmProblem, terms: JFOTerms, warm: FilmSolution | None,
 
 
 def face_flows(viscosity: float, sol: JFOSolution, terms: JFOTerms, h_face: np.ndarray,
-               dx: float, v_p: float, width: float) -> np.ndarray:
+               dx: float, v_p: float, width: float, rough=None) -> np.ndarray:
     """Flow along +x′ through each ring of axial faces j + 1/2 [m³/s], shape (n_a,).
 
     Pressure flow ``h³/(12 μ) (p_j - p_{j+1})/Δx′`` plus the Couette flow of the upstream
     node's content ``V_p h θ_up / 2``, summed round the skirt (``width`` = R Δθ): the
-    fluxes the discrete balance conserves.
+    fluxes the discrete balance conserves. ``rough``
+    (:class:`crankfilm.film.skirt_rough.RoughGeometry`): φ_x h³ and the Couette gap
+    h_T + σ φ_s instead.
     """
     p, th = sol.p, sol.theta
-    pressure = h_face**3 / (12.0 * viscosity) * (p[:, :-1] - p[:, 1:]) / dx
     th_up = th[:, :-1] if terms.direction == "+axial" else th[:, 1:]
-    return width * (pressure + 0.5 * v_p * h_face * th_up).sum(axis=0)
+    if rough is None:
+        pressure = h_face**3 / (12.0 * viscosity) * (p[:, :-1] - p[:, 1:]) / dx
+        return width * (pressure + 0.5 * v_p * h_face * th_up).sum(axis=0)
+    pressure = rough.phi_a * h_face**3 / (12.0 * viscosity) * (p[:, :-1] - p[:, 1:]) / dx
+    return width * (pressure + 0.5 * v_p * rough.gap_a * th_up).sum(axis=0)
+
+
+def couette_derivative(geo, viscosity: float, v_p: float, terms: JFOTerms) -> np.ndarray:
+    """∂c/∂(e_t, e_b) of the Couette coefficients (2, n_t, n_a + 1), at the face a node's
+    content leaves by (rough: through the Couette gap h_T + σ φ_s)."""
+    pad = np.zeros((2, geo.h.shape[0], 1))
+    dc = 6.0 * viscosity * abs(v_p) * geo.shape_af / geo.dx
+    if geo.rough is not None:
+        dc = dc * geo.rough.dgap_a
+    return np.concatenate([dc, pad] if terms.direction == "+axial" else [pad, dc], axis=2)
+
+
+def steady_squeeze_derivative(geo, viscosity: float, sol, v: np.ndarray
+                              ) -> np.ndarray | None:
+    """∂s/∂q of a steady rough film (``s = 12 μ ∂h_T/∂h ḣ``); None otherwise (a step's
+    s does not depend on the end position at fixed end velocity)."""
+    if geo.rough is None or getattr(sol, "dt", None) is not None:
+        return None
+    rate = v[0] * geo.shape_n[0] + v[1] * geo.shape_n[1]
+    return (12.0 * viscosity * geo.rough.d2gap_n * rate) * geo.shape_n
 
 
 def start_position_fields(problem: FilmProblem, terms: JFOTerms, sol: SkirtJFOSolution,
@@ -204,11 +232,25 @@ def start_position_fields(problem: FilmProblem, terms: JFOTerms, sol: SkirtJFOSo
     """
     lu = SplitSolver(problem.gt, problem.ga, problem.held, sol.cavitated, terms.couette,
                      terms.squeeze, terms.direction)
-    r = np.ascontiguousarray(-(unit / dt * (sol.theta - sol.theta_start)[None])[:, :, 1:-1])
+    r = np.ascontiguousarray(start_change(unit, sol, dt))
     dp_full, _ = lu.solve(r, r)
     out = np.zeros((unit.shape[0],) + sol.p.shape)
     out[:, :, 1:-1] = np.where(lu.full, dp_full, 0.0)
     return out
+
+
+def start_change(unit: np.ndarray, sol: SkirtJFOSolution, dt: float) -> np.ndarray:
+    """The balance's change (interior nodes) per unit start position q_n at the solution.
+
+    ``s θ + s0`` holds h(q_n) through the end gap and the start content: smooth,
+    ``(12 μ/Δt) ∂h/∂q (θ - θ_n)``; rough, the mean gap's slopes at the end and the start,
+    ``(12 μ/Δt) ∂h/∂q (h_T′_end θ - h_T′_start θ_n)`` (``unit`` carries h_T′_end, the
+    solution's ``unit_start`` h_T′_start).
+    """
+    if sol.unit_start is None:
+        return -(unit / dt * (sol.theta - sol.theta_start)[None])[:, :, 1:-1]
+    return -((unit * sol.theta[None] - sol.unit_start * sol.theta_start[None])
+             / dt)[:, :, 1:-1]
 
 
 def cavitated_share(sol: JFOSolution, n_axial: int) -> float:
@@ -259,13 +301,32 @@ def skirt_step(problem: FilmProblem, geo, width: float, viscosity: float, v: np.
     else:
         h0 = geo.h - dt * h_rate  # h(q_n): the film is affine in the positions
         th0 = carried_theta(start, geo.x, geo.h.shape[0])
-    c0 = h0 * th0
     bottom = th0[:, -1] if dt is not None and l_p < skirt_length * (1.0 - 1e-12) else None
-    terms = step_terms(mu, geo.h_af, geo.dx, v_p, h_rate, h0, c0, dt,
-                       12.0 * mu * geo.shape_n, wall_film, bottom)
+    h_end, h_face, unit, unit0 = geo.h, geo.h_af, 12.0 * mu * geo.shape_n, None
+    if geo.rough is not None:  # content on the mean gap h_T, Couette on h_T + σ φ_s
+        h_end, h_face, unit, h0, h_rate, unit0 = _rough_gaps(geo, mu, h0, h_rate, dt)
+    c0 = h0 * th0
+    terms = step_terms(mu, h_face, geo.dx, v_p, h_rate, h0, c0, dt, unit, wall_film, bottom)
     cell = width * geo.dx
-    sol = solve_step(problem, terms, warm, l_p, cell, geo.h, th0, h0, dt, where)
+    sol = solve_step(problem, terms, warm, l_p, cell, h_end, th0, h0, dt, where)
+    if unit0 is not None:
+        sol = dataclasses.replace(sol, unit_start=unit0)
     swept = 0.0
     if dt is not None and start is not None:
         swept = (c0[:, 1:-1].sum() * cell - start.volume) / dt
     return sol, terms, float(swept)
+
+
+def _rough_gaps(geo, mu: float, h0: np.ndarray, h_rate: np.ndarray, dt: float | None):
+    """The rough step's gaps: h_T at the end, the Couette gap at the faces, the unit
+    fields 12 μ h_T′ ∂h/∂e, h_T(q_n), the rate (h_T,end - h_T,start)/Δt (steady:
+    h_T′ ḣ) and the start's unit fields 12 μ h_T′(q_n) ∂h/∂e (None when steady)."""
+    rg = geo.rough
+    unit = (12.0 * mu * rg.dgap_n) * geo.shape_n
+    if dt is None:
+        return rg.gap_n, rg.gap_a, unit, rg.gap_n, rg.dgap_n * h_rate, None
+    s = rg.surface.sigma
+    g0, dg0, _ = mean_gap(h0 / s)
+    hT0 = s * g0
+    return (rg.gap_n, rg.gap_a, unit, hT0, (rg.gap_n - hT0) / dt,
+            (12.0 * mu * dg0) * geo.shape_n)

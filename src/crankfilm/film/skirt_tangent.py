@@ -19,10 +19,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from crankfilm.film import jfo
+from crankfilm.film import jfo, skirt_jfo, skirt_rough
 from crankfilm.film.jfo import JFOTerms
 from crankfilm.film.jfo_split import SplitSolver
-from crankfilm.film.skirt import PistonFilm, PistonParams, _field_integrals, _weights
+from crankfilm.film.skirt import PistonFilm, PistonParams
+from crankfilm.film.skirt_geometry import _field_integrals, _weights, shear_through_gap
 
 
 @dataclass(frozen=True)
@@ -70,11 +71,12 @@ def step_derivatives(par: PistonParams, film: PistonFilm, v_p: float,
     g, geo, prob, sol, terms = par.grid, film.geometry, film.problem, film.solution, film.terms
     R, mu, dt = par.radius, par.viscosity, sol.dt
     th, unit = sol.theta, terms.unit
-    dgt = 3.0 * geo.h_tf**2 * geo.shape_tf / (R * g.dtheta) ** 2
-    dga = 3.0 * geo.h_af**2 * geo.shape_af / geo.dx**2
-    pad = np.zeros((2, g.n_theta, 1))
-    dc = 6.0 * mu * abs(v_p) * geo.shape_af / geo.dx
-    dc = np.concatenate([dc, pad] if terms.direction == "+axial" else [pad, dc], axis=2)
+    if geo.rough is None:
+        dgt = 3.0 * geo.h_tf**2 * geo.shape_tf / (R * g.dtheta) ** 2
+        dga = 3.0 * geo.h_af**2 * geo.shape_af / geo.dx**2
+    else:
+        dgt, dga = skirt_rough.conductances(geo, R * g.dtheta)[2:]
+    dc = skirt_jfo.couette_derivative(geo, mu, v_p, terms)
     zero = np.zeros_like(th)
     cols = []
     for k in range(2):  # the balance's change per unit end position, at the solution
@@ -83,7 +85,7 @@ def step_derivatives(par: PistonParams, film: PistonFilm, v_p: float,
         cols.append(jfo.residual(dataclasses.replace(prob, gt=dgt[k], ga=dga[k]), dterms,
                                  sol.p, th))
     cols += [-(unit[k] * th)[:, 1:-1] for k in range(2)]
-    cols += [-(unit[k] / dt * (th - sol.theta_start))[:, 1:-1] for k in range(2)]
+    cols += list(skirt_jfo.start_change(unit, sol, dt))
     cols += [_content_change(par, film, d) for d in directions]
     r = np.ascontiguousarray(np.stack(cols))
     lu = SplitSolver(prob.gt, prob.ga, prob.held, sol.cavitated, terms.couette,
@@ -97,6 +99,9 @@ def step_derivatives(par: PistonParams, film: PistonFilm, v_p: float,
         dth[6:, :, -1] = directions[:, :, -1]
     loads = _loads(par, film, v_p, dp, dth)
     loads[:, :2] += _geometric(par, film, v_p)
+    if film.contact is not None:  # the asperities: local, through the end position only
+        loads[:2, :2] += film.contact.stiffness
+        loads[2, :2] += film.contact.friction_q
     return StepDerivatives(loads[:, :2], loads[:, 2:4], loads[:, 4:6], loads[:, 6:],
                            dth[:2], dth[2:4], dth[4:6], dth[6:])
 
@@ -124,8 +129,11 @@ def _loads(par: PistonParams, film: PistonFilm, v_p: float, dp: np.ndarray,
     geo, R, mu = film.geometry, par.radius, par.viscosity
     dth_c, cos_n = par.grid.dtheta, np.cos(par.grid.theta)
     force, moment, fr_p = _field_integrals(par, geo, dp)
-    # The Couette shear θ μ V_p / h acts on the oil present.
-    shear = (mu * v_p / geo.h[None] * dth) @ _weights(geo)
+    # The Couette shear θ μ V_p / h (rough: times φ_f + φ_fs) acts on the oil present.
+    if geo.rough is None:
+        shear = (mu * v_p / geo.h[None] * dth) @ _weights(geo)
+    else:
+        shear = (mu * v_p * geo.rough.shear[None] * dth) @ _weights(geo)
     friction = fr_p - R * dth_c * shear.sum(axis=1)
     moment = moment - R**2 * dth_c * (shear @ cos_n)
     return np.array([force, moment, friction])
@@ -133,12 +141,7 @@ def _loads(par: PistonParams, film: PistonFilm, v_p: float, dp: np.ndarray,
 
 def _geometric(par: PistonParams, film: PistonFilm, v_p: float) -> np.ndarray:
     """Friction and its moment through h itself, per unit end position (3, 2)."""
-    geo, sol, R, mu = film.geometry, film.solution, par.radius, par.viscosity
-    dth, w = par.grid.dtheta, _weights(geo)
-    dpdx = np.gradient(sol.p, geo.dx, axis=1)
-    dtau = (-mu * v_p * sol.theta / geo.h**2 - 0.5 * dpdx)[None] * geo.shape_n
-    fr = -R * dth * (dtau @ w).sum(axis=1)
-    mf = -R**2 * dth * ((dtau @ w) @ np.cos(par.grid.theta))
+    fr, mf = shear_through_gap(par, film.geometry, film.solution.p, film.solution.theta, v_p)
     return np.array([np.zeros(2), mf, fr])
 
 
