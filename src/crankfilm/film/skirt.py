@@ -31,7 +31,7 @@ from crankfilm.film.jfo import JFOTerms
 from crankfilm.film.journal import Grid
 from crankfilm.film.reynolds import FilmProblem, FilmSolution
 from crankfilm.film.rough.profile import SkirtProfile
-from crankfilm.film.rough.surface import Roughness
+from crankfilm.film.rough.surface import Roughness, is_rough
 from crankfilm.film.skirt_geometry import (
     _field_integrals,
     _Geometry,
@@ -234,10 +234,10 @@ def skirt_film(par: PistonParams, q: np.ndarray, v: np.ndarray, v_p: float, l_p:
     R, L, C, mu = par.radius, par.skirt_length, par.clearance, par.viscosity
     geo = _geometry(par, q, l_p)
     h_min = float(geo.h.min())
-    if geo.rough is not None:
+    if is_rough(par.surface):
         if h_min <= 0.0:
             raise Penetration(f"{where}: skirt pressed through the bore, h_min/sigma = "
-                              f"{h_min / geo.rough.surface.sigma:.3f}")
+                              f"{h_min / par.surface.sigma:.3f}")
     elif h_min <= par.collapse_fraction * C:
         i, j = np.unravel_index(np.argmin(geo.h), geo.h.shape)
         raise SolverError(

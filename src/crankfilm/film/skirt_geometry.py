@@ -94,7 +94,7 @@ def _geometry(par, q: np.ndarray, l_p: float) -> _Geometry:
         h, h_tf, h_af = h + d_n, h_tf + d_tf, h_af + d_af
     geo = _Geometry(x=x, dx=l_p / par.grid.n_axial, h=h, h_tf=h_tf, h_af=h_af,
                     shape_n=s_n, shape_tf=s_tf, shape_af=s_af, slope=slope, lever=h)
-    if par.surface is not None and par.surface.sigma > 0.0:
+    if par.surface is not None and par.surface.sigma > 0.0 and h.min() > 0.0:
         from crankfilm.film.skirt_rough import rough_geometry
 
         geo = rough_geometry(par.surface, geo)
