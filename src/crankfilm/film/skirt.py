@@ -238,6 +238,7 @@ def skirt_film(par: PistonParams, q: np.ndarray, v: np.ndarray, v_p: float, l_p:
         if h_min <= 0.0:
             raise Penetration(f"{where}: skirt pressed through the bore, h_min/sigma = "
                               f"{h_min / par.surface.sigma:.3f}")
+        geo = skirt_rough.rough_geometry(par.surface, geo)
     elif h_min <= par.collapse_fraction * C:
         i, j = np.unravel_index(np.argmin(geo.h), geo.h.shape)
         raise SolverError(

@@ -3,22 +3,19 @@
 ``h(θ, x′) = C_p + δ(θ, x′) - e(x′) cos θ`` over the engaged length, with the skirt
 profile δ (:class:`crankfilm.film.rough.profile.SkirtProfile`: barrel, taper, ovality;
 zero for the straight cylinder) and, for rough surfaces, the film's rough-surface
-coefficients (:mod:`crankfilm.film.skirt_rough`) evaluated once per geometry.
+coefficients (:mod:`crankfilm.film.skirt_rough`, added by the skirt film once per
+geometry).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import lru_cache
-from typing import TYPE_CHECKING
 
 import numpy as np
 
 from crankfilm.film.journal import Grid
 from crankfilm.film.rough.profile import SkirtProfile
-
-if TYPE_CHECKING:
-    from crankfilm.film.skirt_rough import RoughGeometry
 
 
 @dataclass(frozen=True)
@@ -40,7 +37,7 @@ class _Geometry:
     shape_af: np.ndarray
     slope: np.ndarray | None = None
     lever: np.ndarray | None = None
-    rough: RoughGeometry | None = None
+    rough: object | None = None  # crankfilm.film.skirt_rough.RoughGeometry
 
 
 def eccentricity_at(q: np.ndarray, x: float | np.ndarray, skirt_length: float):
@@ -92,13 +89,8 @@ def _geometry(par, q: np.ndarray, l_p: float) -> _Geometry:
     if par.profile is not None and not par.profile.straight:
         d_n, d_tf, d_af, slope = _offsets(par.profile, par.grid, float(l_p))
         h, h_tf, h_af = h + d_n, h_tf + d_tf, h_af + d_af
-    geo = _Geometry(x=x, dx=l_p / par.grid.n_axial, h=h, h_tf=h_tf, h_af=h_af,
-                    shape_n=s_n, shape_tf=s_tf, shape_af=s_af, slope=slope, lever=h)
-    if par.surface is not None and par.surface.sigma > 0.0 and h.min() > 0.0:
-        from crankfilm.film.skirt_rough import rough_geometry
-
-        geo = rough_geometry(par.surface, geo)
-    return geo
+    return _Geometry(x=x, dx=l_p / par.grid.n_axial, h=h, h_tf=h_tf, h_af=h_af,
+                     shape_n=s_n, shape_tf=s_tf, shape_af=s_af, slope=slope, lever=h)
 
 
 def _weights(geo: _Geometry) -> np.ndarray:

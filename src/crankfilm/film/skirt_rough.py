@@ -21,12 +21,16 @@ from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
 from crankfilm.film.rough._asperity_kernels import H_ZERO
 from crankfilm.film.rough.asperity import gt_integrals
 from crankfilm.film.rough.flow_factors import (
+    _blend,
+    _clip,
+    _phi_x_row,
     mean_gap,
     pressure_flow_factors,
     shear_flow_factor,
@@ -76,6 +80,12 @@ class RoughGeometry:
     dp_c: np.ndarray
 
 
+def _pressure_flow(H: np.ndarray, gamma: float):
+    """φ_x(H, γ) and dφ_x/dH alone (:func:`pressure_flow_factors` gives φ_x and φ_y)."""
+    Hc, live = _clip(H)
+    return _blend(gamma, lambda i: _phi_x_row(i, Hc, live))
+
+
 def asperity_fields(h: np.ndarray, surface: Roughness) -> tuple[np.ndarray, np.ndarray]:
     """p_c [Pa] and ∂p_c/∂h [Pa/m] of the gap ``h``, the integrals only where H < 12."""
     s = surface.sigma
@@ -93,16 +103,15 @@ def rough_geometry(surface: Roughness, geo: _Geometry) -> _Geometry:
     """``geo`` with its rough-film coefficients and the rough Poiseuille lever φ_fp h."""
     s, gamma, vr = surface.sigma, surface.pattern_ratio, surface.variance_ratio
     H_n, H_a = geo.h / s, geo.h_af / s
-    _, _, phi_t, dphi_t = pressure_flow_factors(geo.h_tf / s, gamma)
-    phi_a, dphi_a, _, _ = pressure_flow_factors(H_a, gamma)
+    phi_t, dphi_t = _pressure_flow(geo.h_tf / s, 1.0 / gamma)  # φ_y(γ) = φ_x(1/γ)
+    phi_a, dphi_a = _pressure_flow(H_a, gamma)
     ga, dga, _ = mean_gap(H_a)
     gap_a, dgap_a = s * ga, dga
     if vr != 0.0:  # the shear flow V_p σ φ_s/2 rides with the Couette flux
         fs, dfs = shear_flow_factor(H_a, gamma)
         gap_a, dgap_a = gap_a + s * vr * fs, dgap_a + vr * dfs
     gn, dgn, d2gn = mean_gap(H_n)
-    f, df, fs, dfs, fp, dfp = shear_stress_factors(H_n, gamma)
-    c, dc = (f + vr * fs, df + vr * dfs) if vr != 0.0 else (f, df)
+    c, dc, fp, dfp = shear_factors(H_n, gamma, vr)
     p_c, dp_c = asperity_fields(geo.h, surface)
     rg = RoughGeometry(
         surface=surface, phi_t=phi_t, dphi_t=dphi_t / s, phi_a=phi_a, dphi_a=dphi_a / s,
@@ -110,6 +119,59 @@ def rough_geometry(surface: Roughness, geo: _Geometry) -> _Geometry:
         shear=c / geo.h, dshear=dc / (s * geo.h) - c / geo.h**2,
         dlever=fp + H_n * dfp, p_c=p_c, dp_c=dp_c)
     return dataclasses.replace(geo, lever=fp * geo.h, rough=rg)
+
+
+#: Knots of the shear-stress factor tables (:func:`shear_factors`) [-].
+_TABLE_H = np.linspace(0.0, 40.0, 8001)
+
+
+@lru_cache(maxsize=16)
+def _shear_table(gamma: float, variance_ratio: float) -> np.ndarray:
+    """φ_f + φ_fs, φ_fp and their H-derivatives just right (row 0) and just left (row 1)
+    of each knot, shape (2, 4, knots): the fits' kinks (H = 1) and the end of Φ_fs
+    (H = 7) are knots, so each interval is smooth from its own sides."""
+    out = []
+    for side in (1e-9, -1e-9):
+        f, df, fs, dfs, fp, dfp = shear_stress_factors(_TABLE_H + side, gamma)
+        out.append(np.stack([f + variance_ratio * fs, df + variance_ratio * dfs, fp, dfp]))
+    out = np.stack(out)
+    out.flags.writeable = False
+    return out
+
+
+def shear_factors(H: np.ndarray, gamma: float, variance_ratio: float):
+    """φ_f + φ_fs, its H-derivative, φ_fp and its H-derivative at ``H`` [-].
+
+    The exact factors (:func:`~crankfilm.film.rough.flow_factors.shear_stress_factors`,
+    a series of thirty terms per node) cost several times a film solve on a fine grid:
+    on 0 ≤ H < 40 they come from a cubic Hermite interpolant on knots 0.005 apart of
+    the exact values and slopes (within 2e-9 in value; the derivative returned is the
+    interpolant's own, so value and slope stay consistent), elsewhere exact.
+    """
+    tab = _shear_table(float(gamma), float(variance_ratio))
+    step = _TABLE_H[1]
+    inside = (H >= 0.0) & (H < _TABLE_H[-1])
+    if not inside.all():
+        with np.errstate(over="ignore", invalid="ignore"):  # the fits far beyond H = 7
+            f, df, fs, dfs, fp, dfp = shear_stress_factors(H, gamma)
+        exact = (f + variance_ratio * fs, df + variance_ratio * dfs, fp, dfp)
+        if not inside.any():
+            return exact
+    u = np.where(inside, H, 0.0) / step
+    i = np.minimum(u.astype(np.intp), _TABLE_H.size - 2)
+    t = u - i
+    t2, t3 = t * t, t * t * t
+    h00, h10, h01, h11 = 2 * t3 - 3 * t2 + 1, t3 - 2 * t2 + t, -2 * t3 + 3 * t2, t3 - t2
+    d00, d10, d01, d11 = 6 * t2 - 6 * t, 3 * t2 - 4 * t + 1, -6 * t2 + 6 * t, 3 * t2 - 2 * t
+    out = []
+    for k in (0, 2):
+        y0, y1 = tab[0, k][i], tab[1, k][i + 1]
+        m0, m1 = tab[0, k + 1][i] * step, tab[1, k + 1][i + 1] * step
+        out += [h00 * y0 + h10 * m0 + h01 * y1 + h11 * m1,
+                (d00 * y0 + d10 * m0 + d01 * y1 + d11 * m1) / step]
+    if not inside.all():
+        out = [np.where(inside, a, b) for a, b in zip(out, exact, strict=True)]
+    return tuple(out)
 
 
 def conductances(geo: _Geometry, width: float):
