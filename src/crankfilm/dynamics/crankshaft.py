@@ -272,6 +272,8 @@ def shaft_cycle(params: CrankshaftParams, pins: np.ndarray, carry: tuple, tangen
         rec.record(i, {k: getattr(out, k) for k in CYCLE_FIELDS})
         if out.theta is not None:
             rec.record(i, {"theta": out.theta})
+        if out.contact_pressure is not None:
+            rec.record(i, {"contact_pressure": out.contact_pressure})
         if tangent and jfo:
             if ct is None:
                 ct = ContentTangent.zero(len(body.supports), mono.shape[1],

@@ -30,6 +30,7 @@ import numpy as np
 from crankfilm.film.journal import JournalState, node_film
 from crankfilm.film.journal_jfo import ContentHistory
 from crankfilm.film.problem import FilmSolution
+from crankfilm.film.rough.surface import is_rough
 
 __all__ = ["FilmCarry", "content_history", "film_solution", "theta_of"]
 
@@ -90,8 +91,27 @@ def content_history(sup, grid, carry, q: np.ndarray, q_prev: np.ndarray | None,
     th_n, th_p = theta_of(carry, h_n.shape)
     if b and q_prev is not None:
         h_p = node_film(b_, grid, JournalState(*(sup.kinematics @ q_prev)))
-        return ContentHistory(a * h_n - b * h_p, a * h_n * th_n - b * h_p * th_p, gamma * dt)
-    return ContentHistory(h_n, h_n * th_n, gamma * dt)
+        return ContentHistory(a * h_n - b * h_p,
+                              a * _gap(b_, h_n) * th_n - b * _gap(b_, h_p) * th_p, gamma * dt)
+    return ContentHistory(h_n, _gap(b_, h_n) * th_n, gamma * dt)
+
+
+def _gap(bearing, h: np.ndarray) -> np.ndarray:
+    """The gap the content fills: h, or on a rough surface the mean gap h_T."""
+    if not is_rough(bearing.surface):
+        return h
+    from crankfilm.film.journal_rough import gap_factors
+
+    return gap_factors(bearing.surface, h)[0]
+
+
+def _gap_slope(bearing, h: np.ndarray):
+    """dh_T/dh at the gaps ``h`` (1 on a smooth surface)."""
+    if not is_rough(bearing.surface):
+        return 1.0
+    from crankfilm.film.journal_rough import gap_factors
+
+    return gap_factors(bearing.surface, h)[1]
 
 
 @dataclass(frozen=True, eq=False)
@@ -148,14 +168,18 @@ def jfo_step_tangent(body, before, after, result, dt: float, Y: np.ndarray, carr
         h_n = node_film(sup.bearing, grid, JournalState(*(T @ before.q)))
         th_n, th_p = theta_of(carries[j], h_n.shape)
         dh_n = np.tensordot((T @ Y[i_q]).T, unit, axes=1)
-        dc = a * (h_n * ct.theta[j] + th_n * dh_n)
+        # Content h_T θ (h_T = h on smooth surfaces): dc = h_T dθ + θ h_T' dh.
+        bb = sup.bearing
+        dc = a * (_gap(bb, h_n) * ct.theta[j] + th_n * _gap_slope(bb, h_n) * dh_n)
         dh = a * dh_n
         if b and before.q_prev is not None:
             h_p = node_film(sup.bearing, grid, JournalState(*(T @ before.q_prev)))
             dh_p = np.tensordot((T @ Y[i_qp]).T, unit, axes=1)
-            dc -= b * (h_p * ct.theta_prev[j] + th_p * dh_p)
+            dc -= b * (_gap(bb, h_p) * ct.theta_prev[j] + th_p * _gap_slope(bb, h_p) * dh_p)
             dh -= b * dh_p
-        loads, dth = cs.response(k * (dc - film.solution.theta * dh))
+        # s = 12 μ h_T(h_end)/(γΔt) moves with ĥ by h_T'(h_end) (h_end = the film of the end).
+        slope = _gap_slope(bb, film.h)
+        loads, dth = cs.response(k * (dc - film.solution.theta * slope * dh))
         drive += T.T @ loads
         dth_hist.append(dth)
     out, J = step_tangent(body, before, after, result, dt, [c.stiffness for c in sens],

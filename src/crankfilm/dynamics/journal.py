@@ -45,7 +45,12 @@ solve, and the minimum film is recomputed exactly at the accepted position.
 Film collapse: no trial position may thin a film to ``collapse_fraction`` of its
 clearance; a Newton step that would is cut to keep half the remaining margin. When
 ``_MAX_CUTS`` consecutive steps aim past the threshold, the step's solution lies beyond it
-and :class:`FilmCollapseError` is raised.
+and :class:`FilmCollapseError` is raised. On rough surfaces the asperity contact
+(:mod:`crankfilm.film.journal_contact`) carries what the film cannot: the load on the
+journal is film + contact, the Newton matrix gains the contact's exact stiffness γΔt K_c,
+the threshold is h = 0 itself, and a step whose solution lies beyond it (the surfaces
+pressed through each other) is a :class:`~crankfilm.errors.SolverError` naming the
+bearing, the crank angle and h/σ.
 """
 
 from __future__ import annotations
@@ -300,6 +305,8 @@ class StepResult:
         the clearance]: the convergence history of the step.
     feeds : tuple of Feed
         The feed each film was solved with (:meth:`Support.step_feed`).
+    contact : ndarray, shape (n_supports, 4), or None
+        The asperity part of ``loads`` [N, N m] (rough surfaces; None when all are smooth).
     """
 
     films: tuple[BearingFilm, ...]
@@ -308,6 +315,7 @@ class StepResult:
     iterations: int
     corrections: tuple[float, ...] = ()
     feeds: tuple[Feed, ...] = ()
+    contact: np.ndarray | None = None
 
 
 def crank_angle_deg(omega: float, t: float) -> float:

@@ -232,6 +232,26 @@ class CrankshaftRun:
         return float(np.abs(self.multipliers[0]))
 
     @property
+    def contact_power(self) -> np.ndarray:
+        """Cycle-mean boundary friction power of each bearing [W] (part of the power)."""
+        return self.cycle.contact_power
+
+    @property
+    def max_contact_force(self) -> np.ndarray:
+        """Largest asperity force on each journal [N]."""
+        return self.cycle.max_contact_force
+
+    @property
+    def contact_fraction(self) -> np.ndarray:
+        """Share of the revolution with |F_c| > 0.01 (|F_h| + |F_c|), per bearing [-]."""
+        return self.cycle.contact_fraction
+
+    @property
+    def min_film_parameter(self) -> tuple[float | None, ...]:
+        """Smallest h/σ of each bearing over the orbit [-]; None for a smooth one."""
+        return self.cycle.min_film_parameters
+
+    @property
     def monodromy(self) -> np.ndarray:
         """Monodromy matrix of the orbit (NaN if none)."""
         orb = self.result.orbit

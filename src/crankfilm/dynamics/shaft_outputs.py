@@ -53,6 +53,15 @@ class ShaftOutputs:
         (ζ = -L/2) and the upper edge (ζ = +L/2).
     iterations : int
         Newton iterations of the step.
+    contact_force : ndarray, shape (n_b,)
+        Magnitude of the asperity force on the journal [N] (0 on smooth surfaces; ``force``
+        and ``moment`` are the film's alone, the journal carries both).
+    boundary_power : ndarray, shape (n_b,)
+        The asperities' friction power [W] (part of ``power``, the total).
+    min_film_parameter : ndarray, shape (n_b,)
+        Smallest h/σ [-] (NaN on smooth surfaces).
+    contact_pressure : ndarray or None, shape (n_b, n_theta, n_axial + 1)
+        Asperity pressure [Pa] when any bearing is rough (zeros for a smooth one); else None.
     """
 
     crank_angle: float
@@ -68,6 +77,10 @@ class ShaftOutputs:
     max_pressure: np.ndarray
     eccentricity: np.ndarray
     iterations: int
+    contact_force: np.ndarray | None = None
+    boundary_power: np.ndarray | None = None
+    min_film_parameter: np.ndarray | None = None
+    contact_pressure: np.ndarray | None = None
 
 
 def outputs(params, new: BodyState, res, phi: float) -> ShaftOutputs:
@@ -80,10 +93,11 @@ def outputs(params, new: BodyState, res, phi: float) -> ShaftOutputs:
         ecc[k, 1:] = (s.edges @ new.q).reshape(2, 2)
     f = res.films
     flows = _flows(body, new, res)
+    film = res.loads if res.contact is None else res.loads - res.contact
     return ShaftOutputs(
         crank_angle=float(phi % (2.0 * np.pi)),
-        force=res.loads[:, :2].copy(),
-        moment=res.loads[:, 2:].copy(),
+        force=film[:, :2].copy(),
+        moment=film[:, 2:].copy(),
         power=np.array([b.loads.power for b in f]),
         leakage=np.array([b.loads.leakage for b in f]),
         supply=flows[:, 0],
@@ -95,7 +109,24 @@ def outputs(params, new: BodyState, res, phi: float) -> ShaftOutputs:
         max_pressure=np.array([b.loads.max_pressure for b in f]),
         eccentricity=ecc,
         iterations=res.iterations,
+        **_contact_outputs(res),
     )
+
+
+def _contact_outputs(res) -> dict:
+    """The contact outputs of a step (:class:`ShaftOutputs`), zeros/NaN when smooth."""
+    n_b = len(res.films)
+    c = res.contact if res.contact is not None else np.zeros((n_b, 4))
+    rough = res.contact is not None
+    return {
+        "contact_force": np.hypot(c[:, 0], c[:, 1]),
+        "boundary_power": np.array([b.loads.boundary_power for b in res.films], dtype=float),
+        "min_film_parameter": np.array([b.loads.min_film_parameter for b in res.films],
+                                       dtype=float),
+        "contact_pressure": (np.stack([b.loads.contact_pressure if b.loads.contact_pressure
+                                       is not None else np.zeros(b.h.shape) for b in res.films])
+                             if rough else None),
+    }
 
 
 def _flows(body: FilmBody, state: BodyState, res) -> np.ndarray:
@@ -115,7 +146,9 @@ class ShaftCycle:
     ``moment`` (N, n_b, 2), ``power``, ``leakage``, ``supply``, ``side_flow``,
     ``cavitated``, ``min_film``, ``max_pressure`` (N, n_b), ``eccentricity``
     (N, n_b, 3, 2), ``iterations`` (N,), ``pin_force`` (N, 2) [N], the applied crank-pin
-    force, and ``theta`` (N, n_b, n_theta, n_axial + 1) under JFO (else None).
+    force, and ``theta`` (N, n_b, n_theta, n_axial + 1) under JFO (else None);
+    ``contact_force``, ``boundary_power``, ``min_film_parameter`` (N, n_b) and, when any
+    bearing is rough, ``contact_pressure`` (N, n_b, n_theta, n_axial + 1) [Pa].
     ``theta_change``: under JFO, the largest change of the film fraction over the
     revolution, ``max |θ_end - θ_start|`` [-] (0 when it is periodic; θ is carried from
     revolution to revolution, not shot).
@@ -136,6 +169,32 @@ class ShaftCycle:
     pin_force: np.ndarray
     theta: np.ndarray | None = None
     theta_change: float = 0.0
+    contact_force: np.ndarray | None = None
+    boundary_power: np.ndarray | None = None
+    min_film_parameter: np.ndarray | None = None
+    contact_pressure: np.ndarray | None = None
+
+    @property
+    def contact_power(self) -> np.ndarray:
+        """Cycle-mean boundary (asperity) friction power of each bearing [W]."""
+        return self.boundary_power.mean(axis=0)
+
+    @property
+    def max_contact_force(self) -> np.ndarray:
+        """Largest asperity force on each journal over the revolution [N]."""
+        return self.contact_force.max(axis=0)
+
+    @property
+    def contact_fraction(self) -> np.ndarray:
+        """Share of the steps with |F_c| > 0.01 (|F_h| + |F_c|), per bearing [-]."""
+        fh = np.hypot(self.force[..., 0], self.force[..., 1])
+        return (self.contact_force > 0.01 * (fh + self.contact_force)).mean(axis=0)
+
+    @property
+    def min_film_parameters(self) -> tuple[float | None, ...]:
+        """Smallest h/σ of each bearing over the revolution [-] (None: smooth surfaces)."""
+        return tuple(None if np.all(np.isnan(c)) else float(np.nanmin(c))
+                     for c in self.min_film_parameter.T)
 
     @property
     def mean_power(self) -> np.ndarray:
@@ -165,7 +224,8 @@ class ShaftCycle:
 
 #: The per-step fields of :class:`ShaftOutputs` that a :class:`ShaftCycle` stacks.
 CYCLE_FIELDS = ("force", "moment", "power", "leakage", "supply", "side_flow", "cavitated",
-                 "min_film", "max_pressure", "eccentricity", "iterations")
+                 "min_film", "max_pressure", "eccentricity", "iterations", "contact_force",
+                 "boundary_power", "min_film_parameter")
 
 
 def theta_change(start, end) -> float:

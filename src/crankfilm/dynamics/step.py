@@ -29,6 +29,7 @@ from crankfilm.errors import InputError, SolverError
 from crankfilm.film.bearing import BearingFilm, solve_bearing
 from crankfilm.film.journal import JournalState, min_film_thickness
 from crankfilm.film.reynolds import FilmSolution
+from crankfilm.film.rough.surface import is_rough
 
 __all__ = ["step"]
 
@@ -71,7 +72,10 @@ class _CollapseGuard:
         self.pred = pred
         self.deg = deg
         frac = body.options.collapse_fraction
-        self.thresholds = [frac * s.bearing.clearance for s in self.sups]
+        # Rough surfaces carry the load on their asperities: only h ≤ 0 is out of reach.
+        self.rough = [is_rough(s.bearing.surface) for s in self.sups]
+        self.thresholds = [0.0 if r else frac * s.bearing.clearance
+                           for s, r in zip(self.sups, self.rough, strict=True)]
         self.cuts = 0
 
     def hit(self, vel: np.ndarray) -> tuple[int, float] | None:
@@ -83,9 +87,14 @@ class _CollapseGuard:
                 return k, h
         return None
 
-    def error(self, hit: tuple[int, float]) -> FilmCollapseError:
+    def error(self, hit: tuple[int, float]) -> SolverError:
         k, h = hit
         s = self.sups[k]
+        if self.rough[k]:
+            return SolverError(
+                f"{s.name}: the surfaces are pressed through each other at crank angle "
+                f"{self.deg:.1f} deg: h_min = {h * 1e6:.3g} um, h/σ = "
+                f"{h / s.bearing.surface.sigma:.3g} (the asperities cannot carry the load)")
         return FilmCollapseError(s.name, self.deg, max(h, 0.0), self.thresholds[k],
                                  s.bearing.clearance)
 
@@ -129,8 +138,11 @@ class _CollapseGuard:
 
 def _film_residual(body: FilmBody, q_cur: np.ndarray, v_cur: np.ndarray, base: np.ndarray,
                    rhs0: np.ndarray, lin: np.ndarray, warm: list, labels: list[str],
-                   histories: list, feeds: list):
-    """Solve every film at (q_cur, v_cur): residual, Newton matrix, films, loads, J_local."""
+                   histories: list, feeds: list, gdt: float):
+    """Solve every film at (q_cur, v_cur): residual, Newton matrix, films, loads, J_local.
+
+    The loads are the film's plus, on rough surfaces, the asperity contact's, whose
+    exact stiffness enters the Newton matrix (γΔt K_c: the position moves by γΔt dv)."""
     opt = body.options
     res = base @ v_cur - rhs0
     jac = base.copy()
@@ -147,6 +159,9 @@ def _film_residual(body: FilmBody, q_cur: np.ndarray, v_cur: np.ndarray, base: n
         loads[k, :2] = bf.loads.force
         loads[k, 2:] = bf.loads.moment
         jl = bf.loads.jacobian @ lin
+        if bf.loads.contact is not None:  # asperities: their load and exact stiffness
+            loads[k] += bf.loads.contact
+            jl = jl + gdt * bf.loads.contact_stiffness
         films.append(bf)
         local_lin.append(jl)
         res -= T.T @ loads[k]
@@ -255,7 +270,8 @@ def step(body: FilmBody, state: BodyState, dt: float, q_ext: np.ndarray,
     films: list[BearingFilm] = []
     for it in range(1, opt.max_newton + 1):  # noqa: B007 (it is reported)
         res, jac, films, loads, local_lin = _film_residual(
-            body, pred.q_hat + gdt * v_cur, v_cur, base, rhs0, lin, warm, labels, histories, feeds)
+            body, pred.q_hat + gdt * v_cur, v_cur, base, rhs0, lin, warm, labels, histories, feeds,
+            gdt)
         if v_last is not None:
             _broyden(extra, body.metric, v_cur - v_last, res - r_last, jac)
         v_last, r_last = v_cur, res
@@ -280,8 +296,21 @@ def step(body: FilmBody, state: BodyState, dt: float, q_ext: np.ndarray,
     if opt.cavitation == "jfo":
         warm = [FilmCarry(f.solution, f.solution.theta, theta_of(c, f.h.shape)[0])
                 for f, c in zip(films, carries, strict=True)]
-    result = StepResult(tuple(films), loads, h_min, it, tuple(history), tuple(feeds))
+    result = StepResult(tuple(films), loads, h_min, it, tuple(history), tuple(feeds),
+                        _contact_loads(sups, films, gdt * (v_new - v_cur)))
     return new_state, result, tuple(warm)
+
+
+def _contact_loads(sups, films, dq: np.ndarray) -> np.ndarray | None:
+    """Each film's asperity load (n_supports, 4), corrected like the step's loads to the
+    accepted position (``dq`` = its move since the last solve); None if all are smooth."""
+    if all(f.loads.contact is None for f in films):
+        return None
+    out = np.zeros((len(films), 4))
+    for k, (s, f) in enumerate(zip(sups, films, strict=True)):
+        if f.loads.contact is not None:
+            out[k] = f.loads.contact + f.loads.contact_stiffness @ (s.kinematics @ dq)
+    return out
 
 
 def _histories(body: FilmBody, state: BodyState, dt: float, carries: list) -> list:

@@ -138,21 +138,29 @@ def position_jacobian(bearing: JournalBearing, grid: Grid, state: JournalState, 
     -------
     ndarray, shape (4, 4)
         Columns per (x, y, alpha, beta) [N/m, N/m, N/rad, N/rad; N m/m, ..., N m/rad];
-        minus the stiffness matrix.
+        minus the stiffness matrix. On a rough surface the asperity contact's
+        (``film.loads.contact_stiffness``) is included: the loads the dynamics use are
+        the film's and the contact's together.
     """
     from crankfilm.film.journal import journal_position_fields
     from crankfilm.film.loads import pressure_resultants
 
     if model == "finite" and cavitation == "jfo":
         from crankfilm.film import jfo
-        from crankfilm.film.journal_jfo import couette_position_fields
+        from crankfilm.film.journal_jfo import (
+            couette_position_fields,
+            steady_squeeze_position_fields,
+        )
 
         problem, _ = journal_problem(bearing, grid, state, omega, viscosity, feed)
         dgt, dga, _ = journal_position_fields(bearing, grid, state, omega, viscosity)
-        dc = couette_position_fields(bearing, grid, omega, viscosity)
+        dc = couette_position_fields(bearing, grid, omega, viscosity, state=state)
         terms = _jfo_terms(bearing, grid, state, omega, viscosity, problem.p_held, film.history)
-        # A step's squeeze s = 12μ(∂h/∂t(v) + ĥ/γΔt) does not depend on the position.
-        dp = jfo.position_derivative(problem, terms, film.solution, dgt, dga, dc)
+        # A step's squeeze s = 12μ(∂h/∂t(v) + ĥ/γΔt) does not depend on the position; the
+        # steady form's does on a rough surface (through dh_T/dh).
+        ds = (steady_squeeze_position_fields(bearing, grid, state, viscosity)
+              if film.history is None else None)
+        dp = jfo.position_derivative(problem, terms, film.solution, dgt, dga, dc, ds)
     elif model == "finite":
         problem, _ = journal_problem(bearing, grid, state, omega, viscosity, feed)
         dgt, dga, df = journal_position_fields(bearing, grid, state, omega, viscosity)
@@ -160,8 +168,15 @@ def position_jacobian(bearing: JournalBearing, grid: Grid, state: JournalState, 
     else:  # the short model's resultants are not nodal sums (crankfilm.film.short_loads)
         from crankfilm.film.short_bearing import short_position_jacobian
 
-        return short_position_jacobian(bearing, grid, state, omega, viscosity, film.solution)
-    return pressure_resultants(dp, bearing, grid).T
+        return with_contact(short_position_jacobian(bearing, grid, state, omega, viscosity,
+                                                    film.solution), film)
+    return with_contact(pressure_resultants(dp, bearing, grid).T, film)
+
+
+def with_contact(stiffness: np.ndarray, film: BearingFilm) -> np.ndarray:
+    """A film's position Jacobian plus its asperity contact's (rough surfaces; else as is)."""
+    kc = film.loads.contact_stiffness
+    return stiffness if kc is None else stiffness + kc
 
 
 def film_flows(bearing: JournalBearing, grid: Grid, state: JournalState, omega: float,
@@ -278,11 +293,11 @@ def content_sensitivity(bearing: JournalBearing, grid: Grid, state: JournalState
 
     problem, _ = journal_problem(bearing, grid, state, omega, viscosity, feed)
     dgt, dga, _ = journal_position_fields(bearing, grid, state, omega, viscosity)
-    dc = couette_position_fields(bearing, grid, omega, viscosity)
+    dc = couette_position_fields(bearing, grid, omega, viscosity, state=state)
     terms = _jfo_terms(bearing, grid, state, omega, viscosity, problem.p_held, film.history)
     split = jfo.split_solver(problem, terms, film.solution)  # one factor for both solves
     dp, dth = jfo.position_derivative(problem, terms, film.solution, dgt, dga, dc,
                                       with_theta=True, lu=split)
-    return ContentSensitivity(pressure_resultants(dp, bearing, grid).T, dth,
+    return ContentSensitivity(with_contact(pressure_resultants(dp, bearing, grid).T, film), dth,
                               film.solution.dtheta, bearing, grid, problem, terms,
                               film.solution, split)

@@ -17,7 +17,7 @@ import numpy as np
 from crankfilm.constants import BEARING_GRID, MAX_CLEARANCE_RATIO
 from crankfilm.errors import ContactError, InputError
 from crankfilm.film.reynolds import FilmProblem
-from crankfilm.film.rough.surface import Roughness
+from crankfilm.film.rough.surface import Roughness, is_rough
 
 #: Names of the journal velocity components, in the order of the unit-velocity fields.
 VELOCITIES = ("dx", "dy", "dalpha", "dbeta")
@@ -255,6 +255,14 @@ def journal_problem(bearing: JournalBearing, grid: Grid, state: JournalState, om
         raise ContactError(float(h.min()))
     h_tf = _h(bearing, state, fr.c_f, fr.s_f, fr.z)
     h_af = _h(bearing, state, fr.c_n, fr.s_n, fr.zf)
+    held = fr.no_hold if fd.kind == "none" else fd.mask(grid, state)
+    if is_rough(bearing.surface):  # Patir–Cheng factors (crankfilm.film.journal_rough)
+        from crankfilm.film.journal_rough import face_factors, rough_sources
+
+        ff = face_factors(bearing.surface, h_tf, h_af, h)
+        f = rough_sources(ff, fr.unit, state.velocities(), omega, viscosity, dth)
+        return FilmProblem(gt=ff.gt / (R * dth) ** 2, ga=ff.ga / dz**2, f=f, p_lo=fr.zero,
+                           p_hi=fr.zero, held=held, p_held=fd.pressure), h
     # Conductances of the equation scaled by the cell area (Δθ Δζ cancels against R).
     gt = h_tf**3 / (R * dth) ** 2
     ga = h_af**3 / dz**2
@@ -264,7 +272,6 @@ def journal_problem(bearing: JournalBearing, grid: Grid, state: JournalState, om
     v = state.velocities()
     dh_dtheta = (h_tf - np.roll(h_tf, 1, axis=0)) / dth
     f[0] = 6.0 * viscosity * omega * dh_dtheta + np.tensordot(v, f[1:], axes=1)
-    held = fr.no_hold if fd.kind == "none" else fd.mask(grid, state)
     return FilmProblem(gt=gt, ga=ga, f=f, p_lo=fr.zero, p_hi=fr.zero, held=held,
                        p_held=fd.pressure), h
 
@@ -280,7 +287,9 @@ def journal_position_fields(bearing: JournalBearing, grid: Grid, state: JournalS
 
     ∂h/∂q for q in :data:`POSITIONS` is the same field as ∂h/∂t per unit velocity
     (:func:`squeeze_unit_fields`); the conductances go as h³ and the source's wedge term
-    as the discrete ∂h/∂θ, while its squeeze part does not depend on the position.
+    as the discrete ∂h/∂θ, while its squeeze part does not depend on the position. On a
+    rough surface the Patir–Cheng factors move too, and the squeeze with dh_T/dh
+    (:mod:`crankfilm.film.journal_rough`).
 
     ``coordinates`` = n keeps the first n of them (2: the translations, 1: x alone).
 
@@ -300,6 +309,14 @@ def journal_position_fields(bearing: JournalBearing, grid: Grid, state: JournalS
     h_af = _h(bearing, state, fr.c_n, fr.s_n, fr.zf)
     u_tf = fr.unit_tf[:coordinates]
     u_af = fr.unit_af[:coordinates]
+    if is_rough(bearing.surface):
+        from crankfilm.film.journal_rough import face_factors, rough_position_fields
+
+        h = _h(bearing, state, fr.c_n, fr.s_n, fr.z)
+        ff = face_factors(bearing.surface, h_tf, h_af, h)
+        return rough_position_fields(ff, u_tf, u_af, fr.unit[:coordinates],
+                                     state.velocities(), fr.unit, omega, viscosity,
+                                     1.0 / (R * dth) ** 2, 1.0 / dz**2, dth)
     dgt = 3.0 * h_tf**2 * u_tf / (R * dth) ** 2
     dga = 3.0 * h_af**2 * u_af / dz**2
     df = 6.0 * viscosity * omega * (u_tf - np.roll(u_tf, 1, axis=1)) / dth

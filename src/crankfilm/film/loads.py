@@ -32,6 +32,7 @@ from crankfilm.film.journal import (
     zeta_nodes,
 )
 from crankfilm.film.reynolds import FilmSolution
+from crankfilm.film.rough.surface import is_rough
 
 
 @dataclass(frozen=True)
@@ -57,6 +58,20 @@ class BearingLoads:
         Peak film pressure [Pa] (parabolic interpolation about the peak node).
     min_film : float
         Smallest film thickness [m].
+    contact : ndarray, shape (4,), or None
+        (F_X, F_Y, M_X, M_Y) of the asperity pressure [N, N m] on a rough surface (None:
+        smooth). ``force`` and ``moment`` stay the film's alone.
+    contact_stiffness : ndarray, shape (4, 4), or None
+        ∂contact/∂(x, y, alpha, beta) (:mod:`crankfilm.film.journal_contact`).
+    contact_pressure : ndarray or None
+        Asperity pressure at the nodes [Pa] (rough surfaces only).
+    boundary_torque : float
+        The asperities' share of ``friction_torque`` [N m] (``friction_torque`` and
+        ``power`` are the totals, viscous + boundary).
+    min_film_parameter : float
+        Smallest h/σ [-]; NaN on smooth surfaces.
+    boundary_power : float
+        ``boundary_torque ω`` [W], the asperities' share of ``power``.
     """
 
     force: np.ndarray
@@ -67,6 +82,17 @@ class BearingLoads:
     leakage: float
     max_pressure: float
     min_film: float
+    contact: np.ndarray | None = None
+    contact_stiffness: np.ndarray | None = None
+    contact_pressure: np.ndarray | None = None
+    boundary_torque: float = 0.0
+    min_film_parameter: float = float("nan")
+    boundary_power: float = 0.0
+
+    @property
+    def contact_force(self) -> np.ndarray:
+        """(F_X, F_Y) of the asperity pressure [N] (zeros on smooth surfaces)."""
+        return np.zeros(2) if self.contact is None else self.contact[:2]
 
 
 def _weights(grid: Grid, bearing: JournalBearing) -> tuple[float, np.ndarray]:
@@ -179,11 +205,31 @@ def bearing_loads(sol: FilmSolution, h: np.ndarray, bearing: JournalBearing, gri
         bearing.length / grid.n_axial, viscosity * omega * R, viscosity, given is None)
     if given is not None:
         res = given
+    if is_rough(bearing.surface):
+        return _rough_loads(sol, h, bearing, grid, state, omega, viscosity, res, fill)
     return BearingLoads(
         force=res[0, :2], moment=res[0, 2:], jacobian=res[1:].T, friction_torque=torque,
         power=torque * omega, leakage=leak, max_pressure=peak_pressure(sol.p),
         min_film=min_film_thickness(bearing, state),
     )
+
+
+def _rough_loads(sol, h, bearing, grid, state, omega, viscosity, res, fill) -> BearingLoads:
+    """:class:`BearingLoads` of a rough film: Patir–Cheng friction and leakage, asperity
+    contact and boundary friction (:mod:`crankfilm.film.journal_contact`)."""
+    from crankfilm.film.journal import node_unit_fields
+    from crankfilm.film.journal_contact import contact, rough_friction
+
+    torque, leak = rough_friction(bearing, grid, sol.p, h, fill, omega, viscosity)
+    c = contact(bearing, grid, h, omega, node_unit_fields(bearing, grid))
+    h_min = min_film_thickness(bearing, state)
+    total = torque + c.torque
+    return BearingLoads(
+        force=res[0, :2], moment=res[0, 2:], jacobian=res[1:].T, friction_torque=total,
+        power=total * omega, leakage=leak, max_pressure=peak_pressure(sol.p), min_film=h_min,
+        contact=c.resultants, contact_stiffness=c.stiffness, contact_pressure=c.pressure,
+        boundary_torque=c.torque, min_film_parameter=h_min / bearing.surface.sigma,
+        boundary_power=c.torque * omega)
 
 
 @njit(cache=True)

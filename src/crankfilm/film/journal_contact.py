@@ -1,0 +1,108 @@
+"""Asperity contact and rough-film friction of a journal bearing (Theory, "Mixed lubrication").
+
+Where the nominal gap h falls to a few roughness heights the asperities carry the
+Greenwood–Tripp pressure p_c(h) (:func:`crankfilm.film.rough.asperity_pressure`). It acts
+on the journal like the film pressure: the same resultant integrals and quadrature
+(:func:`crankfilm.film.loads.pressure_resultants`), and, being local, its position
+derivative is the nodal ``∂p_c/∂h ∂h/∂q``, one more resultant per coordinate. The
+asperities also carry the boundary shear ``μ_b p_c tanh(ωR/u_s)``, which adds to the
+friction torque ``∬ τ R² dθ dζ`` and the power.
+
+The Greenwood–Tripp integrals are evaluated once per film, and only at the nodes where
+H = h/σ < 12 (above, every F_n is below 1e-30 of its value at contact: exactly 0 here).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from crankfilm.film.rough import _asperity_kernels as _k
+from crankfilm.film.rough.flow_factors import pressure_flow_factors, shear_stress_factors
+from crankfilm.film.rough.surface import Roughness
+
+__all__ = ["Contact", "contact", "rough_friction"]
+
+
+@dataclass(frozen=True, eq=False)
+class Contact:
+    """The asperity contact of one journal film at one instant.
+
+    Attributes
+    ----------
+    resultants : ndarray, shape (4,)
+        (F_X, F_Y, M_X, M_Y) of the asperity pressure on the journal [N, N m].
+    stiffness : ndarray, shape (4, 4)
+        ∂resultants/∂(x, y, alpha, beta) [N/m, N/m, N/rad, N/rad; N m/m, ..., N m/rad].
+    pressure : ndarray, shape (n_theta, n_axial + 1)
+        p_c at the nodes [Pa].
+    torque : float
+        Boundary friction torque ∬ μ_b p_c tanh(ωR/u_s) R² dθ dζ [N m].
+    """
+
+    resultants: np.ndarray
+    stiffness: np.ndarray
+    pressure: np.ndarray
+    torque: float
+
+
+def asperity_fields(h: np.ndarray, surface: Roughness) -> tuple[np.ndarray, np.ndarray]:
+    """p_c [Pa] and ∂p_c/∂h [Pa/m] at the gaps ``h`` [m], evaluated only where H < 12."""
+    H = h / surface.sigma
+    live = H < _k.H_ZERO
+    p = np.zeros_like(h)
+    dp = np.zeros_like(h)
+    if live.any():
+        Hl = np.ascontiguousarray(H[live])
+        f = _k.gt_integrals_flat(Hl, _k.GL_X, _k.GL_W, _k.H_ZERO, _k.SPAN)
+        scale = surface.contact_scale
+        p[live] = scale * f[2]
+        dp[live] = -2.5 * scale / surface.sigma * f[0]
+    return p, dp
+
+
+def contact(bearing, grid, h: np.ndarray, omega: float, unit: np.ndarray) -> Contact:
+    """:class:`Contact` of a rough journal film with nodal gaps ``h`` [m] at speed ``omega``
+    [rad/s]; ``unit`` the ∂h/∂q fields of the nodes (4, n_theta, n_axial + 1)."""
+    from crankfilm.film.loads import _weights, pressure_resultants
+
+    s = bearing.surface
+    p, dp = asperity_fields(h, s)
+    if not p.any():
+        zero = np.zeros(4)
+        return Contact(zero, np.zeros((4, 4)), p, 0.0)
+    both = pressure_resultants(np.concatenate([p[None], dp[None] * unit]), bearing, grid)
+    dth, wz = _weights(grid, bearing)
+    R = bearing.radius
+    mu_b = s.boundary_friction * np.tanh(omega * R / s.slip_speed)
+    torque = float(mu_b * R * R * dth * (p @ wz).sum())
+    return Contact(both[0], both[1:].T, p, torque)
+
+
+def rough_friction(bearing, grid, p: np.ndarray, h: np.ndarray, fill: np.ndarray,
+                   omega: float, viscosity: float) -> tuple[float, float]:
+    """Viscous friction torque [N m] and side leakage [m³/s] of a rough film.
+
+    ``τ = μωR θ (φ_f + φ_fs)/h + φ_fp (h/2R) ∂p/∂θ`` (the smooth film's sign convention,
+    :mod:`crankfilm.film.loads`; φ_fs = variance_ratio Φ_fs), and the side leakage with the
+    axial pressure-flow factor, ``-φ_y h³/(12μ) ∂p/∂ζ`` at both ends (same one-sided
+    gradients as the smooth film's).
+    """
+    from crankfilm.film.loads import _weights
+
+    s = bearing.surface
+    R = bearing.radius
+    dth, wz = _weights(grid, bearing)
+    H = h / s.sigma
+    phi_f, _, Phi_fs, _, phi_fp, _ = shear_stress_factors(H, s.pattern_ratio)
+    couette = phi_f + s.variance_ratio * Phi_fs
+    dp_dth = (np.roll(p, -1, axis=0) - np.roll(p, 1, axis=0)) / (2.0 * dth)
+    tau = viscosity * omega * R * fill * couette / h + phi_fp * h / (2.0 * R) * dp_dth
+    torque = float(R * R * dth * (tau @ wz).sum())
+    dz = bearing.length / grid.n_axial
+    phi_y = pressure_flow_factors(H[:, [0, -1]], s.pattern_ratio)[2]
+    g_hi = (3.0 * p[:, -1] - 4.0 * p[:, -2] + p[:, -3]) / (2.0 * dz)
+    g_lo = -(-3.0 * p[:, 0] + 4.0 * p[:, 1] - p[:, 2]) / (2.0 * dz)
+    q = -(phi_y[:, 1] * h[:, -1] ** 3 * g_hi + phi_y[:, 0] * h[:, 0] ** 3 * g_lo)
+    return torque, float(R * dth * q.sum() / (12.0 * viscosity))

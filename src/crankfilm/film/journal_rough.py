@@ -1,0 +1,124 @@
+"""The journal film on rough surfaces (Patir–Cheng average flow; Theory, "Mixed lubrication").
+
+With ``JournalBearing.surface`` rough (σ > 0) the Reynolds equation of the nominal gap h
+(:mod:`crankfilm.film.journal`) becomes
+
+    (1/R²) ∂/∂θ(φ_x h³ ∂p/∂θ) + ∂/∂ζ(φ_y h³ ∂p/∂ζ)
+        = 6 μ ω ∂h_T/∂θ + 6 μ ω σ ∂φ_s/∂θ + 12 μ ∂h_T/∂t,
+
+sliding circumferential: φ_x (along) on the θ faces, φ_y (across) on the axial faces,
+γ = ``surface.pattern_ratio``; h_T the mean gap and φ_s = ``variance_ratio`` Φ_s
+(:mod:`crankfilm.film.rough.flow_factors`). The source stays conservative (differences of
+face values, as the smooth film's); ∂h_T/∂t = (dh_T/dh) ∂h/∂t at the nodes, so the
+unit-velocity fields are the smooth ones times dh_T/dh. Under JFO the Couette flux of
+face i+1/2 is ``6 μ ω (h_T + σ φ_s) θ_i / Δθ`` and the content h_T θ.
+
+Every field comes with its derivative per unit position (for the exact stiffness and
+tangents): d(φ h³)/dh = φ' h³/σ + 3 φ h², d(h_T + σφ_s)/dh = dh_T/dh + variance_ratio Φ_s′,
+and the squeeze ``12 μ (dh_T/dh) ∂h/∂t(v)`` moves with d²h_T/dh² = ϕ(H)/σ.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from crankfilm.film.rough.flow_factors import mean_gap, pressure_flow_factors, shear_flow_factor
+from crankfilm.film.rough.surface import Roughness
+
+__all__ = ["FaceFactors", "face_factors", "gap_factors", "rough_couette", "rough_sources"]
+
+
+@dataclass(frozen=True, eq=False)
+class FaceFactors:
+    """Rough-film factors of one journal film at one position.
+
+    Attributes
+    ----------
+    gt, ga : ndarray
+        Conductance factors φ_x h³ (θ faces) and φ_y h³ (axial faces) [m³].
+    dgt, dga : ndarray
+        Their derivatives with respect to h [m²].
+    couette : ndarray
+        h_T + σ φ_s on the θ faces [m]: what the Couette flow carries per unit ωR/2.
+    dcouette : ndarray
+        Its derivative with respect to h [-].
+    slope, curvature : ndarray
+        dh_T/dh [-] and d²h_T/dh² [1/m] at the nodes.
+    """
+
+    gt: np.ndarray
+    ga: np.ndarray
+    dgt: np.ndarray
+    dga: np.ndarray
+    couette: np.ndarray
+    dcouette: np.ndarray
+    slope: np.ndarray
+    curvature: np.ndarray
+
+
+def face_factors(surface: Roughness, h_tf: np.ndarray, h_af: np.ndarray,
+                 h: np.ndarray) -> FaceFactors:
+    """The :class:`FaceFactors` of the gaps on the θ faces ``h_tf``, the axial faces ``h_af``
+    and the nodes ``h`` [m]."""
+    s, g = surface.sigma, surface.pattern_ratio
+    H_tf, H_af = h_tf / s, h_af / s
+    px, dpx = pressure_flow_factors(H_tf, g)[:2]
+    py, dpy = pressure_flow_factors(H_af, g)[2:]
+    c, dc, _ = mean_gap(H_tf)
+    couette, dcouette = s * c, dc
+    if surface.variance_ratio != 0.0:  # equal roughness: no shear flow
+        fs, dfs = shear_flow_factor(H_tf, g)
+        couette = couette + s * surface.variance_ratio * fs
+        dcouette = dcouette + surface.variance_ratio * dfs
+    _, slope, d2 = mean_gap(h / s)
+    h3t, h3a = h_tf**3, h_af**3
+    return FaceFactors(gt=px * h3t, ga=py * h3a, dgt=dpx / s * h3t + 3.0 * px * h_tf**2,
+                       dga=dpy / s * h3a + 3.0 * py * h_af**2, couette=couette,
+                       dcouette=dcouette, slope=slope, curvature=d2 / s)
+
+
+def gap_factors(surface: Roughness, h: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """h_T [m], dh_T/dh [-] and d²h_T/dh² [1/m] of the nodal gaps ``h`` [m]."""
+    g, dg, d2 = mean_gap(h / surface.sigma)
+    return surface.sigma * g, dg, d2 / surface.sigma
+
+
+def rough_sources(ff: FaceFactors, unit: np.ndarray, velocities: np.ndarray, omega: float,
+                  viscosity: float, dtheta: float) -> np.ndarray:
+    """Source fields of the rough film, shape (5, n_θ, n_ζ): field 0 at the state, 1-4 per
+    unit of (dx, dy, dalpha, dbeta) (``unit`` the smooth ∂h/∂t fields, (4, n_θ, n_ζ))."""
+    f = np.empty((unit.shape[0] + 1,) + unit.shape[1:])
+    np.multiply(12.0 * viscosity * ff.slope, unit, out=f[1:])
+    f[0] = rough_couette(ff.couette, omega, viscosity, dtheta, difference=True)
+    f[0] += np.tensordot(velocities, f[1:], axes=1)
+    return f
+
+
+def rough_couette(face: np.ndarray, omega: float, viscosity: float, dtheta: float,
+                  difference: bool = False) -> np.ndarray:
+    """``6 μ ω face / Δθ`` (the JFO Couette coefficient), or with ``difference`` its
+    difference across each node's control volume (the Reynolds wedge source)."""
+    k = 6.0 * viscosity * omega / dtheta
+    if difference:
+        return k * (face - np.roll(face, 1, axis=0))
+    return k * face
+
+
+def rough_position_fields(ff: FaceFactors, u_tf: np.ndarray, u_af: np.ndarray,
+                          u_n: np.ndarray, velocities: np.ndarray, unit: np.ndarray,
+                          omega: float, viscosity: float, scale_t: float, scale_a: float,
+                          dtheta: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """∂(gt, ga, f_0)/∂q of the rough film for the position unit fields ``u_tf`` (θ faces),
+    ``u_af`` (axial faces), ``u_n`` (nodes), each (n_q, ...); ``scale_t``, ``scale_a`` the
+    conductances' 1/(RΔθ)², 1/Δζ²; ``unit`` the four ∂h/∂t unit fields at the nodes."""
+    dgt = ff.dgt * u_tf * scale_t
+    dga = ff.dga * u_af * scale_a
+    dc = ff.dcouette * u_tf
+    df = 6.0 * viscosity * omega * (dc - np.roll(dc, 1, axis=1)) / dtheta
+    # The squeeze 12 μ (dh_T/dh) ∂h/∂t(v) moves with the gap where the journal moves.
+    dhdt = np.tensordot(velocities, unit, axes=1)
+    if np.any(dhdt):
+        df = df + 12.0 * viscosity * ff.curvature * dhdt * u_n
+    return dgt, dga, df
