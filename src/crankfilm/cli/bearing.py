@@ -54,7 +54,18 @@ DIMENSIONAL_ROWS = (
     ("side leakage", "leakage_cm3_per_h", ".2f", "cm³/h"),
     ("flow through the feed", "supply_cm3_per_h", ".2f", "cm³/h"),
     ("cavitated share of the film", "cavitated_fraction", ".4f", ""),
+    ("friction coefficient f", "friction_coefficient", ".4g", ""),
+    ("load on the film", "hydrodynamic_load_N", ".4g", "N"),
+    ("load on the asperities", "contact_load_N", ".4g", "N"),
 )
+#: The contact rows the dimensional table adds on rough surfaces.
+CONTACT_ROWS = (
+    ("boundary friction power", "boundary_power_W", ".4g", "W"),
+    ("smallest film parameter h/σ", "min_film_parameter", ".3f", ""),
+)
+#: Representative surfaces (DESIGN.md §10): composite E′ of nodular cast iron (170 GPa,
+#: ν 0.28) on grey cast iron (110 GPa, ν 0.26).
+_MODULI = (170e9, 0.28, 110e9, 0.26)
 
 
 def bearing(
@@ -90,13 +101,29 @@ def bearing(
     table: Annotated[str | None, typer.Option(
         help="Write the coefficients over --speed-range to this CSV (columns named as ROSS's "
              "BearingElement keywords, SI, frequency in rad/s).")] = None,
+    roughness: Annotated[str, typer.Option(
+        help="Composite r.m.s. roughness of journal and bushing, e.g. 0.3um (0: smooth; "
+             "dimensional mode).")] = "0um",
+    asperity_density_radius: Annotated[float, typer.Option(
+        help="σβη: asperity density x summit radius x roughness [-].")] = 0.04,
+    asperity_ratio: Annotated[float, typer.Option(help="σ/β [-].")] = 0.001,
+    pattern_ratio: Annotated[float, typer.Option(
+        help="Peklenik number γ along the sliding (1: isotropic) [-].")] = 1.0,
+    composite_modulus: Annotated[str | None, typer.Option(
+        help="Composite modulus E′, e.g. 100GPa (default: nodular on grey cast iron, "
+             "72.3 GPa).")] = None,
+    boundary_friction: Annotated[float, typer.Option(
+        help="Boundary friction coefficient μ_b of the asperities [-].")] = 0.1,
     as_json: JsonOpt = False,
 ) -> None:
     """Steady, aligned journal bearing.
 
     Dimensionless mode (--l-over-d and --eccentricity) prints the Raimondi–Boyd
     quantities; dimensional mode (--radius --length --clearance --viscosity --speed
-    --load) finds the equilibrium under the load and prints its film numbers.
+    --load) finds the equilibrium under the load and prints its film numbers. With
+    --roughness > 0 (dimensional mode) the surfaces are rough: the asperities carry what
+    the film cannot (Greenwood–Tripp), with boundary friction, and the film has the
+    Patir–Cheng flow factors.
     """
     model, cavitation, feed = model.value, cavitation.value, feed.value
     if cavitation == "jfo" and model != "finite":
@@ -116,6 +143,9 @@ def bearing(
         if fd.kind == "groove":
             raise InputError("--feed", feed, "a groove needs the dimensional mode (its angle "
                              "is measured from the load)")
+        if _parse_roughness(roughness) > 0.0:
+            raise InputError("--roughness", roughness, "needs the dimensional mode (the "
+                             "Raimondi–Boyd numbers are those of smooth surfaces)")
         if speed_range is not None or table is not None:
             raise InputError("--table" if table is not None else "--speed-range",
                              table or speed_range, "needs the dimensional mode")
@@ -131,8 +161,10 @@ def bearing(
     if (speed_range is None) != (table is None):
         raise InputError("--table" if table is None else "--speed-range", "missing",
                          "--speed-range and --table go together")
+    surface = _surface(roughness, asperity_density_radius, asperity_ratio, pattern_ratio,
+                       composite_modulus, boundary_friction)
     _dimensional_mode(journal_quantities(dims), model, cavitation, fd, g, speed_range, table,
-                      as_json)
+                      as_json, surface)
 
 
 def _dimensionless_mode(l_over_d, eccentricity, model, cavitation, fd, g, as_json) -> None:
@@ -152,14 +184,15 @@ def _dimensionless_mode(l_over_d, eccentricity, model, cavitation, fd, g, as_jso
     ])
 
 
-def _dimensional_mode(si, model, cavitation, fd, g, speed_range, table, as_json) -> None:
+def _dimensional_mode(si, model, cavitation, fd, g, speed_range, table, as_json,
+                      surface=None) -> None:
     from crankfilm.film import steady
     from crankfilm.film.bearing import cavitated_fraction, supply_flow
     from crankfilm.film.coefficients import PAIRS, film_coefficients, speed_table, write_ross_table
     from crankfilm.film.journal import JournalBearing
     from crankfilm.units import to_cm3_per_h, to_mpa, to_um
 
-    jb = JournalBearing(si["radius"], si["length"], si["clearance"])
+    jb = JournalBearing(si["radius"], si["length"], si["clearance"], surface)
     eq = steady.equilibrium(jb, si["speed"], si["viscosity"], si["load"], model, cavitation,
                             fd, g)
     ld = eq.film.loads
@@ -178,7 +211,13 @@ def _dimensional_mode(si, model, cavitation, fd, g, speed_range, table, as_json)
         "cavitated_fraction": cavitated_fraction(eq.film),
         "stiffness_N_per_m": co.stiffness.tolist(),
         "damping_Ns_per_m": co.damping.tolist(),
+        "friction_coefficient": eq.friction_coefficient,
+        "contact_load_N": eq.contact_load_N,
+        "hydrodynamic_load_N": eq.hydrodynamic_load_N,
     }
+    if surface is not None:
+        out["boundary_power_W"] = ld.boundary_power
+        out["min_film_parameter"] = ld.min_film_parameter
     if table is not None:
         write_ross_table(table, speed_table(jb, si["viscosity"], si["load"],
                                             _speed_range(speed_range), model, cavitation, fd,
@@ -188,10 +227,52 @@ def _dimensional_mode(si, model, cavitation, fd, g, speed_range, table, as_json)
         return
     print_table(f"Equilibrium under {si['load']:g} N ({model} model)", [
         *summary_rows(out, DIMENSIONAL_ROWS),
+        *(summary_rows(out, CONTACT_ROWS) if surface is not None else []),
         *[(f"k_{p} (x along the load)", f"{co.stiffness.flat[i]:.4g}", "N/m")
           for i, p in enumerate(PAIRS)],
         *[(f"c_{p}", f"{co.damping.flat[i]:.4g}", "N s/m") for i, p in enumerate(PAIRS)],
     ])
+
+
+def _parse_roughness(text: str) -> float:
+    """σ [m] of ``--roughness`` (0: smooth), at most 10 µm (physical range)."""
+    import numpy as np
+
+    from crankfilm.config.quantity import parse_quantity
+
+    sigma = parse_quantity(text, "m", "--roughness")
+    if not np.isfinite(sigma) or sigma < 0.0:
+        raise InputError("--roughness", text, "must be >= 0 (0: smooth surfaces)")
+    if sigma > 10e-6:
+        raise InputError("--roughness", text, "must be at most 10 um (physical range)")
+    return float(sigma)
+
+
+def _surface(roughness, density_radius, ratio, pattern, modulus, mu_b):
+    """The :class:`~crankfilm.film.rough.Roughness` of the options, or None (smooth)."""
+    import numpy as np
+
+    from crankfilm.config.quantity import parse_quantity
+    from crankfilm.film.rough import Roughness
+    from crankfilm.film.rough import composite_modulus as e_prime
+
+    sigma = _parse_roughness(roughness)
+    if sigma == 0.0:
+        return None
+    e = e_prime(*_MODULI) if modulus is None else parse_quantity(modulus, "Pa",
+                                                                  "--composite-modulus")
+    if modulus is not None and not (np.isfinite(e) and 1e9 <= e <= 1e12):
+        raise InputError("--composite-modulus", modulus, "must be in [1 GPa, 1000 GPa] "
+                         "(physical range)")
+    names = {"asperity_density_radius": "--asperity-density-radius",
+             "asperity_ratio": "--asperity-ratio", "pattern_ratio": "--pattern-ratio",
+             "composite_modulus": "--composite-modulus",
+             "boundary_friction": "--boundary-friction"}
+    try:
+        return Roughness(sigma, float(density_radius), float(ratio), float(pattern), float(e),
+                         float(mu_b))
+    except InputError as exc:  # the option's name, not the field's
+        raise InputError(names.get(exc.field, exc.field), exc.value, exc.why) from None
 
 
 def _feed(kind: str, angle: str, width: str, pressure: str):

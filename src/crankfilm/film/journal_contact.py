@@ -95,7 +95,8 @@ def rough_friction(bearing, grid, p: np.ndarray, h: np.ndarray, fill: np.ndarray
     R = bearing.radius
     dth, wz = _weights(grid, bearing)
     H = h / s.sigma
-    phi_f, _, Phi_fs, _, phi_fp, _ = shear_stress_factors(H, s.pattern_ratio)
+    with np.errstate(over="ignore"):  # Φ_fs's fit, evaluated (and discarded) past H = 7
+        phi_f, _, Phi_fs, _, phi_fp, _ = shear_stress_factors(H, s.pattern_ratio)
     couette = phi_f + s.variance_ratio * Phi_fs
     dp_dth = (np.roll(p, -1, axis=0) - np.roll(p, 1, axis=0)) / (2.0 * dth)
     tau = viscosity * omega * R * fill * couette / h + phi_fp * h / (2.0 * R) * dp_dth

@@ -24,6 +24,7 @@ from crankfilm.film.journal import (
     zeta_nodes,
 )
 from crankfilm.film.loads import bearing_loads, circumferential_flow
+from crankfilm.film.rough.surface import is_rough
 
 #: Largest eccentricity ratio the steady calculator accepts (the grid resolves the film).
 EPS_MAX = 0.995
@@ -120,6 +121,23 @@ class Equilibrium:
     state: JournalState
     newton_iterations: int
     film_state: JournalState | None = None
+    load: float = float("nan")
+    radius: float = float("nan")
+
+    @property
+    def friction_coefficient(self) -> float:
+        """Friction force / load, f = (T_f/R)/W, the boundary friction included [-]."""
+        return float(self.film.loads.friction_torque / self.radius / self.load)
+
+    @property
+    def contact_load_N(self) -> float:
+        """Load the asperities carry, |F_c| [N] (0 on smooth surfaces)."""
+        return float(np.hypot(*self.film.loads.contact_force))
+
+    @property
+    def hydrodynamic_load_N(self) -> float:
+        """Load the film carries, |F_h| [N]."""
+        return float(np.hypot(*self.film.loads.force))
 
     def film_frame_state(self, clearance: float) -> JournalState:
         """The journal state ``film`` was solved at (its fields' frame)."""
@@ -142,10 +160,16 @@ def equilibrium(bearing: JournalBearing, omega: float, viscosity: float, load: f
     the line of centres). The step is shortened to stay inside ``EPS_MAX`` of the
     clearance.
 
+    On rough surfaces (``bearing.surface``) the asperity contact carries what the film
+    cannot: the force balanced is film + contact, the Jacobian includes the contact's,
+    and the journal may come closer than ``EPS_MAX`` (to 0.1 σ of the bushing), so a load
+    above the film's capacity at low speed is carried with contact.
+
     Raises
     ------
     InputError
-        If the load exceeds what the film carries at ``EPS_MAX`` (checked before Newton).
+        If the load exceeds what a smooth film carries at ``EPS_MAX`` (checked before
+        Newton).
     SolverError
         If Newton does not converge.
     """
@@ -168,7 +192,8 @@ def equilibrium(bearing: JournalBearing, omega: float, viscosity: float, load: f
     else:  # converged sooner than predicted: the damping fields with one warm solve
         bf = solve_bearing(bearing, grid, st, omega, viscosity, model, cavitation, feed,
                            warm=sol, where="steady bearing")
-    return Equilibrium(eps, att, bf, JournalState(x=xy[0], y=xy[1]), it, st)
+    return Equilibrium(eps, att, bf, JournalState(x=xy[0], y=xy[1]), it, st, load,
+                       bearing.radius)
 
 
 def _newton(bearing, omega, viscosity, load, model, cavitation, feed, grid, tol):
@@ -187,7 +212,8 @@ def _newton(bearing, omega, viscosity, load, model, cavitation, feed, grid, tol)
         xy = _ocvirk_start(bearing, omega, viscosity, load)
         warm = None
     applied = np.array([0.0, -load])
-    lim = EPS_MAX * C
+    rough = is_rough(bearing.surface)
+    lim = max(EPS_MAX * C, C - 0.1 * bearing.surface.sigma) if rough else EPS_MAX * C
     last = False
     for it in range(1, 41):  # noqa: B007 (it is reported)
         # Quadratic convergence: when the next residual is due below tol, solve for the
@@ -207,10 +233,12 @@ def _newton(bearing, omega, viscosity, load, model, cavitation, feed, grid, tol)
         while np.hypot(*new) > lim:
             step *= 0.5
             new = xy + step
-        if it > 1 and np.hypot(*xy) >= 0.999 * lim and np.hypot(*new) >= 0.999 * lim:
+        if (not rough and it > 1 and np.hypot(*xy) >= 0.999 * lim
+                and np.hypot(*new) >= 0.999 * lim):
             _check_capacity(bearing, grid, omega, viscosity, model, cavitation, feed, load)
         xy = new
-    _check_capacity(bearing, grid, omega, viscosity, model, cavitation, feed, load)
+    if not rough:  # a rough bearing has no capacity limit short of its asperities
+        _check_capacity(bearing, grid, omega, viscosity, model, cavitation, feed, load)
     raise SolverError(f"steady bearing: Newton on the journal position did not converge "
                       f"(force residual {np.hypot(*r):.3g} N of {load:g} N)")
 
@@ -283,11 +311,14 @@ def _force_and_jacobian(bearing, grid, xy, omega, viscosity, model, cavitation, 
                            warm=warm, where="steady bearing")
         problem, _ = journal_problem(bearing, grid, st, omega, viscosity, feed)
         dgt, dga, _ = journal_position_fields(bearing, grid, st, omega, viscosity, n_q)
-        dc = couette_position_fields(bearing, grid, omega, viscosity, n_q)
+        dc = couette_position_fields(bearing, grid, omega, viscosity, n_q, state=st)
         terms = journal_jfo_terms(bearing, grid, st, omega, viscosity, as_feed(feed).pressure)
         dp = jfo.position_derivative(problem, terms, bf.solution, dgt, dga, dc)
         d_f = pressure_resultants(dp, bearing, grid)[:, :2]
         f_loc, sol = bf.loads.force, bf.solution
+        if bf.loads.contact is not None:
+            f_loc = f_loc + bf.loads.contact[:2]
+            d_f = d_f + bf.loads.contact_stiffness[:2, :n_q].T
     elif model == "finite":
         full, h = journal_problem(bearing, grid, st, omega, viscosity, feed)
         problem = full if fields else replace(full, f=full.f[:1])  # unit fields if asked
@@ -296,12 +327,20 @@ def _force_and_jacobian(bearing, grid, xy, omega, viscosity, model, cavitation, 
             problem, dgt, dga, df, cavitation, warm, where="steady bearing")
         both = pressure_resultants(np.concatenate([sol.p[None], dp]), bearing, grid)
         f_loc, d_f = both[0, :2], both[1:, :2]
+        if is_rough(bearing.surface):
+            from crankfilm.film.journal import node_unit_fields
+            from crankfilm.film.journal_contact import contact
+
+            c = contact(bearing, grid, h, omega, node_unit_fields(bearing, grid))
+            f_loc, d_f = f_loc + c.resultants[:2], d_f + c.stiffness[:2, :n_q].T
     else:
         bf = solve_bearing(bearing, grid, st, omega, viscosity, model, cavitation, feed,
                            where="steady bearing")
         d_f = position_jacobian(bearing, grid, st, omega, viscosity, bf, model,
-                                cavitation)[:2, :n_q].T
+                                cavitation)[:2, :n_q].T  # (the contact's included)
         f_loc, sol = bf.loads.force, bf.solution
+        if bf.loads.contact is not None:
+            f_loc = f_loc + bf.loads.contact[:2]
     if fixed:
         return f_loc, d_f.T, sol
     c, s = np.cos(ang), np.sin(ang)

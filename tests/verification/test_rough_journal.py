@@ -1,0 +1,139 @@
+"""Journal bearings on rough surfaces: Patir–Cheng film, Greenwood–Tripp contact, boundary
+friction (DESIGN.md §10).
+
+Independent checks: the smooth limit (σ = 0 bit for bit; σ so small that every factor is 1
+to rounding), the exact position derivatives against central differences of the loads the
+dynamics use (film + contact), and the steady bearing beyond its film's capacity.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from crankfilm.errors import InputError
+from crankfilm.film import steady
+from crankfilm.film.bearing import position_jacobian, solve_bearing
+from crankfilm.film.journal import Grid, JournalBearing, JournalState
+from crankfilm.film.rough import Roughness, composite_modulus
+
+E_PRIME = composite_modulus(170e9, 0.28, 110e9, 0.26)  # nodular on grey cast iron
+SURFACE = Roughness(0.3e-6, 0.04, 0.001, 1.0, E_PRIME, 0.1)
+OMEGA, MU = 2 * np.pi * 50.0, 0.005
+SMOOTH = JournalBearing(0.008, 0.0195, 11e-6)
+
+
+def _rough(sigma: float = 0.3e-6, **kw) -> JournalBearing:
+    return replace(SMOOTH, surface=replace(SURFACE, sigma=sigma, **kw))
+
+
+def _state(C: float, eps: float = 0.9) -> JournalState:
+    # tilted and moving: every term of the film and its derivatives is exercised
+    return JournalState(x=eps * C * 0.8, y=-eps * C * 0.55, alpha=0.02 * C / 0.0195,
+                        beta=-0.03 * C / 0.0195, dx=0.02 * C * OMEGA, dy=-0.01 * C * OMEGA,
+                        dalpha=0.01 * C * OMEGA / 0.0195, dbeta=0.0)
+
+
+@pytest.mark.parametrize(("model", "cavitation"), [("finite", "reynolds"), ("finite", "gumbel"),
+                                                   ("short", "reynolds")])
+def test_zero_roughness_gives_the_smooth_film_bit_for_bit(model, cavitation):
+    grid = Grid(24, 8)
+    st = _state(SMOOTH.clearance)
+    a = solve_bearing(SMOOTH, grid, st, OMEGA, MU, model, cavitation)
+    b = solve_bearing(_rough(0.0), grid, st, OMEGA, MU, model, cavitation)
+    for f in ("force", "moment", "jacobian", "friction_torque", "power", "leakage"):
+        assert np.array_equal(getattr(a.loads, f), getattr(b.loads, f)), f
+    assert b.loads.contact is None and np.isnan(b.loads.min_film_parameter)
+    assert np.array_equal(position_jacobian(SMOOTH, grid, st, OMEGA, MU, a, model, cavitation),
+                          position_jacobian(_rough(0.0), grid, st, OMEGA, MU, b, model,
+                                            cavitation))
+
+
+@pytest.mark.parametrize("cavitation", ["reynolds", "jfo"])
+def test_vanishing_roughness_tends_to_the_smooth_film(cavitation):
+    """σ = 1 nm: H > 100 everywhere, every Patir–Cheng factor is 1 to rounding."""
+    grid, feed = Grid(24, 8), "hmax"
+    st = replace(_state(SMOOTH.clearance), alpha=0.0, beta=0.0)
+    a = solve_bearing(SMOOTH, grid, st, OMEGA, MU, "finite", cavitation, feed)
+    b = solve_bearing(_rough(1e-9), grid, st, OMEGA, MU, "finite", cavitation, feed)
+    assert b.loads.min_film_parameter > 100.0
+    for f in ("force", "moment", "jacobian"):
+        x, y = getattr(a.loads, f), getattr(b.loads, f)
+        assert np.abs(x - y).max() <= 1e-9 * np.abs(x).max(), f
+    # φ_f - 1 ≈ 1/H² (Gaussian heights, exact): 1e-6 at H = 1000
+    assert b.loads.friction_torque == pytest.approx(a.loads.friction_torque, rel=1e-5)
+    assert not np.any(b.loads.contact)
+
+
+def _total(bf):
+    return np.r_[bf.loads.force, bf.loads.moment] + bf.loads.contact
+
+
+@pytest.mark.parametrize(("model", "cavitation"), [("finite", "reynolds"), ("finite", "jfo"),
+                                                   ("short", "reynolds")])
+def test_rough_film_and_contact_stiffness_equal_central_differences(model, cavitation):
+    """σ = 1 µm at h_min ≈ 1 µm: flow factors, mean gap and asperities all at work."""
+    bearing = _rough(1e-6)
+    grid, feed = Grid(24, 8), "hmax" if cavitation == "jfo" else "none"
+    C = bearing.clearance
+    st = _state(C)
+    base = solve_bearing(bearing, grid, st, OMEGA, MU, model, cavitation, feed)
+    assert np.hypot(*base.loads.contact[:2]) > 10.0  # [N]: the asperities touch
+    K = position_jacobian(bearing, grid, st, OMEGA, MU, base, model, cavitation, feed)
+    L = bearing.length
+    for k, (name, d) in enumerate((("x", 1e-7 * C), ("y", 1e-7 * C), ("alpha", 1e-7 * C / L),
+                                   ("beta", 1e-7 * C / L))):
+        f = [_total(solve_bearing(bearing, grid, replace(st, **{name: getattr(st, name) + s * d}),
+                                  OMEGA, MU, model, cavitation, feed, warm=base.solution))
+             for s in (1, -1)]
+        fd = (f[0] - f[1]) / (2 * d)
+        assert np.abs(K[:, k] - fd).max() <= 1e-5 * np.abs(fd).max(), name
+    if model == "short":  # (its tilted damping is the nodal rule's, 3e-4 off even smooth)
+        return
+    for k, name in enumerate(("dx", "dy", "dalpha", "dbeta")):
+        d = 1e-7 * C * OMEGA / (L if "alpha" in name or "beta" in name else 1.0)
+        f = [_total(solve_bearing(bearing, grid, replace(st, **{name: getattr(st, name) + s * d}),
+                                  OMEGA, MU, model, cavitation, feed, warm=base.solution))
+             for s in (1, -1)]
+        fd = (f[0] - f[1]) / (2 * d)
+        assert np.abs(base.loads.jacobian[:, k] - fd).max() <= 1e-5 * np.abs(fd).max(), name
+
+
+def _low_speed_bearing(**kw) -> JournalBearing:
+    # 20 mm journal, 15 mm long, 10 µm clearance, representative surfaces
+    return JournalBearing(0.01, 0.015, 10e-6, replace(SURFACE, **kw))
+
+
+def test_load_beyond_the_films_capacity_at_low_speed_is_carried_with_contact():
+    grid, omega, mu, load = Grid(36, 12), 2 * np.pi * 0.01, 0.01, 150.0  # 0.6 rpm: 17 N at most
+    smooth = replace(_low_speed_bearing(), surface=None)
+    with pytest.raises(InputError, match="cannot carry"):
+        steady.equilibrium(smooth, omega, mu, load, grid=grid)
+    eq = steady.equilibrium(_low_speed_bearing(), omega, mu, load, grid=grid)
+    total = eq.film.loads.force + eq.film.loads.contact_force  # in the line-of-centres frame
+    assert abs(np.hypot(*total) - load) <= 1e-6 * load
+    assert eq.contact_load_N > 0.05 * load
+    assert eq.hydrodynamic_load_N + eq.contact_load_N >= load  # (vector sum: not parallel)
+    assert eq.film.loads.min_film_parameter < 2.0
+    assert 0.0 < eq.film.loads.boundary_torque < eq.film.loads.friction_torque
+
+
+def test_stribeck_curve_falls_to_a_minimum_and_tends_to_the_boundary_coefficient():
+    """Over speed: boundary (f → μ_b), mixed (f falls), hydrodynamic (f rises with μN/P).
+
+    Slip speed 10 µm/s: the slowest journal here slides at 0.19 mm/s, which the default
+    regularisation (10 mm/s, set for the piston's reversals) would still count as
+    near-sticking; a Coulomb limit needs ωR ≫ u_s.
+    """
+    grid, mu, load = Grid(36, 12), 0.01, 150.0
+    bearing = _low_speed_bearing(slip_speed=1e-5)
+    speeds = np.geomspace(0.003, 100.0, 12)  # [rev/s]
+    f = np.array([steady.equilibrium(bearing, 2 * np.pi * n, mu, load, grid=grid)
+                  .friction_coefficient for n in speeds])
+    k = int(np.argmin(f))
+    assert 2 <= k <= len(f) - 3
+    assert np.all(np.diff(f[:k + 1]) < 0.0) and np.all(np.diff(f[k:]) > 0.0)
+    assert f[0] == pytest.approx(SURFACE.boundary_friction, rel=0.05)
+    assert f[k] < 0.05 * f[0]
