@@ -18,8 +18,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from crankfilm.film.journal_rough import along_factor
 from crankfilm.film.rough import _asperity_kernels as _k
-from crankfilm.film.rough.flow_factors import pressure_flow_factors, shear_stress_factors
+from crankfilm.film.rough.flow_factors import shear_stress_factors
 from crankfilm.film.rough.surface import Roughness
 
 __all__ = ["Contact", "contact", "rough_friction"]
@@ -95,15 +96,49 @@ def rough_friction(bearing, grid, p: np.ndarray, h: np.ndarray, fill: np.ndarray
     R = bearing.radius
     dth, wz = _weights(grid, bearing)
     H = h / s.sigma
-    with np.errstate(over="ignore"):  # Φ_fs's fit, evaluated (and discarded) past H = 7
-        phi_f, _, Phi_fs, _, phi_fp, _ = shear_stress_factors(H, s.pattern_ratio)
-    couette = phi_f + s.variance_ratio * Phi_fs
+    phi_f, phi_fp = _stress_factors(H, s.pattern_ratio)
+    couette = phi_f
+    if s.variance_ratio != 0.0:
+        with np.errstate(over="ignore"):  # Φ_fs's fit, evaluated (and discarded) past H = 7
+            couette = couette + s.variance_ratio * shear_stress_factors(H, s.pattern_ratio)[2]
     dp_dth = (np.roll(p, -1, axis=0) - np.roll(p, 1, axis=0)) / (2.0 * dth)
     tau = viscosity * omega * R * fill * couette / h + phi_fp * h / (2.0 * R) * dp_dth
     torque = float(R * R * dth * (tau @ wz).sum())
     dz = bearing.length / grid.n_axial
-    phi_y = pressure_flow_factors(H[:, [0, -1]], s.pattern_ratio)[2]
+    phi_y = along_factor(H[:, [0, -1]], 1.0 / s.pattern_ratio)[0]
     g_hi = (3.0 * p[:, -1] - 4.0 * p[:, -2] + p[:, -3]) / (2.0 * dz)
     g_lo = -(-3.0 * p[:, 0] + 4.0 * p[:, 1] - p[:, 2]) / (2.0 * dz)
     q = -(phi_y[:, 1] * h[:, -1] ** 3 * g_hi + phi_y[:, 0] * h[:, 0] ** 3 * g_lo)
     return torque, float(R * dth * q.sum() / (12.0 * viscosity))
+
+
+def _stress_factors(H: np.ndarray, gamma: float) -> tuple[np.ndarray, np.ndarray]:
+    """φ_f and φ_fp of :func:`~crankfilm.film.rough.shear_stress_factors`, the exact φ_f
+    where H ≤ 30 and its series' first terms 1 + 1/H² ... beyond, where the two agree to
+    rounding (this runs at every film solve: the exact form is the costly part)."""
+    from crankfilm.film.rough import flow_factors as ff
+
+    phi_f = np.empty_like(H)
+    near = H <= _FAR
+    if near.any():
+        phi_f[near] = ff._phi_f(H[near])[0]
+    far = ~near
+    if far.any():  # (35/32) Σ c_j z^-2j, z = H/3 ≥ 10: seven terms reach rounding
+        w = (3.0 / H[far]) ** 2
+        acc = np.full_like(w, ff._C[6])
+        for c in ff._C[5::-1]:
+            acc = c + w * acc
+        phi_f[far] = 35.0 / 32.0 * acc
+    i, j, wt = ff._bracket(gamma)
+    Hc = np.maximum(H, ff.FIT_MIN)
+
+    def fp(k):
+        d, r = ff._SHEAR_STRESS[k, 4:]
+        return 1.0 - d * np.exp(-r * Hc)
+
+    phi_fp = fp(i) if wt == 0.0 else ((1.0 - wt) * fp(i) + wt * fp(j))
+    return phi_f, phi_fp
+
+
+#: Film parameter beyond which φ_f is taken from its series' leading terms.
+_FAR = 30.0

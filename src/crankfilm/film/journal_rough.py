@@ -27,7 +27,8 @@ import numpy as np
 from crankfilm.film.rough.flow_factors import mean_gap, pressure_flow_factors, shear_flow_factor
 from crankfilm.film.rough.surface import Roughness
 
-__all__ = ["FaceFactors", "face_factors", "gap_factors", "rough_couette", "rough_sources"]
+__all__ = ["FaceFactors", "along_factor", "face_factors", "gap_factors", "rough_couette",
+           "rough_sources"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -64,8 +65,8 @@ def face_factors(surface: Roughness, h_tf: np.ndarray, h_af: np.ndarray,
     and the nodes ``h`` [m]."""
     s, g = surface.sigma, surface.pattern_ratio
     H_tf, H_af = h_tf / s, h_af / s
-    px, dpx = pressure_flow_factors(H_tf, g)[:2]
-    py, dpy = pressure_flow_factors(H_af, g)[2:]
+    px, dpx = along_factor(H_tf, g)
+    py, dpy = along_factor(H_af, 1.0 / g)  # φ_y(H, γ) = φ_x(H, 1/γ)
     c, dc, _ = mean_gap(H_tf)
     couette, dcouette = s * c, dc
     if surface.variance_ratio != 0.0:  # equal roughness: no shear flow
@@ -77,6 +78,19 @@ def face_factors(surface: Roughness, h_tf: np.ndarray, h_af: np.ndarray,
     return FaceFactors(gt=px * h3t, ga=py * h3a, dgt=dpx / s * h3t + 3.0 * px * h_tf**2,
                        dga=dpy / s * h3a + 3.0 * py * h_af**2, couette=couette,
                        dcouette=dcouette, slope=slope, curvature=d2 / s)
+
+
+def along_factor(H: np.ndarray, gamma: float) -> tuple[np.ndarray, np.ndarray]:
+    """φ_x(H, γ) and dφ_x/dH [-] as :func:`~crankfilm.film.rough.pressure_flow_factors`
+    gives them, evaluating only the table rows with weight (one at a tabulated γ, such as
+    γ = 1): this runs at every film solve."""
+    from crankfilm.film.rough import flow_factors as ff
+
+    i, j, w = ff._bracket(gamma)
+    Hc, live = ff._clip(H)
+    if w == 0.0 or w == 1.0:
+        return ff._phi_x_row(i if w == 0.0 else j, Hc, live)
+    return pressure_flow_factors(H, gamma)[:2]
 
 
 def gap_factors(surface: Roughness, h: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
