@@ -63,18 +63,19 @@ def asperity_fields(h: np.ndarray, surface: Roughness) -> tuple[np.ndarray, np.n
     return p, dp
 
 
-def contact(bearing, grid, h: np.ndarray, omega: float, unit: np.ndarray) -> Contact:
+def contact(bearing, grid, h: np.ndarray, omega: float, unit: np.ndarray, resultants,
+            wz: np.ndarray) -> Contact:
     """:class:`Contact` of a rough journal film with nodal gaps ``h`` [m] at speed ``omega``
-    [rad/s]; ``unit`` the ∂h/∂q fields of the nodes (4, n_theta, n_axial + 1)."""
-    from crankfilm.film.loads import _weights, pressure_resultants
-
+    [rad/s]; ``unit`` the ∂h/∂q fields of the nodes (4, n_theta, n_axial + 1);
+    ``resultants`` and ``wz`` the film's resultant integrals and axial weights [m]
+    (:func:`crankfilm.film.loads.pressure_resultants`, passed in: the loads call this)."""
     s = bearing.surface
     p, dp = asperity_fields(h, s)
     if not p.any():
         zero = np.zeros(4)
         return Contact(zero, np.zeros((4, 4)), p, 0.0)
-    both = pressure_resultants(np.concatenate([p[None], dp[None] * unit]), bearing, grid)
-    dth, wz = _weights(grid, bearing)
+    both = resultants(np.concatenate([p[None], dp[None] * unit]), bearing, grid)
+    dth = grid.dtheta
     R = bearing.radius
     mu_b = s.boundary_friction * np.tanh(omega * R / s.slip_speed)
     torque = float(mu_b * R * R * dth * (p @ wz).sum())
@@ -82,7 +83,7 @@ def contact(bearing, grid, h: np.ndarray, omega: float, unit: np.ndarray) -> Con
 
 
 def rough_friction(bearing, grid, p: np.ndarray, h: np.ndarray, fill: np.ndarray,
-                   omega: float, viscosity: float) -> tuple[float, float]:
+                   omega: float, viscosity: float, wz: np.ndarray) -> tuple[float, float]:
     """Viscous friction torque [N m] and side leakage [m³/s] of a rough film.
 
     ``τ = μωR θ (φ_f + φ_fs)/h + φ_fp (h/2R) ∂p/∂θ`` (the smooth film's sign convention,
@@ -90,11 +91,9 @@ def rough_friction(bearing, grid, p: np.ndarray, h: np.ndarray, fill: np.ndarray
     axial pressure-flow factor, ``-φ_y h³/(12μ) ∂p/∂ζ`` at both ends (same one-sided
     gradients as the smooth film's).
     """
-    from crankfilm.film.loads import _weights
-
     s = bearing.surface
     R = bearing.radius
-    dth, wz = _weights(grid, bearing)
+    dth = grid.dtheta
     H = h / s.sigma
     phi_f, phi_fp = _stress_factors(H, s.pattern_ratio)
     couette = phi_f

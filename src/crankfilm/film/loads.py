@@ -220,8 +220,10 @@ def _rough_loads(sol, h, bearing, grid, state, omega, viscosity, res, fill) -> B
     from crankfilm.film.journal import node_unit_fields
     from crankfilm.film.journal_contact import contact, rough_friction
 
-    torque, leak = rough_friction(bearing, grid, sol.p, h, fill, omega, viscosity)
-    c = contact(bearing, grid, h, omega, node_unit_fields(bearing, grid))
+    wz = _weights(grid, bearing)[1]
+    torque, leak = rough_friction(bearing, grid, sol.p, h, fill, omega, viscosity, wz)
+    c = contact(bearing, grid, h, omega, node_unit_fields(bearing, grid), pressure_resultants,
+                wz)
     h_min = min_film_thickness(bearing, state)
     total = torque + c.torque
     return BearingLoads(

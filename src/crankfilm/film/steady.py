@@ -330,8 +330,10 @@ def _force_and_jacobian(bearing, grid, xy, omega, viscosity, model, cavitation, 
         if is_rough(bearing.surface):
             from crankfilm.film.journal import node_unit_fields
             from crankfilm.film.journal_contact import contact
+            from crankfilm.film.loads import _weights
 
-            c = contact(bearing, grid, h, omega, node_unit_fields(bearing, grid))
+            c = contact(bearing, grid, h, omega, node_unit_fields(bearing, grid),
+                        pressure_resultants, _weights(grid, bearing)[1])
             f_loc, d_f = f_loc + c.resultants[:2], d_f + c.stiffness[:2, :n_q].T
     else:
         bf = solve_bearing(bearing, grid, st, omega, viscosity, model, cavitation, feed,
