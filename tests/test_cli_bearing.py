@@ -18,7 +18,7 @@ DIMLESS_KEYS = {"model", "l_over_d", "eccentricity", "sommerfeld", "attitude_deg
 DIMLESS_KEYS |= {f"{m}_{p}" for m in ("K", "B") for p in ("xx", "xy", "yx", "yy")}
 DIM_KEYS = {"eccentricity", "attitude_deg", "min_film_um", "max_pressure_MPa", "power_W",
             "leakage_cm3_per_h", "supply_cm3_per_h", "cavitated_fraction", "stiffness_N_per_m",
-            "damping_Ns_per_m"}
+            "damping_Ns_per_m", "friction_coefficient", "contact_load_N", "hydrodynamic_load_N"}
 
 
 @pytest.mark.slow
@@ -163,3 +163,33 @@ def test_unfed_steady_mass_conserving_film_is_refused_in_one_line():
     assert r.returncode != 0
     assert r.stderr.strip() == ("error: feed = none: a steady mass-conserving (jfo) film "
                                 "needs an oil feed: hmax or groove")
+
+
+LOW_SPEED = ["bearing", "--radius", "10mm", "--length", "15mm", "--clearance", "10um",
+             "--viscosity", "1 mPa*s", "--speed", "10rpm", "--load", "150N", "--grid", "36x12"]
+
+
+def test_rough_bearing_carries_an_over_capacity_load_on_its_asperities_and_says_so():
+    smooth = run_cli(*LOW_SPEED)
+    assert smooth.returncode != 0 and "cannot carry" in smooth.stderr
+    r = run_cli(*LOW_SPEED, "--roughness", "0.3um", "--json")
+    assert r.returncode == 0, r.stderr
+    out = json.loads(r.stdout)
+    assert set(out) == DIM_KEYS | {"boundary_power_W", "min_film_parameter"}
+    assert out["contact_load_N"] > 0.5 * 150.0 and out["min_film_parameter"] < 1.0
+    table = run_cli(*LOW_SPEED, "--roughness", "0.3um").stdout
+    assert "load on the asperities" in table and "boundary friction power" in table
+
+
+@pytest.mark.parametrize(("extra", "option"), [
+    (["--roughness", "-1um"], "--roughness"), (["--roughness", "2 kg"], "--roughness"),
+    (["--roughness", "0.3um", "--pattern-ratio", "20"], "--pattern-ratio"),
+    (["--roughness", "0.3um", "--composite-modulus", "5 Pa"], "--composite-modulus"),
+    (["--roughness", "0.3um", "--boundary-friction", "1.5"], "--boundary-friction"),
+    (["--roughness", "0.3um", "--asperity-ratio", "0"], "--asperity-ratio"),
+])
+def test_bad_roughness_option_gives_one_line_naming_it(extra, option):
+    r = run_cli(*LOW_SPEED, *extra)
+    assert r.returncode != 0 and "Traceback" not in r.stderr
+    lines = [ln for ln in r.stderr.strip().splitlines() if ln.strip()]
+    assert len(lines) == 1 and option in lines[0], r.stderr
