@@ -8,8 +8,9 @@ coarse-level start) under the baseline pin force, three ways:
 * ``smooth``: ``surface=None`` (today's path, every rough term skipped);
 * ``rough, no contact``: the representative surfaces (σ = 0.3 µm: h/σ ≥ 16 on the
   baseline, the asperities never touch) — flow and friction factors evaluated;
-* ``rough, contact``: σ = 1.5 µm on oil thinned to 1.5 mPa s, where the journals touch,
-  against the smooth run at the same viscosity.
+* ``rough, contact``: σ = 2 µm, where the main journal touches on part of the
+  revolution (at 1.5 mPa s, where the contact carries more, the smooth shaft collapses:
+  there is no smooth run to compare with).
 
 Target (issue 18): contact on ≤ 1.5x the smooth run; contact off (smooth) unchanged.
 """
@@ -65,7 +66,7 @@ def main() -> None:
     a = ap.parse_args()
     grid = Grid.parse(a.grid)
     cases = (("smooth", 0.0, None), ("rough, no contact", 0.3e-6, None),
-             ("smooth, 1.5 mPa s", 0.0, 1.5e-3), ("rough, contact, 1.5 mPa s", 1.5e-6, 1.5e-3))
+             ("rough, contact", 2e-6, None), ("rough, contact, 1.5 mPa s", 1.5e-6, 1.5e-3))
     for name, sigma, mu in cases:
         par, pins = shaft(grid, a.steps, a.cavitation, sigma, mu)
         wall, run = timed(par, pins, a.steps, a.repeat)

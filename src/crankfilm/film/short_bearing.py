@@ -13,6 +13,17 @@ Cavitation: the columns are uncoupled, so the Reynolds condition is applied per 
 by setting ``p < 0`` to 0 (exact for the aligned journal, where each column's pressure
 has one sign; the customary approximation when tilted), the same as Gümbel's; both names
 are accepted so the models can be swapped freely.
+
+Rough surfaces (``bearing.surface``): the asperity contact, the boundary friction and the
+Patir–Cheng shear-stress factors apply to the short film unchanged (they are local:
+:mod:`crankfilm.film.journal_contact`, through the shared loads), but its pressure is
+still the smooth film's: the flow factors (φ_y and dh_T/dh as per-column factors of the
+aligned closed form, 1/(φ_y h³) in the tilted quadrature) are not in it yet. They would
+have to enter the exact boundary-following resultants (:mod:`crankfilm.film.short_loads`)
+and the compiled column tangent as well, to keep the position derivative exact; until
+then the short model is the smooth film plus contact. φ_s cannot enter the aligned closed
+form as a factor at all (it would give the wedge its own factor and move the film's
+cavitation cuts); it vanishes for equally rough surfaces (``variance_ratio = 0``).
 """
 
 from __future__ import annotations
