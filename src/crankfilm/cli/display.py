@@ -15,8 +15,10 @@ RowSpec = tuple[str, str, str, str]
 
 
 def summary_rows(values: Mapping[str, Any], spec: Iterable[RowSpec]) -> list[tuple[str, str, str]]:
-    """The rows ``(label, formatted value, unit)`` of ``values`` that ``spec`` lists."""
-    return [(label, format(values[key], fmt), unit) for label, key, fmt, unit in spec]
+    """The rows ``(label, formatted value, unit)`` of ``values`` that ``spec`` lists; a value
+    that is None (not defined for this run, e.g. h/σ of smooth surfaces) has no row."""
+    return [(label, format(values[key], fmt), unit) for label, key, fmt, unit in spec
+            if values.get(key) is not None]
 
 
 def print_table(title: str, rows: Sequence[Sequence[str]],

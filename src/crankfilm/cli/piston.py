@@ -19,6 +19,10 @@ ROWS = (
     ("oil leakage past the top, cylinder → crankcase", "leakage_cm3_per_h", ".3f", "cm³/h"),
     ("largest eccentricity ratio |e|/C_p", "max_eccentricity_ratio", ".3f", ""),
     ("smallest film", "min_film_um", ".3f", "µm"),
+    ("boundary (asperity) share of the friction power", "contact_power_W", ".3f", "W"),
+    ("largest asperity contact force", "max_contact_force_N", ".4g", "N"),
+    ("share of the cycle in asperity contact", "contact_fraction", ".3f", ""),
+    ("smallest film parameter h/σ", "min_film_parameter", ".3f", ""),
     ("largest Floquet multiplier |λ| (< 1: the orbit attracts)", "piston_max_multiplier",
      ".4f", ""),
 )

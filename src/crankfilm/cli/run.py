@@ -64,9 +64,15 @@ def run(
               "min_film_um": ("smallest film", "µm"), "max_pressure_MPa": ("peak pressure", "MPa"),
               "supply_cm3_per_h": ("oil in through the feed", "cm³/h"),
               "side_flow_cm3_per_h": ("oil out at the sides (finite volumes)", "cm³/h"),
-              "cavitated_fraction": ("cavitated share of the film", "")}
+              "cavitated_fraction": ("cavitated share of the film", ""),
+              "contact_power_W": ("boundary (asperity) friction power", "W"),
+              "max_contact_force_N": ("largest asperity contact force", "N"),
+              "contact_fraction": ("share of the cycle in asperity contact", ""),
+              "min_film_parameter": ("smallest film parameter h/σ", "")}
+    # None: not defined for this film (h/σ of smooth surfaces): no row.
     rows = [(f"{sec.replace('_', ' ')}: {labels[k][0]}", f"{v:.4g}", labels[k][1])
-            for sec in ("piston", "main_bearing", "sub_bearing") for k, v in s[sec].items()]
+            for sec in ("piston", "main_bearing", "sub_bearing") for k, v in s[sec].items()
+            if v is not None]
     rows += [(f"{part}: largest Floquet multiplier |λ|", f"{s['stability'][key]:.4f}",
               "< 1: attracts") for part, key in (("piston", "piston_max_multiplier"),
                                                  ("shaft", "shaft_max_multiplier"))]

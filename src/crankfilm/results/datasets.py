@@ -58,8 +58,14 @@ PISTON_VARIABLES = {
     "e_b_dot": ("m/s", "rate of the skirt-axis displacement at the bottom"),
     "min_film": ("m", "smallest film thickness over the engaged skirt"),
     "min_film_at": ("m", "distance of the smallest film below the top"),
-    "friction": ("N", "axial viscous force on the piston, +X towards the head"),
-    "power": ("W", "friction power -F_f V_p"),
+    "friction": ("N", "axial friction force on the piston (viscous and boundary), +X "
+                 "towards the head"),
+    "power": ("W", "friction power -F_f V_p (viscous and boundary)"),
+    "boundary_friction": ("N", "axial boundary (asperity) friction on the piston, +X "
+                          "towards the head"),
+    "boundary_power": ("W", "boundary (asperity) share of the friction power"),
+    "contact_force": ("N", "lateral asperity contact force on the piston"),
+    "contact_moment": ("N*m", "asperity contact moment about the centre of mass"),
     "q_top": ("m^3/s", "oil flow past the top edge, cylinder -> crankcase positive"),
     "q_bottom": ("m^3/s", "oil flow past the skirt boundary, towards the crankcase positive"),
     "force": ("N", "lateral film force F_h"),
@@ -117,6 +123,11 @@ def piston_variables(run: PistonRun) -> dict[str, tuple]:
         ("history_angle", "skirt_end"), run.history * run.params.clearance,
         {"units": "m", "long_name": "skirt-axis displacement at the top and the bottom over "
          "every revolution integrated (the first from rest, then the Newton iterates)"})
+    if run.params.surface is not None and run.params.surface.sigma > 0.0:
+        data["piston_min_film_parameter"] = (
+            "crank_angle", o["min_film_parameter"],
+            {"units": "1", "long_name": "smallest film parameter h/sigma over the engaged "
+             "skirt"})
     data.update(stability_variables("piston", run.multipliers, run.monodromy))
     return data
 
@@ -158,8 +169,9 @@ def piston_dataset(run: PistonRun, case: Case) -> xr.Dataset:
     data, coords = piston_variables(run), _coords(run, shaft=False)
     _add_piston_theta(run, data, coords)
     ds = xr.Dataset(data, coords=coords, attrs={**attrs, "cavitation": run.params.cavitation})
-    if "piston_film_fraction" in ds:
-        ds["piston_film_fraction"].encoding.update({"zlib": True, "complevel": 4})
+    for name in ("piston_film_fraction", "piston_contact_pressure"):
+        if name in ds:
+            ds[name].encoding.update({"zlib": True, "complevel": 4})
     return ds
 
 
@@ -214,15 +226,26 @@ def film_fraction_coords(shape: tuple[int, ...], prefix: str, text: str) -> dict
 
 
 def _add_piston_theta(run: PistonRun, data: dict, coords: dict) -> None:
-    """The skirt's film fraction (and its node coordinates), where the run has one."""
-    if (theta := _piston_theta(run)) is None:
-        return
-    data["piston_film_fraction"] = (
-        ("crank_angle", "skirt_theta", "skirt_axial"), np.asarray(theta, np.float32),
-        {"units": "1", "long_name": "film fraction θ of the mass-conserving (JFO) skirt "
-         "film: 1 full, below 1 cavitated"})
-    coords.update(film_fraction_coords(np.shape(theta), "skirt",
-                                       "the engaged skirt, from the piston top (0)"))
+    """The skirt's film fraction and asperity pressure fields (and their node
+    coordinates), where the run has them."""
+    skirt = ("crank_angle", "skirt_theta", "skirt_axial")
+    shape = None
+    if (theta := _piston_theta(run)) is not None:
+        data["piston_film_fraction"] = (
+            skirt, np.asarray(theta, np.float32),
+            {"units": "1", "long_name": "film fraction θ of the mass-conserving (JFO) skirt "
+             "film: 1 full, below 1 cavitated"})
+        shape = np.shape(theta)
+    pc = run.outputs.get("contact_pressure") if isinstance(run.outputs, dict) else None
+    if pc is not None and np.any(pc):  # only where the asperities touch at all
+        data["piston_contact_pressure"] = (
+            skirt, np.asarray(pc, np.float32),
+            {"units": "Pa", "long_name": "asperity contact pressure on the skirt (nominal "
+             "area)"})
+        shape = np.shape(pc)
+    if shape is not None:
+        coords.update(film_fraction_coords(shape, "skirt",
+                                           "the engaged skirt, from the piston top (0)"))
 
 
 def _piston_theta(run: PistonRun) -> np.ndarray | None:
@@ -253,11 +276,13 @@ def run_dataset(case: Case, model: str, piston: PistonRun, shaft: CrankshaftRun,
              "converged": int(summary["converged"]), "cycles": summary["cycles"],
              "shaft_orbit": shaft.result.message}
     for sec, values in summary.items():
-        if isinstance(values, dict):
-            attrs.update({f"summary.{sec}.{k}": float(v) for k, v in values.items()})
+        if isinstance(values, dict):  # None (not defined, e.g. h/σ of smooth films) is left out
+            attrs.update({f"summary.{sec}.{k}": float(v) for k, v in values.items()
+                          if v is not None})
     ds = xr.Dataset(data, coords=coords, attrs=attrs)
-    for name in ("bearing_film_fraction", "piston_film_fraction"):
-        if name in ds:  # mostly 1 (full film): compresses well
+    for name in ("bearing_film_fraction", "piston_film_fraction", "piston_contact_pressure",
+                 "bearing_contact_pressure"):
+        if name in ds:  # mostly 1 (full film) or 0 (no contact): compresses well
             ds[name].encoding.update({"zlib": True, "complevel": 4})
     return ds
 

@@ -21,25 +21,42 @@ if TYPE_CHECKING:
     from crankfilm.dynamics.piston import PistonRun
     from crankfilm.dynamics.shaft_orbit import CrankshaftRun
 
-__all__ = ["BEARINGS", "BEARING_KEYS", "PISTON_KEYS", "bearing_summary", "piston_cli_summary",
+__all__ = ["BEARINGS", "BEARING_KEYS", "CONTACT_KEYS", "PISTON_KEYS", "bearing_summary", "piston_cli_summary",
            "piston_summary", "run_summary"]
 
 #: Bearing sections of a summary, in the order of the crankshaft's bearings.
 BEARINGS: tuple[str, ...] = ("main_bearing", "sub_bearing")
+#: Keys of the mixed-lubrication numbers of every film section: the boundary (asperity)
+#: share of the friction power [W], the largest asperity force [N], the share of the cycle
+#: with asperity load above 1 % of the film's [-], and the smallest film parameter h/σ
+#: (None for smooth surfaces, where it is not defined).
+CONTACT_KEYS = ("contact_power_W", "max_contact_force_N", "contact_fraction",
+                "min_film_parameter")
 #: Keys of the piston section.
-PISTON_KEYS = ("power_W", "leakage_cm3_per_h", "max_eccentricity_ratio", "min_film_um")
+PISTON_KEYS = ("power_W", "leakage_cm3_per_h", "max_eccentricity_ratio", "min_film_um",
+               *CONTACT_KEYS)
 #: Keys of each bearing section.
 BEARING_KEYS = ("power_W", "leakage_cm3_per_h", "max_eccentricity_ratio", "min_film_um",
                 "max_pressure_MPa", "supply_cm3_per_h", "side_flow_cm3_per_h",
                 "cavitated_fraction")
 
 
-def piston_summary(run: PistonRun) -> dict[str, float]:
-    """The piston section: cycle-mean power [W] and leakage [cm³/h], the largest ``|e|``/C_p
-    and the smallest film [µm] over the orbit."""
+def piston_summary(run: PistonRun) -> dict[str, float | None]:
+    """The piston section: cycle-mean power [W] (viscous and boundary) and leakage
+    [cm³/h], the largest ``|e|``/C_p and the smallest film [µm] over the orbit, and the
+    mixed-lubrication numbers (:data:`CONTACT_KEYS`)."""
     return {"power_W": run.power, "leakage_cm3_per_h": to_cm3_per_h(run.leakage),
             "max_eccentricity_ratio": run.max_eccentricity_ratio,
-            "min_film_um": to_um(run.min_film)}
+            "min_film_um": to_um(run.min_film),
+            "contact_power_W": float(run.contact_power),
+            "max_contact_force_N": float(run.max_contact_force),
+            "contact_fraction": float(run.contact_fraction),
+            "min_film_parameter": _optional(run.min_film_parameter)}
+
+
+def _optional(value: float | None) -> float | None:
+    """A number that smooth surfaces do not define: None (``null`` in JSON), never NaN."""
+    return None if value is None or not math.isfinite(value) else float(value)
 
 
 def bearing_summary(shaft: CrankshaftRun | None, i: int) -> dict[str, float]:
