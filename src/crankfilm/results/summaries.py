@@ -21,8 +21,8 @@ if TYPE_CHECKING:
     from crankfilm.dynamics.piston import PistonRun
     from crankfilm.dynamics.shaft_orbit import CrankshaftRun
 
-__all__ = ["BEARINGS", "BEARING_KEYS", "CONTACT_KEYS", "PISTON_KEYS", "bearing_summary", "piston_cli_summary",
-           "piston_summary", "run_summary"]
+__all__ = ["BEARINGS", "BEARING_KEYS", "CONTACT_KEYS", "PISTON_KEYS", "bearing_summary",
+           "piston_cli_summary", "piston_summary", "run_summary"]
 
 #: Bearing sections of a summary, in the order of the crankshaft's bearings.
 BEARINGS: tuple[str, ...] = ("main_bearing", "sub_bearing")
