@@ -12,7 +12,6 @@ models each bearing finding holds.
 
 from __future__ import annotations
 
-import html
 import threading
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
@@ -27,14 +26,15 @@ from crankfilm.constants import BEARING_MODELS
 from crankfilm.results import plots
 from crankfilm.results.netcdf import open_dataset
 from crankfilm.studies.cavitation import (
-    Comparison,
     compare,
-    comparison_html,
     comparison_studies,
     table2_columns,
     write_findings,
 )
-from crankfilm.studies.findings import Finding, findings, stability_table
+from crankfilm.studies.findings import findings
+from crankfilm.studies.mixed import mixed_studies
+from crankfilm.studies.plan import Study
+from crankfilm.studies.report import write_report
 from crankfilm.studies.sweeps import SweepSpec, parse_sweep, run_sweep
 from crankfilm.units import KG_TO_G, M_TO_UM, PAS_TO_MPAS
 
@@ -46,23 +46,6 @@ MASS_SCALES = (0.7, 1.0, 1.3)
 #: The fields the mass study scales together, with their SI units.
 MASS_FIELDS = (("piston.mass", "kg"), ("piston.inertia", "kg*m^2"), ("rod.mass", "kg"),
                ("rod.inertia", "kg*m^2"))
-
-
-@dataclass(frozen=True)
-class Study:
-    """One study of the paper: what varies, and the figures it feeds.
-
-    ``cavitation`` (None: the baseline's) and ``bearing_models`` set the films it runs
-    under (the cavitation comparison of :mod:`crankfilm.studies.cavitation`).
-    """
-
-    key: str
-    title: str
-    figures: tuple[str, ...]
-    vary: dict
-    vary_together: dict | None = None
-    cavitation: str | None = None
-    bearing_models: tuple[str, ...] = BEARING_MODELS
 
 
 def _um(values) -> list[str]:
@@ -121,10 +104,11 @@ def _spec(study: Study, quick: bool) -> SweepSpec:
         raw["vary_together"] = study.vary_together
     fixed = dict(QUICK_NUMERICS) if quick else {}
     if study.cavitation is not None:
-        # The bearings' condition changes; the skirt keeps the baseline's, so that every
-        # condition sees the same piston and the same pin-force history.
+        # The bearings' condition changes; the skirt keeps the baseline's (unless the study
+        # says otherwise), so that every condition sees the same piston and pin-force history.
         fixed["numerics.cavitation"] = study.cavitation
-        fixed["numerics.piston_cavitation"] = baseline().numerics.cavitation
+        fixed["numerics.piston_cavitation"] = (study.piston_cavitation
+                                               or baseline().numerics.cavitation)
     if fixed:
         raw["set"] = fixed
     return parse_sweep(raw, name=study.key)
@@ -168,7 +152,8 @@ def run_studies(out_dir: Path, quick: bool = False, workers: int = 2,
     from crankfilm.studies.executors import local_pool
 
     plan = studies(quick)
-    extra = comparison_studies(plan, quick, baseline().numerics.cavitation)
+    extra = [*comparison_studies(plan, quick, baseline().numerics.cavitation),
+             *mixed_studies(quick)]
     specs = {s.key: (s, _spec(s, quick)) for s in [*plan, *extra]}
     total = sum(len(sp.cases) for _, sp in specs.values())
     lock = threading.Lock()
@@ -300,73 +285,6 @@ def table2(results: dict[str, StudyResult]) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-# --------------------------------------------------------------------------------------
-# the report
-
-
-def write_report(out_dir: Path, figs: dict, table: pd.DataFrame, found: list[Finding],
-                 quick: bool, results: dict[str, StudyResult],
-                 comp: Comparison | None = None) -> Path:
-    """``report.html``: figures, Table 2 and the findings, side by side with the paper, and
-    (with ``comp``) the bearing findings under every cavitation model."""
-    n_conv = sum(int(r.table["converged"].eq(True).sum())
-                 for r in results.values())
-    n_all = sum(len(r.table) for r in results.values())
-    n_failed = sum(int((r.table["status"] != "ok").sum()) for r in results.values())
-    rows = "\n".join(
-        f"<tr><td>{html.escape(f.text)}</td><td>{html.escape(f.ours)}</td>"
-        f"<td class='{'ok' if f.holds else 'no'}'>{'holds' if f.holds else 'does not hold'}"
-        "</td></tr>" for f in found)
-    lost = [f"{key} {r['case_id']} ({r['cycles']} revolutions)"
-            for key, res in results.items() for _, r in res.table.iterrows()
-            if r["status"] == "ok" and not bool(r["converged"])]
-    lost_html = ("<p>Runs that found no attracting periodic orbit within the revolution limit "
-                 "(their last revolution is used above): " + html.escape(", ".join(lost))
-                 + "</p>" if lost else
-                 "<p>Every run reached an attracting periodic orbit (all Floquet multipliers "
-                 "inside the unit circle, listed below).</p>")
-    stab = stability_table(results)
-    n_attract = int(((stab["piston |λ|max"] < 1) & (stab["shaft |λ|max"] < 1)).sum())
-    base = baseline().numerics.cavitation
-    cav_html = ("" if comp is None else "<h2>The bearing findings under each cavitation "
-                "model</h2>\n" + comparison_html(comp, html.escape))
-    figs_html = "\n".join(f"<figure><img src='{k}.png' alt='{k}'><figcaption>{k}</figcaption>"
-                          "</figure>" for k in sorted(figs))
-    page = f"""<!doctype html>
-<html lang="en"><head><meta charset="utf-8"><title>crankfilm: Kim &amp; Han (2004) reproduced
-</title><style>
-body {{ font-family: sans-serif; max-width: 1100px; margin: 2em auto; }}
-table {{ border-collapse: collapse; font-size: 0.9em; }}
-td, th {{ border: 1px solid #ccc; padding: 4px 8px; vertical-align: top; }}
-.ok {{ background: #d8f5d0; }} .no {{ background: #f8d4d4; }} .na {{ background: #eee; }}
-img {{ max-width: 100%; }}
-</style></head><body>
-<h1>Kim &amp; Han (2004) reproduced with crankfilm</h1>
-<p>{'<b>Quick run</b>: coarse grids and few points; not for conclusions.' if quick else
-    'Full run at the default numerics.'} {n_all} runs, {n_failed} failed, {n_conv} converged
-to the periodic orbit within the revolution limit, {n_attract} on attracting orbits of both
-the piston and the shaft.</p>
-{lost_html}
-<h2>What the paper found, and what we find</h2>
-<table><tr><th>paper</th><th>crankfilm</th><th></th></tr>
-{rows}
-</table>
-{cav_html}
-<h2>Table 2: bearing friction power and side leakage, finite vs short</h2>
-<p>Under {html.escape(base)} cavitation; the columns <code>…@gumbel</code>, <code>…@jfo</code>
-give the finite model's values under the other conditions where they were run.</p>
-{table.to_html(index=False, float_format=lambda v: f"{v:.4g}", na_rep="")}
-<h2>Figures</h2>
-{figs_html}
-<h2>Stability of every run: largest Floquet multipliers</h2>
-{stab.to_html(index=False, float_format=lambda v: f"{v:.4f}")}
-</body></html>
-"""
-    path = out_dir / "report.html"
-    path.write_text(page, encoding="utf-8")
-    return path
-
-
 def reproduce(out_dir: str | Path, quick: bool = False, workers: int = 2,
               progress: Callable[[int, int], None] | None = None) -> dict:
     """Run every study and write the figures, ``table2.csv``, ``report.html`` and
@@ -382,7 +300,8 @@ def reproduce(out_dir: str | Path, quick: bool = False, workers: int = 2,
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     results = run_studies(out, quick, workers, progress)
-    main = {k: r for k, r in results.items() if r.study.cavitation is None}
+    main = {k: r for k, r in results.items()
+            if r.study.cavitation is None and not r.study.mixed}
     base = baseline().numerics.cavitation
     figs = figures(main)
     for k, fig in figs.items():

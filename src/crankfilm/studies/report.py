@@ -1,0 +1,92 @@
+"""``report.html`` of the reproduction: the findings beside the paper's, Table 2, the
+figures, the cavitation comparison, the mixed-lubrication studies, every run's friction
+power split and its stability."""
+
+from __future__ import annotations
+
+import html
+from pathlib import Path
+from typing import Any
+
+import pandas as pd
+
+from crankfilm.studies.cavitation import Comparison, comparison_html
+from crankfilm.studies.findings import Finding, stability_table
+from crankfilm.studies.mixed import mixed_html, power_split_table
+
+__all__ = ["write_report"]
+
+
+def write_report(out_dir: Path, figs: dict, table: pd.DataFrame, found: list[Finding],
+                 quick: bool, results: dict[str, Any],
+                 comp: Comparison | None = None) -> Path:
+    """``report.html``: figures, Table 2 and the findings, side by side with the paper, and
+    (with ``comp``) the bearing findings under every cavitation model."""
+    n_conv = sum(int(r.table["converged"].eq(True).sum())
+                 for r in results.values())
+    n_all = sum(len(r.table) for r in results.values())
+    n_failed = sum(int((r.table["status"] != "ok").sum()) for r in results.values())
+    rows = "\n".join(
+        f"<tr><td>{html.escape(f.text)}</td><td>{html.escape(f.ours)}</td>"
+        f"<td class='{'ok' if f.holds else 'no'}'>{'holds' if f.holds else 'does not hold'}"
+        "</td></tr>" for f in found)
+    lost = [f"{key} {r['case_id']} ({r['cycles']} revolutions)"
+            for key, res in results.items() for _, r in res.table.iterrows()
+            if r["status"] == "ok" and not bool(r["converged"])]
+    lost_html = ("<p>Runs that found no attracting periodic orbit within the revolution limit "
+                 "(their last revolution is used above): " + html.escape(", ".join(lost))
+                 + "</p>" if lost else
+                 "<p>Every run reached an attracting periodic orbit (all Floquet multipliers "
+                 "inside the unit circle, listed below).</p>")
+    stab = stability_table(results)
+    n_attract = int(((stab["piston |λ|max"] < 1) & (stab["shaft |λ|max"] < 1)).sum())
+    base = _baseline_cavitation()
+    cav_html = ("" if comp is None else "<h2>The bearing findings under each cavitation "
+                "model</h2>\n" + comparison_html(comp, html.escape))
+    figs_html = "\n".join(f"<figure><img src='{k}.png' alt='{k}'><figcaption>{k}</figcaption>"
+                          "</figure>" for k in sorted(figs))
+    page = f"""<!doctype html>
+<html lang="en"><head><meta charset="utf-8"><title>crankfilm: Kim &amp; Han (2004) reproduced
+</title><style>
+body {{ font-family: sans-serif; max-width: 1100px; margin: 2em auto; }}
+table {{ border-collapse: collapse; font-size: 0.9em; }}
+td, th {{ border: 1px solid #ccc; padding: 4px 8px; vertical-align: top; }}
+.ok {{ background: #d8f5d0; }} .no {{ background: #f8d4d4; }} .na {{ background: #eee; }}
+img {{ max-width: 100%; }}
+</style></head><body>
+<h1>Kim &amp; Han (2004) reproduced with crankfilm</h1>
+<p>{'<b>Quick run</b>: coarse grids and few points; not for conclusions.' if quick else
+    'Full run at the default numerics.'} {n_all} runs, {n_failed} failed, {n_conv} converged
+to the periodic orbit within the revolution limit, {n_attract} on attracting orbits of both
+the piston and the shaft.</p>
+{lost_html}
+<h2>What the paper found, and what we find</h2>
+<table><tr><th>paper</th><th>crankfilm</th><th></th></tr>
+{rows}
+</table>
+{cav_html}
+<h2>Table 2: bearing friction power and side leakage, finite vs short</h2>
+<p>Under {html.escape(base)} cavitation; the columns <code>…@gumbel</code>, <code>…@jfo</code>
+give the finite model's values under the other conditions where they were run.</p>
+{table.to_html(index=False, float_format=lambda v: f"{v:.4g}", na_rep="")}
+<h2>Figures</h2>
+{figs_html}
+{mixed_html(results)}
+<h2>Friction power of every run: hydrodynamic and boundary</h2>
+<p>Cycle means per film; the boundary part is the asperities' (μ_b p_c), the rest the
+oil's shear. h/σ is the smallest film parameter over the orbit (empty for smooth films).</p>
+{power_split_table(results).to_html(index=False, float_format=lambda v: f"{v:.4g}",
+                                    na_rep="")}
+<h2>Stability of every run: largest Floquet multipliers</h2>
+{stab.to_html(index=False, float_format=lambda v: f"{v:.4f}")}
+</body></html>
+"""
+    path = out_dir / "report.html"
+    path.write_text(page, encoding="utf-8")
+    return path
+
+
+def _baseline_cavitation() -> str:
+    from crankfilm.config import load_case
+
+    return load_case(None, []).numerics.cavitation
