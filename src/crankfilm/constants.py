@@ -55,3 +55,10 @@ MAX_CLEARANCE_RATIO: float = 0.01
 BOUNDARY_SLIP_SPEED: float = 0.01
 #: Peklenik numbers γ the Patir–Cheng flow-factor tables cover [-].
 PATTERN_RATIO_RANGE: tuple[float, float] = (1.0 / 9.0, 9.0)
+
+#: Deepest the nominal gap of rough surfaces may close, as h/σ [-]. Where the film
+#: parameter H = h/σ falls below 0 the mean planes of the two surfaces have passed each
+#: other and the asperities alone carry the load (Greenwood–Tripp is defined there); below
+#: -3 they would be pressed through by more than three roughness heights, beyond what an
+#: asperity model describes, and the step fails naming the crank angle.
+MIN_FILM_PARAMETER: float = -3.0

@@ -28,6 +28,8 @@ def baseline():
 
 
 def _params(case, grid=(12, 6), **kw):
+    """The case's piston on ``grid``, smooth and straight unless ``kw`` says otherwise."""
+    kw = {"surface": None, "profile": None, **kw}
     return dataclasses.replace(adapters.piston_params(case), grid=Grid(*grid), **kw)
 
 

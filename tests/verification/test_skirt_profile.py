@@ -18,7 +18,8 @@ from crankfilm.film.skirt import skirt_film, with_stiffness
 
 @pytest.fixture(scope="module")
 def par():
-    return dataclasses.replace(adapters.piston_params(load_case(None, [])), grid=Grid(18, 10))
+    return dataclasses.replace(adapters.piston_params(load_case(None, [])), grid=Grid(18, 10),
+                               surface=None, profile=None)
 
 
 def test_barrel_taper_and_ovality_change_the_film_as_specified(par):

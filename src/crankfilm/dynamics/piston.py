@@ -27,6 +27,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from crankfilm.constants import MIN_FILM_PARAMETER
 from crankfilm.dynamics.piston_newton import newton, trust_newton
 from crankfilm.dynamics.recorder import Recorder
 from crankfilm.errors import SolverError
@@ -127,9 +128,10 @@ def step_piston(par: PistonParams, state: PistonState, k: int, inputs: CycleInpu
             if mode == modes[-1]:
                 raise exc from None
     if film.contact is not None:
-        if film.min_film <= 0.0:
+        if film.contact.min_parameter <= MIN_FILM_PARAMETER:
             raise SolverError(f"{where}: rough skirt pressed through the bore, h_min/sigma = "
-                              f"{film.contact.min_parameter:.3f}")
+                              f"{film.contact.min_parameter:.3f} (limit "
+                              f"{MIN_FILM_PARAMETER:g})")
     elif film.min_film <= par.collapse_fraction * par.clearance:
         raise SolverError(f"{where}: piston film collapse, h_min = {film.min_film * 1e6:.3f} um")
     S = inputs.S0[k] + film.friction * inputs.dS[k]

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from crankfilm.constants import MIN_FILM_PARAMETER
 from crankfilm.errors import SolverError
 from crankfilm.film.rough.surface import is_rough
 from crankfilm.film.skirt import Penetration, eccentricity_at, skirt_film
@@ -147,13 +148,13 @@ def _contact_stiffness(par, film, inputs, k):
 def _no_admissible(par, where):
     if is_rough(par.surface):
         return (f"{where}: rough skirt pressed through the bore (no Newton trial with "
-                f"h > 0 found, h/sigma -> 0)")
+                f"h/sigma > {MIN_FILM_PARAMETER:g} found)")
     return f"{where}: piston film collapse (no admissible position found, |e| -> C_p)"
 
 
 def _film_or_none(par, q, v, inputs, k, warm, where, dt, start):
     lp = inputs.l_p[k]
-    if is_rough(par.surface):  # the asperities push back: only h <= 0 is cut back
+    if is_rough(par.surface):  # the asperities push back: only h/σ below the limit is cut
         try:
             return skirt_film(par, q, v, inputs.v_p[k], lp, inputs.p_top[k], warm, where,
                               dt=dt, start=start)

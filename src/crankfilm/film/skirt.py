@@ -24,7 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from crankfilm.constants import CAVITATION_MODELS, COLLAPSE_FRACTION
+from crankfilm.constants import CAVITATION_MODELS, COLLAPSE_FRACTION, MIN_FILM_PARAMETER
 from crankfilm.errors import InputError, SolverError
 from crankfilm.film import jfo, reynolds, skirt_jfo, skirt_rough
 from crankfilm.film.jfo import JFOTerms
@@ -235,9 +235,10 @@ def skirt_film(par: PistonParams, q: np.ndarray, v: np.ndarray, v_p: float, l_p:
     geo = _geometry(par, q, l_p)
     h_min = float(geo.h.min())
     if is_rough(par.surface):
-        if h_min <= 0.0:
+        if h_min <= MIN_FILM_PARAMETER * par.surface.sigma:
             raise Penetration(f"{where}: skirt pressed through the bore, h_min/sigma = "
-                              f"{h_min / par.surface.sigma:.3f}")
+                              f"{h_min / par.surface.sigma:.3f} (limit "
+                              f"{MIN_FILM_PARAMETER:g})")
         geo = skirt_rough.rough_geometry(par.surface, geo)
     elif h_min <= par.collapse_fraction * C:
         i, j = np.unravel_index(np.argmin(geo.h), geo.h.shape)

@@ -51,6 +51,10 @@ class RoughGeometry:
         φ_y at the circumferential faces [-].
     phi_a, dphi_a : ndarray, shape (n_t, n_x)
         φ_x at the axial faces [-].
+    cond_t, dcond_t, cond_a, dcond_a : ndarray
+        Conductance factors φ h_T³ of the circumferential and axial faces [m³] and their
+        h-derivatives [m²]: the pressure flow on the mean gap, positive where the
+        nominal gap closes (h_T → h as H grows).
     gap_a, dgap_a : ndarray, shape (n_t, n_x)
         Couette gap h_T + σ φ_s at the axial faces [m].
     gap_n, dgap_n, d2gap_n : ndarray, shape (n_t, n_x + 1)
@@ -68,6 +72,10 @@ class RoughGeometry:
     dphi_t: np.ndarray
     phi_a: np.ndarray
     dphi_a: np.ndarray
+    cond_t: np.ndarray
+    dcond_t: np.ndarray
+    cond_a: np.ndarray
+    dcond_a: np.ndarray
     gap_a: np.ndarray
     dgap_a: np.ndarray
     gap_n: np.ndarray
@@ -110,15 +118,34 @@ def rough_geometry(surface: Roughness, geo: _Geometry) -> _Geometry:
     if vr != 0.0:  # the shear flow V_p σ φ_s/2 rides with the Couette flux
         fs, dfs = shear_flow_factor(H_a, gamma)
         gap_a, dgap_a = gap_a + s * vr * fs, dgap_a + vr * dfs
+    cond_t, dcond_t = _conductance_factor(phi_t, dphi_t, geo.h_tf / s, s)
+    cond_a, dcond_a = _conductance_factor(phi_a, dphi_a, H_a, s)
     gn, dgn, d2gn = mean_gap(H_n)
-    c, dc, fp, dfp = shear_factors(H_n, gamma, vr)
+    # The Couette shear (φ_f + φ_fs)/h stays finite as h -> 0 (φ_f ~ 1.7 H): below
+    # H = SHEAR_MIN it keeps its value there, where the nominal gap closes.
+    Hs = np.maximum(H_n, SHEAR_MIN)
+    c, dc, fp, dfp = shear_factors(Hs, gamma, vr)
+    live = H_n > SHEAR_MIN
     p_c, dp_c = asperity_fields(geo.h, surface)
     rg = RoughGeometry(
         surface=surface, phi_t=phi_t, dphi_t=dphi_t / s, phi_a=phi_a, dphi_a=dphi_a / s,
+        cond_t=cond_t, dcond_t=dcond_t, cond_a=cond_a, dcond_a=dcond_a,
         gap_a=gap_a, dgap_a=dgap_a, gap_n=s * gn, dgap_n=dgn, d2gap_n=d2gn / s,
-        shear=c / geo.h, dshear=dc / (s * geo.h) - c / geo.h**2,
-        dlever=fp + H_n * dfp, p_c=p_c, dp_c=dp_c)
-    return dataclasses.replace(geo, lever=fp * geo.h, rough=rg)
+        shear=c / (s * Hs), dshear=np.where(live, (dc / Hs - c / Hs**2) / s**2, 0.0),
+        dlever=np.where(live, dfp, 0.0) * gn + fp * dgn, p_c=p_c, dp_c=dp_c)
+    # The Poiseuille lever φ_fp h on the mean gap too (positive where h closes).
+    return dataclasses.replace(geo, lever=fp * s * gn, rough=rg)
+
+
+#: Film parameter below which the rough Couette shear keeps its value [-].
+SHEAR_MIN = 0.05
+
+
+def _conductance_factor(phi, dphi_dH, H, sigma):
+    """φ h_T³ [m³] and its h-derivative [m²] from φ(H), dφ/dH and H at faces."""
+    g, dg, _ = mean_gap(H)
+    hT = sigma * g
+    return phi * hT**3, dphi_dH / sigma * hT**3 + 3.0 * phi * hT**2 * dg
 
 
 #: Knots of the shear-stress factor tables (:func:`shear_factors`) [-].
@@ -178,10 +205,9 @@ def conductances(geo: _Geometry, width: float):
     """gt, ga of the rough film and their q-derivatives (2, ...) (``width`` = R Δθ)."""
     rg = geo.rough
     ct, ca = 1.0 / width**2, 1.0 / geo.dx**2
-    gt = rg.phi_t * geo.h_tf**3 * ct
-    ga = rg.phi_a * geo.h_af**3 * ca
-    dgt = ((3.0 * rg.phi_t * geo.h_tf**2 + rg.dphi_t * geo.h_tf**3) * ct) * geo.shape_tf
-    dga = ((3.0 * rg.phi_a * geo.h_af**2 + rg.dphi_a * geo.h_af**3) * ca) * geo.shape_af
+    gt, ga = rg.cond_t * ct, rg.cond_a * ca
+    dgt = (rg.dcond_t * ct) * geo.shape_tf
+    dga = (rg.dcond_a * ca) * geo.shape_af
     return gt, ga, dgt, dga
 
 
@@ -212,17 +238,18 @@ def reynolds_source_derivative(geo: _Geometry, mu: float, v: np.ndarray,
 
 
 def edge_flows(geo: _Geometry, p: np.ndarray, mu: float, v_p: float, width: float):
-    """Flows along +x′ through the top and bottom edge nodes (rough Reynolds film) [m³/s]."""
+    """Flows along +x′ through the top and bottom edge nodes (rough Reynolds film) [m³/s]:
+    the Couette flow on h_T + σφ_s, the pressure flow φ h_T³ as in the conductances."""
     rg, s = geo.rough, geo.rough.surface
     cols = [0, -1]
-    h = geo.h[:, cols]
-    phi = pressure_flow_factors(h / s.sigma, s.pattern_ratio)[0]
-    gap = rg.gap_n[:, cols]
+    H = geo.h[:, cols] / s.sigma
+    phi = pressure_flow_factors(H, s.pattern_ratio)[0]
+    h_t = rg.gap_n[:, cols]
+    gap = h_t
     if s.variance_ratio != 0.0:
-        gap = gap + s.sigma * s.variance_ratio * shear_flow_factor(h / s.sigma,
-                                                                   s.pattern_ratio)[0]
+        gap = gap + s.sigma * s.variance_ratio * shear_flow_factor(H, s.pattern_ratio)[0]
     dpdx = np.gradient(p, geo.dx, axis=1)[:, cols]
-    return width * (v_p * gap / 2.0 - phi * h**3 / (12.0 * mu) * dpdx).sum(axis=0)
+    return width * (v_p * gap / 2.0 - phi * h_t**3 / (12.0 * mu) * dpdx).sum(axis=0)
 
 
 @dataclass(frozen=True)
