@@ -204,6 +204,23 @@ def bearing_variables(shaft: CrankshaftRun) -> dict[str, tuple]:
                                  ("cavitated", "1", "cavitated share of the film area",
                                   cyc.cavitated)):
         data[f"bearing_{key}"] = (per, arr, {"units": unit, "long_name": text})
+    for key, unit, text in (("contact_force", "N", "asperity contact force on the journal "
+                             "(magnitude)"),
+                            ("boundary_power", "W", "boundary (asperity) share of the friction "
+                             "power")):
+        arr = getattr(cyc, key, None)
+        if arr is not None:
+            data[f"bearing_{key}"] = (per, arr, {"units": unit, "long_name": text})
+    h_par = getattr(cyc, "min_film_parameter", None)
+    if h_par is not None and not np.all(np.isnan(h_par)):
+        data["bearing_min_film_parameter"] = (per, h_par, {
+            "units": "1", "long_name": "smallest film parameter h/sigma (NaN: smooth bearing)"})
+    pc = getattr(cyc, "contact_pressure", None)
+    if pc is not None and np.any(pc):
+        data["bearing_contact_pressure"] = (
+            (*per, "film_theta", "film_axial"), np.asarray(pc, dtype=np.float32),
+            {"units": "Pa", "long_name": "asperity contact pressure on the journal (nominal "
+             "area)"})
     theta = getattr(cyc, "theta", None)
     if theta is not None:
         data["bearing_film_fraction"] = (
@@ -263,8 +280,10 @@ def run_dataset(case: Case, model: str, piston: PistonRun, shaft: CrankshaftRun,
     data = {**piston_variables(piston), **bearing_variables(shaft),
             **stability_variables("shaft", shaft.multipliers, shaft.monodromy)}
     coords = _coords(piston, shaft=True)
-    if "bearing_film_fraction" in data:
-        coords.update(film_fraction_coords(data["bearing_film_fraction"][1].shape, "film",
+    field = next((k for k in ("bearing_film_fraction", "bearing_contact_pressure")
+                  if k in data), None)
+    if field is not None:
+        coords.update(film_fraction_coords(data[field][1].shape, "film",
                                            "the bearing, from its lower edge ζ = -L/2 (0) "
                                            "to its upper edge ζ = +L/2 (1)"))
     _add_piston_theta(piston, data, coords)

@@ -38,7 +38,7 @@ PISTON_KEYS = ("power_W", "leakage_cm3_per_h", "max_eccentricity_ratio", "min_fi
 #: Keys of each bearing section.
 BEARING_KEYS = ("power_W", "leakage_cm3_per_h", "max_eccentricity_ratio", "min_film_um",
                 "max_pressure_MPa", "supply_cm3_per_h", "side_flow_cm3_per_h",
-                "cavitated_fraction")
+                "cavitated_fraction", *CONTACT_KEYS)
 
 
 def piston_summary(run: PistonRun) -> dict[str, float | None]:
@@ -66,11 +66,16 @@ def bearing_summary(shaft: CrankshaftRun | None, i: int) -> dict[str, float]:
     its leakage), the cycle-mean side flow as the finite volumes conserve it [cm³/h]
     (under jfo it equals the feed flow over the cycle; ``leakage_cm3_per_h`` takes the edge
     gradient to second order instead, and differs from it by the discretisation error)
-    and the cycle-mean cavitated share of the film area [-]."""
+    the cycle-mean cavitated share of the film area [-] and the mixed-lubrication numbers
+    (:data:`CONTACT_KEYS`)."""
     if shaft is None:
         return dict.fromkeys(BEARING_KEYS, math.nan)
     cyc = shaft.cycle
     centre = cyc.eccentricity[:, i, 0, :]
+    contact = {"contact_power_W": float(shaft.contact_power[i]),
+               "max_contact_force_N": float(shaft.max_contact_force[i]),
+               "contact_fraction": float(shaft.contact_fraction[i]),
+               "min_film_parameter": _optional(shaft.min_film_parameter[i])}
     return {"power_W": float(cyc.power[:, i].mean()),
             "leakage_cm3_per_h": to_cm3_per_h(cyc.leakage[:, i].mean()),
             "max_eccentricity_ratio": float(np.hypot(centre[:, 0], centre[:, 1]).max()),
@@ -78,7 +83,7 @@ def bearing_summary(shaft: CrankshaftRun | None, i: int) -> dict[str, float]:
             "max_pressure_MPa": to_mpa(cyc.max_pressure[:, i].max()),
             "supply_cm3_per_h": to_cm3_per_h(cyc.supply[:, i].mean()),
             "side_flow_cm3_per_h": to_cm3_per_h(cyc.side_flow[:, i].mean()),
-            "cavitated_fraction": float(cyc.cavitated[:, i].mean())}
+            "cavitated_fraction": float(cyc.cavitated[:, i].mean()), **contact}
 
 
 def run_summary(case: Case, model: str, piston: PistonRun, shaft: CrankshaftRun | None,
