@@ -28,6 +28,9 @@ from crankfilm.dynamics.piston import (
 from crankfilm.dynamics.shooting import CycleEval, ShootingResult, attracting_orbit
 from crankfilm.film.journal import Grid
 
+#: Newton iterations per orbit under jfo (the carried content slows the first ones).
+JFO_NEWTON_ITERATIONS = 20
+
 
 def piston_cycle_map(par: PistonParams, inputs: CycleInputs):
     """The piston's cycle map ``(x, tangent) -> CycleEval`` for the shooting solver.
@@ -104,9 +107,13 @@ def periodic_piston(par: PistonParams, inputs: CycleInputs, tol: float = 1e-4,
 
     level = coarse_level(par, inputs) if coarsen else None
     coarse = periodic_piston(*level, 10.0 * tol, max_total)[0] if level else None
+    # Under jfo the film content is carried, not shot: Newton learns its response (secant)
+    # and converges linearly at first, so it gets more iterations per orbit.
+    secant = par.cavitation == "jfo"
+    newton = {"secant": secant, "max_iter": JFO_NEWTON_ITERATIONS if secant else 12}
     if coarse is not None and coarse.converged:
         result = attracting_orbit(logged, coarse.orbit.state, tol=tol, max_total=max_total,
-                                  on_cycle=on_cycle)
+                                  on_cycle=on_cycle, **newton)
         g = level[0].grid
         note = (f"; started from the attracting orbit on {g.n_theta}x{g.n_axial}, "
                 f"{level[1].phi.size} steps ({coarse.cycles} revolutions there: "
@@ -116,7 +123,7 @@ def periodic_piston(par: PistonParams, inputs: CycleInputs, tol: float = 1e-4,
         first = logged(piston_vector(par, PistonState.at_rest()), False)
         on_cycle(1, first.residual)
         result = attracting_orbit(logged, first.end, tol=tol, max_total=max_total - 1,
-                                  on_cycle=on_cycle)
+                                  on_cycle=on_cycle, **newton)
     if par.cavitation == "jfo":
         result = content_periodic(logged, result, tol, max_total - len(revs), on_cycle)
     return result, revs
@@ -144,7 +151,8 @@ def content_periodic(cycle, result: ShootingResult, tol: float, budget: int, on_
     done = 0
     while result.converged and change > tol and done < restarts and budget > 0:
         again = attracting_orbit(cycle, result.orbit.state, tol=tol, max_total=budget,
-                                 on_cycle=on_cycle)
+                                 on_cycle=on_cycle, secant=True,
+                                 max_iter=JFO_NEWTON_ITERATIONS)
         done += 1
         budget -= again.cycles
         result = dataclasses.replace(again, message=result.message,
