@@ -28,6 +28,9 @@ from crankfilm.dynamics.piston import (
 from crankfilm.dynamics.shooting import CycleEval, ShootingResult, attracting_orbit
 from crankfilm.film.journal import Grid
 
+#: Revolution budget of a coarse level, per revolution allowed on the case's numerics.
+COARSE_BUDGET = 2
+
 #: Newton iterations per orbit under jfo (the carried content slows the first ones).
 JFO_NEWTON_ITERATIONS = 20
 
@@ -106,7 +109,10 @@ def periodic_piston(par: PistonParams, inputs: CycleInputs, tol: float = 1e-4,
             progress(len(revs), res)
 
     level = coarse_level(par, inputs) if coarsen else None
-    coarse = periodic_piston(*level, 10.0 * tol, max_total)[0] if level else None
+    # A coarse revolution costs a quarter of one on the case's numerics (and is not
+    # counted in its revolutions): the coarse search may take COARSE_BUDGET times as many.
+    coarse = (periodic_piston(*level, 10.0 * tol, COARSE_BUDGET * max_total)[0] if level
+              else None)
     # Under jfo the film content is carried, not shot: Newton learns its response (secant)
     # and converges linearly at first, so it gets more iterations per orbit.
     secant = par.cavitation == "jfo"
