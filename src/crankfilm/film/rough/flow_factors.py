@@ -19,6 +19,8 @@ derivative with respect to H, for the Newton matrices and the step tangents.
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
 from scipy.special import erf
 
@@ -51,6 +53,7 @@ _SHEAR_STRESS = np.array([[14.1, 2.45, 2.30, 0.10, 1.51, 0.52],
 _EPS = 1.0 / 300.0
 
 
+@lru_cache(maxsize=64)
 def _bracket(gamma: float) -> tuple[int, int, float]:
     """Table rows around γ and the weight of the upper one (linear in ln γ)."""
     lg = np.log(GAMMAS)
@@ -147,12 +150,15 @@ def _phi_f(H):
     # Beyond z = 2 the closed form cancels large terms: its series in 1/z² instead,
     # φ_f = (35/32) Σ c_j z^-2j with c_j = 2 Σ_k binom(3, k)(-1)^k / (2j + 2k + 1).
     big = z >= 2.0
-    if big.any():
+    if big.any():  # Horner in w = 1/z² for the value and for Σ j c_j w^j
         zb = z[big]
-        j = np.arange(_SERIES)[:, None]
-        w = (z[big][None, :] ** -2.0) ** j
-        f[big] = k * (_C[:, None] * w).sum(0)
-        df[big] = k * (_C[:, None] * -2.0 * j * w / zb).sum(0) / 3.0
+        w = 1.0 / (zb * zb)
+        val, der = np.full_like(w, _C[-1]), np.full_like(w, (_SERIES - 1) * _C[-1])
+        for j in range(_SERIES - 2, -1, -1):
+            val = _C[j] + w * val
+            der = j * _C[j] + w * der
+        f[big] = k * val
+        df[big] = k * (-2.0 * der / zb) / 3.0
     return f, df
 
 
@@ -192,7 +198,8 @@ def mean_gap(H: np.ndarray):
     """Mean gap of Gaussian heights h_T/σ = H Φ(H) + ϕ(H), and its derivative Φ(H).
 
     Φ, ϕ: the standard normal distribution and density. h_T → h as H grows, and stays
-    positive (σ/√(2π) at H = 0) where the nominal gap closes.
+    positive (σ/√(2π) at H = 0) where the nominal gap closes. Above H = 8.3 it equals H
+    to rounding (ϕ < 1e-15), and is returned as H without evaluating erf.
 
     Returns
     -------
@@ -200,6 +207,20 @@ def mean_gap(H: np.ndarray):
         h_T/σ and its first two H-derivatives [-].
     """
     H = np.asarray(H, dtype=float)
+    near = H < _GAP_EXACT
+    if near.all():
+        return _mean_gap(H)
+    gap, dgap, d2gap = H.copy(), np.ones_like(H), np.zeros_like(H)
+    if near.any():
+        gap[near], dgap[near], d2gap[near] = _mean_gap(H[near])
+    return gap, dgap, d2gap
+
+
+#: Film parameter above which the mean gap is the nominal one to rounding [-].
+_GAP_EXACT = 8.3
+
+
+def _mean_gap(H: np.ndarray):
     cdf = 0.5 * (1.0 + erf(H / np.sqrt(2.0)))
     pdf = np.exp(-0.5 * H * H) / np.sqrt(2.0 * np.pi)
     return H * cdf + pdf, cdf, pdf
