@@ -113,10 +113,10 @@ def periodic_piston(par: PistonParams, inputs: CycleInputs, tol: float = 1e-4,
     # counted in its revolutions): the coarse search may take COARSE_BUDGET times as many.
     coarse = (periodic_piston(*level, 10.0 * tol, COARSE_BUDGET * max_total)[0] if level
               else None)
-    # Under jfo the film content is carried, not shot: Newton learns its response (secant)
-    # and converges linearly at first, so it gets more iterations per orbit.
-    secant = par.cavitation == "jfo"
-    newton = {"secant": secant, "max_iter": JFO_NEWTON_ITERATIONS if secant else 12}
+    # Under jfo the film content is carried, not shot: Newton on the mechanical state
+    # converges linearly at first (the content lags a revolution), so it gets more
+    # iterations per orbit.
+    newton = {"max_iter": JFO_NEWTON_ITERATIONS if par.cavitation == "jfo" else 12}
     if coarse is not None and coarse.converged:
         result = attracting_orbit(logged, coarse.orbit.state, tol=tol, max_total=max_total,
                                   on_cycle=on_cycle, **newton)
@@ -157,8 +157,7 @@ def content_periodic(cycle, result: ShootingResult, tol: float, budget: int, on_
     done = 0
     while result.converged and change > tol and done < restarts and budget > 0:
         again = attracting_orbit(cycle, result.orbit.state, tol=tol, max_total=budget,
-                                 on_cycle=on_cycle, secant=True,
-                                 max_iter=JFO_NEWTON_ITERATIONS)
+                                 on_cycle=on_cycle, max_iter=JFO_NEWTON_ITERATIONS)
         done += 1
         budget -= again.cycles
         result = dataclasses.replace(again, message=result.message,

@@ -143,8 +143,7 @@ def _deflation_factor(x: np.ndarray, roots: list[np.ndarray]) -> float:
 def newton_orbit(cycle: Callable[[np.ndarray, bool], CycleEval], x0: np.ndarray, tol: float,
                  max_iter: int, deflate: list[np.ndarray] | None = None,
                  max_step: float = 0.5, stall: int = 3,
-                 anchor: np.ndarray | None = None,
-                 secant: bool = False) -> tuple[Orbit | None, CycleEval]:
+                 anchor: np.ndarray | None = None) -> tuple[Orbit | None, CycleEval]:
     """Newton on P(x) - x from ``x0``, optionally deflating known roots.
 
     Parameters
@@ -168,11 +167,6 @@ def newton_orbit(cycle: Callable[[np.ndarray, bool], CycleEval], x0: np.ndarray,
     stall
         Give up after this many iterations without a new smallest residual: near a fold
         of the cycle map there may be no periodic orbit for Newton to find.
-    secant
-        Correct the monodromy by a Broyden (secant) update from the iterates, for a model
-        whose state carries more than the shooting vector (the mass-conserving films'
-        content, carried from revolution to revolution but not shot): M then misses the
-        content's response, which the secant learns. The multipliers reported stay M's.
 
     Returns
     -------
@@ -185,18 +179,11 @@ def newton_orbit(cycle: Callable[[np.ndarray, bool], CycleEval], x0: np.ndarray,
     x = np.asarray(x0, dtype=float)
     best, best_merit, since = None, np.inf, 0
     x_prev, dx = anchor, (None if anchor is None else x - anchor)
-    E, last = np.zeros((x.size, x.size)), None  # secant correction; (x, F) of the last iterate
     for it in range(1, max_iter + 1):
         ev = _revolution(cycle, x, x_prev, dx)
         x = ev.start
         F = ev.end - ev.start
         J = ev.monodromy - np.eye(x.size)
-        if secant:
-            if last is not None and np.any(x != last[0]):
-                step = x - last[0]
-                E += np.outer(F - last[1] - (J + E) @ step, step) / float(step @ step)
-            last = (x, F)
-            J = J + E
         try:
             dx = np.linalg.solve(J, -F)
         except np.linalg.LinAlgError:
@@ -246,8 +233,7 @@ def attracting_orbit(cycle: Callable[[np.ndarray, bool], CycleEval], x0: np.ndar
                      tol: float = 1e-7, max_iter: int = 12, max_orbits: int = 4,
                      max_total: int = 60,
                      leave: float = 0.1, max_step: float = 0.5, leave_cycles: int = 20,
-                     on_cycle: Callable[[int, float], None] | None = None,
-                     secant: bool = False) -> ShootingResult:
+                     on_cycle: Callable[[int, float], None] | None = None) -> ShootingResult:
     """The attracting periodic orbit reached from ``x0``.
 
     Parameters
@@ -274,9 +260,6 @@ def attracting_orbit(cycle: Callable[[np.ndarray, bool], CycleEval], x0: np.ndar
         when the march starts to slow down).
     on_cycle
         Called with (revolutions so far, residual) after every Newton iteration.
-    secant
-        Broyden-correct the monodromy in Newton (:func:`newton_orbit`), for models whose
-        carried state is larger than the shooting vector.
     """
     count = [0]
 
@@ -295,7 +278,7 @@ def attracting_orbit(cycle: Callable[[np.ndarray, bool], CycleEval], x0: np.ndar
     found: list[Orbit] = []
     try:
         return _search(tracked, x0, tol, max_iter, max_orbits, leave, max_step, leave_cycles,
-                       found, count, secant)
+                       found, count)
     except _Budget:
         residual = last[0].residual if last[0] is not None else float("inf")
         return ShootingResult(None, tuple(found), count[0], False, residual,
@@ -305,15 +288,14 @@ def attracting_orbit(cycle: Callable[[np.ndarray, bool], CycleEval], x0: np.ndar
 
 
 def _search(tracked, x0, tol, max_iter, max_orbits, leave, max_step, leave_cycles, found,
-            count, secant=False) -> ShootingResult:
+            count) -> ShootingResult:
     """The loop of :func:`attracting_orbit`: Newton, then leave what repels or has no root."""
     ghosts: list[np.ndarray] = []
     start = np.asarray(x0, dtype=float)
     best = anchor = None
     for _ in range(max_orbits + 1):
         orb, best = newton_orbit(tracked, start, tol, max_iter,
-                                 [o.state for o in found] + ghosts, max_step, anchor=anchor,
-                                 secant=secant)
+                                 [o.state for o in found] + ghosts, max_step, anchor=anchor)
         if orb is None:
             if best.monodromy is None:
                 break
