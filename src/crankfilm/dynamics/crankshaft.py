@@ -46,7 +46,7 @@ from crankfilm.dynamics.shaft_outputs import (
     theta_change,
 )
 from crankfilm.dynamics.shaft_tangent import step_tangent
-from crankfilm.dynamics.step import step
+from crankfilm.dynamics.step import NewtonStall, step
 from crankfilm.errors import InputError
 from crankfilm.film.feed import Feed
 from crankfilm.film.journal import JournalBearing
@@ -233,8 +233,21 @@ def step_crankshaft(params: CrankshaftParams, state: BodyState, dt: float,
     body = params.body
     phi = params.omega * (state.t + dt)
     q_ext = params.pin_load(np.asarray(pin_force, dtype=float)) + params.unbalance_load(phi)
-    new, res, warm = step(body, state, dt, q_ext, warm)
+    try:
+        new, res, warm = step(body, state, dt, q_ext, warm)
+    except NewtonStall:
+        # A step whose Newton stalled near its tolerance (a mass-conserving film's split
+        # flipping between iterates) gets a fresh start with RETRY_NEWTON times the
+        # iterations before the run gives up.
+        opt = body.options
+        retry = dataclasses.replace(body, options=dataclasses.replace(
+            opt, max_newton=RETRY_NEWTON * opt.max_newton))
+        new, res, warm = step(retry, state, dt, q_ext, warm)
     return new, outputs(params, new, res, phi), warm
+
+
+#: Newton iterations of a retried shaft step, per iteration of a first try.
+RETRY_NEWTON = 4
 
 
 def shaft_cycle(params: CrankshaftParams, pins: np.ndarray, carry: tuple, tangent: bool = False):

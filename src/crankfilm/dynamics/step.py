@@ -15,6 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from crankfilm.constants import MIN_FILM_PARAMETER
 from crankfilm.dynamics.film_content import FilmCarry, content_history, film_solution, theta_of
 from crankfilm.dynamics.journal import (
     BodyState,
@@ -72,9 +73,11 @@ class _CollapseGuard:
         self.pred = pred
         self.deg = deg
         frac = body.options.collapse_fraction
-        # Rough surfaces carry the load on their asperities: only h ≤ 0 is out of reach.
+        # Rough surfaces carry the load on their asperities: their nominal gap may close,
+        # down to MIN_FILM_PARAMETER roughness heights.
         self.rough = [is_rough(s.bearing.surface) for s in self.sups]
-        self.thresholds = [0.0 if r else frac * s.bearing.clearance
+        self.thresholds = [MIN_FILM_PARAMETER * s.bearing.surface.sigma if r
+                           else frac * s.bearing.clearance
                            for s, r in zip(self.sups, self.rough, strict=True)]
         self.cuts = 0
 
@@ -94,7 +97,8 @@ class _CollapseGuard:
             return SolverError(
                 f"{s.name}: the surfaces are pressed through each other at crank angle "
                 f"{self.deg:.1f} deg: h_min = {h * 1e6:.3g} um, h/σ = "
-                f"{h / s.bearing.surface.sigma:.3g} (the asperities cannot carry the load)")
+                f"{h / s.bearing.surface.sigma:.3g} (limit {MIN_FILM_PARAMETER:g}: the "
+                "asperities cannot carry the load)")
         return FilmCollapseError(s.name, self.deg, max(h, 0.0), self.thresholds[k],
                                  s.bearing.clearance)
 
@@ -208,6 +212,10 @@ def _broyden(extra: np.ndarray, metric: np.ndarray, sv: np.ndarray, dr: np.ndarr
         extra += np.outer(dr - (jac + extra) @ sv, ws) / den
 
 
+class NewtonStall(SolverError):
+    """The step's Newton iteration used up its iterations without converging."""
+
+
 def step(body: FilmBody, state: BodyState, dt: float, q_ext: np.ndarray,
          warm: tuple[FilmSolution | None, ...] | None = None,
          ) -> tuple[BodyState, StepResult, tuple[FilmSolution, ...]]:
@@ -285,7 +293,7 @@ def step(body: FilmBody, state: BodyState, dt: float, q_ext: np.ndarray,
             break
         v_cur = v_cur + _damped(step_v, history, it)
     else:
-        raise SolverError(
+        raise NewtonStall(
             f"{', '.join(s.name for s in sups)}: Newton iteration of the step to crank angle "
             f"{deg:.1f} deg did not converge in {opt.max_newton} iterations (last correction "
             f"{measure:.3g} of the clearance, tolerance {opt.newton_tol:g}; residual "

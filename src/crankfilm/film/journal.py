@@ -14,7 +14,7 @@ from functools import cached_property, lru_cache
 
 import numpy as np
 
-from crankfilm.constants import BEARING_GRID, MAX_CLEARANCE_RATIO
+from crankfilm.constants import BEARING_GRID, MAX_CLEARANCE_RATIO, MIN_FILM_PARAMETER
 from crankfilm.errors import ContactError, InputError
 from crankfilm.film.reynolds import FilmProblem
 from crankfilm.film.rough.surface import Roughness, is_rough
@@ -251,7 +251,9 @@ def journal_problem(bearing: JournalBearing, grid: Grid, state: JournalState, om
     dth = grid.dtheta
     dz = bearing.length / grid.n_axial
     h = _h(bearing, state, fr.c_n, fr.s_n, fr.z)
-    if np.any(h <= 0.0):
+    floor = (MIN_FILM_PARAMETER * bearing.surface.sigma
+             if bearing.surface is not None and bearing.surface.sigma > 0.0 else 0.0)
+    if np.any(h <= floor):  # rough surfaces: the asperities carry what the film cannot
         raise ContactError(float(h.min()))
     h_tf = _h(bearing, state, fr.c_f, fr.s_f, fr.z)
     h_af = _h(bearing, state, fr.c_n, fr.s_n, fr.zf)

@@ -20,7 +20,7 @@ import numpy as np
 
 from crankfilm.film.journal_rough import along_factor
 from crankfilm.film.rough import _asperity_kernels as _k
-from crankfilm.film.rough.flow_factors import shear_stress_factors
+from crankfilm.film.rough.flow_factors import SHEAR_MIN, mean_gap, shear_stress_factors
 from crankfilm.film.rough.surface import Roughness
 
 __all__ = ["Contact", "contact", "rough_friction"]
@@ -95,19 +95,24 @@ def rough_friction(bearing, grid, p: np.ndarray, h: np.ndarray, fill: np.ndarray
     R = bearing.radius
     dth = grid.dtheta
     H = h / s.sigma
-    phi_f, phi_fp = _stress_factors(H, s.pattern_ratio)
+    # Where the nominal gap closes the Couette shear (φ_f + φ_fs)/h keeps its value at
+    # H = SHEAR_MIN (φ_f ~ 1.7 H: finite as h -> 0) and the Poiseuille lever is h_T.
+    Hs = np.maximum(H, SHEAR_MIN)
+    phi_f, phi_fp = _stress_factors(Hs, s.pattern_ratio)
     couette = phi_f
     if s.variance_ratio != 0.0:
         with np.errstate(over="ignore"):  # Φ_fs's fit, evaluated (and discarded) past H = 7
-            couette = couette + s.variance_ratio * shear_stress_factors(H, s.pattern_ratio)[2]
+            couette = couette + s.variance_ratio * shear_stress_factors(Hs, s.pattern_ratio)[2]
+    h_t = s.sigma * mean_gap(H)[0]
     dp_dth = (np.roll(p, -1, axis=0) - np.roll(p, 1, axis=0)) / (2.0 * dth)
-    tau = viscosity * omega * R * fill * couette / h + phi_fp * h / (2.0 * R) * dp_dth
+    tau = (viscosity * omega * R * fill * couette / (s.sigma * Hs)
+           + phi_fp * h_t / (2.0 * R) * dp_dth)
     torque = float(R * R * dth * (tau @ wz).sum())
     dz = bearing.length / grid.n_axial
     phi_y = along_factor(H[:, [0, -1]], 1.0 / s.pattern_ratio)[0]
     g_hi = (3.0 * p[:, -1] - 4.0 * p[:, -2] + p[:, -3]) / (2.0 * dz)
     g_lo = -(-3.0 * p[:, 0] + 4.0 * p[:, 1] - p[:, 2]) / (2.0 * dz)
-    q = -(phi_y[:, 1] * h[:, -1] ** 3 * g_hi + phi_y[:, 0] * h[:, 0] ** 3 * g_lo)
+    q = -(phi_y[:, 1] * h_t[:, -1] ** 3 * g_hi + phi_y[:, 0] * h_t[:, 0] ** 3 * g_lo)
     return torque, float(R * dth * q.sum() / (12.0 * viscosity))
 
 

@@ -3,7 +3,7 @@
 With ``JournalBearing.surface`` rough (σ > 0) the Reynolds equation of the nominal gap h
 (:mod:`crankfilm.film.journal`) becomes
 
-    (1/R²) ∂/∂θ(φ_x h³ ∂p/∂θ) + ∂/∂ζ(φ_y h³ ∂p/∂ζ)
+    (1/R²) ∂/∂θ(φ_x h_T³ ∂p/∂θ) + ∂/∂ζ(φ_y h_T³ ∂p/∂ζ)
         = 6 μ ω ∂h_T/∂θ + 6 μ ω σ ∂φ_s/∂θ + 12 μ ∂h_T/∂t,
 
 sliding circumferential: φ_x (along) on the θ faces, φ_y (across) on the axial faces,
@@ -14,7 +14,8 @@ unit-velocity fields are the smooth ones times dh_T/dh. Under JFO the Couette fl
 face i+1/2 is ``6 μ ω (h_T + σ φ_s) θ_i / Δθ`` and the content h_T θ.
 
 Every field comes with its derivative per unit position (for the exact stiffness and
-tangents): d(φ h³)/dh = φ' h³/σ + 3 φ h², d(h_T + σφ_s)/dh = dh_T/dh + variance_ratio Φ_s′,
+tangents): d(φ h_T³)/dh = φ' h_T³/σ + 3 φ h_T² dh_T/dh,
+d(h_T + σφ_s)/dh = dh_T/dh + variance_ratio Φ_s′,
 and the squeeze ``12 μ (dh_T/dh) ∂h/∂t(v)`` moves with d²h_T/dh² = ϕ(H)/σ.
 """
 
@@ -38,7 +39,8 @@ class FaceFactors:
     Attributes
     ----------
     gt, ga : ndarray
-        Conductance factors φ_x h³ (θ faces) and φ_y h³ (axial faces) [m³].
+        Conductance factors φ_x h_T³ (θ faces) and φ_y h_T³ (axial faces) [m³]: the
+        pressure flow on the mean gap (h_T -> h as H grows; positive where h closes).
     dgt, dga : ndarray
         Their derivatives with respect to h [m²].
     couette : ndarray
@@ -74,9 +76,14 @@ def face_factors(surface: Roughness, h_tf: np.ndarray, h_af: np.ndarray,
         couette = couette + s * surface.variance_ratio * fs
         dcouette = dcouette + surface.variance_ratio * dfs
     _, slope, d2 = mean_gap(h / s)
-    h3t, h3a = h_tf**3, h_af**3
-    return FaceFactors(gt=px * h3t, ga=py * h3a, dgt=dpx / s * h3t + 3.0 * px * h_tf**2,
-                       dga=dpy / s * h3a + 3.0 * py * h_af**2, couette=couette,
+    # The pressure flow on the mean gap, φ h_T³: h_T -> h as H grows and stays positive
+    # where the nominal gap closes (the asperities then carry the load).
+    ht, dht = s * c, dc
+    ha, dha, _ = mean_gap(H_af)
+    ha = s * ha
+    h3t, h3a = ht**3, ha**3
+    return FaceFactors(gt=px * h3t, ga=py * h3a, dgt=dpx / s * h3t + 3.0 * px * ht**2 * dht,
+                       dga=dpy / s * h3a + 3.0 * py * ha**2 * dha, couette=couette,
                        dcouette=dcouette, slope=slope, curvature=d2 / s)
 
 

@@ -28,6 +28,7 @@ import numpy as np
 from crankfilm.film.rough._asperity_kernels import H_ZERO
 from crankfilm.film.rough.asperity import gt_integrals
 from crankfilm.film.rough.flow_factors import (
+    SHEAR_MIN,
     _blend,
     _clip,
     _phi_x_row,
@@ -135,10 +136,6 @@ def rough_geometry(surface: Roughness, geo: _Geometry) -> _Geometry:
         dlever=np.where(live, dfp, 0.0) * gn + fp * dgn, p_c=p_c, dp_c=dp_c)
     # The Poiseuille lever φ_fp h on the mean gap too (positive where h closes).
     return dataclasses.replace(geo, lever=fp * s * gn, rough=rg)
-
-
-#: Film parameter below which the rough Couette shear keeps its value [-].
-SHEAR_MIN = 0.05
 
 
 def _conductance_factor(phi, dphi_dH, H, sigma):

@@ -24,13 +24,16 @@ from functools import lru_cache
 import numpy as np
 from scipy.special import erf
 
-__all__ = ["FIT_MIN", "GAMMAS", "mean_gap", "pressure_flow_factors", "shear_flow_factor",
-           "shear_stress_factors"]
+__all__ = ["FIT_MIN", "GAMMAS", "SHEAR_MIN", "mean_gap", "pressure_flow_factors",
+           "shear_flow_factor", "shear_stress_factors"]
 
 #: Tabulated Peklenik numbers γ.
 GAMMAS = np.array([1 / 9, 1 / 6, 1 / 3, 1.0, 3.0, 6.0, 9.0])
 #: Smallest H of the fitted forms; below, a factor keeps its value there.
 FIT_MIN = 1.0
+#: Film parameter below which the rough films' Couette shear (φ_f + φ_fs)/h keeps its
+#: value (φ_f ~ 1.7 H, so the shear is finite where the nominal gap closes) [-].
+SHEAR_MIN = 0.05
 
 # Pressure-flow factor φ_x = 1 - C e^{-rH} (γ ≤ 1), 1 + C H^{-r} (γ > 1): (C, r).
 _PRESSURE = np.array([[1.48, 0.42], [1.38, 0.42], [1.18, 0.42], [0.90, 0.56],
