@@ -233,21 +233,25 @@ def step_crankshaft(params: CrankshaftParams, state: BodyState, dt: float,
     body = params.body
     phi = params.omega * (state.t + dt)
     q_ext = params.pin_load(np.asarray(pin_force, dtype=float)) + params.unbalance_load(phi)
-    try:
-        new, res, warm = step(body, state, dt, q_ext, warm)
-    except NewtonStall:
-        # A step whose Newton stalled near its tolerance (a mass-conserving film's split
-        # flipping between iterates) gets a fresh start with RETRY_NEWTON times the
-        # iterations before the run gives up.
-        opt = body.options
-        retry = dataclasses.replace(body, options=dataclasses.replace(
-            opt, max_newton=RETRY_NEWTON * opt.max_newton))
-        new, res, warm = step(retry, state, dt, q_ext, warm)
+    new, res, warm = _step(body, state, dt, q_ext, warm)
     return new, outputs(params, new, res, phi), warm
 
 
 #: Newton iterations of a retried shaft step, per iteration of a first try.
 RETRY_NEWTON = 4
+
+
+def _step(body, state, dt, q_ext, warm):
+    """:func:`~crankfilm.dynamics.step.step`; a step whose Newton stalled (a film's split
+    flipping between iterates, a contact setting in) gets a fresh start with RETRY_NEWTON
+    times the iterations before the run gives up."""
+    try:
+        return step(body, state, dt, q_ext, warm)
+    except NewtonStall:
+        opt = body.options
+        retry = dataclasses.replace(body, options=dataclasses.replace(
+            opt, max_newton=RETRY_NEWTON * opt.max_newton))
+        return step(retry, state, dt, q_ext, warm)
 
 
 def shaft_cycle(params: CrankshaftParams, pins: np.ndarray, carry: tuple, tangent: bool = False):
@@ -280,7 +284,7 @@ def shaft_cycle(params: CrankshaftParams, pins: np.ndarray, carry: tuple, tangen
     for i in range(n):
         before, carries = state, warm
         q_ext = params.pin_load(pins[i]) + params.unbalance_load(params.omega * (state.t + dt))
-        state, res, warm = step(body, before, dt, q_ext, warm)
+        state, res, warm = _step(body, before, dt, q_ext, warm)
         out = outputs(params, state, res, params.omega * state.t)
         rec.record(i, {k: getattr(out, k) for k in CYCLE_FIELDS})
         if out.theta is not None:
