@@ -100,6 +100,23 @@ def test_eccentricity_ratio_of_one_or_more_is_a_collapse_not_a_result():
         check_summary({"piston": {"max_eccentricity_ratio": 0.9, "power_W": float("nan")}})
 
 
+def test_rough_film_beyond_unit_eccentricity_is_asperity_contact_not_a_collapse():
+    """A rough film (its section has a film parameter) may close its nominal gap: an
+    eccentricity ratio above 1 is the asperities carrying the load; its limit is
+    h/σ > MIN_FILM_PARAMETER (-3), not |e|/C < 1."""
+    from crankfilm.constants import MIN_FILM_PARAMETER
+    from crankfilm.results.diagnose import check_summary
+
+    check_summary({"piston": {"max_eccentricity_ratio": 1.2, "min_film_parameter": -0.8}})
+    with pytest.raises(SolverError, match="piston.min_film_parameter = -3.*collapse"):
+        check_summary({"piston": {"max_eccentricity_ratio": 1.4,
+                                  "min_film_parameter": MIN_FILM_PARAMETER}})
+    # smooth: the film parameter is None (null) and |e|/C >= 1 stays a collapse
+    with pytest.raises(SolverError, match="main_bearing.max_eccentricity_ratio = 1.01"):
+        check_summary({"main_bearing": {"max_eccentricity_ratio": 1.01,
+                                        "min_film_parameter": None}})
+
+
 # --- errors that name the input ---------------------------------------------------------
 
 
@@ -109,8 +126,10 @@ def test_huge_viscosity_names_the_viscosity():
 
 
 def test_piston_collapse_names_the_input_most_likely_responsible():
+    # The film collapse is smooth physics: the case's default skirt is rough, and there
+    # the asperities carry the side load at this viscosity (h/σ about 1, no collapse).
     r = invoke(["piston", *COARSE, "--set", "oil.viscosity=0.05 mPa*s", "--set",
-                "numerics.max_cycles=4"], timeout_s=120)
+                "numerics.max_cycles=4", "--set", "piston.roughness=0 um"], timeout_s=120)
     assert r.code == 2 and "Traceback" not in r.err
     assert "crank angle" in r.err and "collapse" in r.err
     assert "oil.viscosity = 0.05 mPa*s" in r.err and "piston.clearance" in r.err

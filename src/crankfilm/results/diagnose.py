@@ -3,9 +3,12 @@
 :func:`explained` wraps a run of a case: a film collapse or a non-convergence keeps its
 message (crank angle, quantity) and gains the case field most likely at fault, with a
 number to compare (the load the film carries at most, the peak side force).
-:func:`check_summary` refuses a result that claims what cannot be: an eccentricity ratio
-of 1 or more is the journal or the skirt through the wall, a film collapse, never a
-converged output; a non-finite number is never an output either.
+:func:`check_summary` refuses a result that claims what cannot be: for smooth surfaces an
+eccentricity ratio of 1 or more is the journal or the skirt through the wall, a film
+collapse, never a converged output; for rough surfaces (a section with a film parameter)
+the nominal gap may close, the asperities carrying the load, and the limit is the film
+parameter instead, h/σ > :data:`~crankfilm.constants.MIN_FILM_PARAMETER`; a non-finite
+number is never an output either.
 """
 
 from __future__ import annotations
@@ -16,6 +19,7 @@ from contextlib import contextmanager
 from typing import Any
 
 from crankfilm import adapters
+from crankfilm.constants import MIN_FILM_PARAMETER
 from crankfilm.errors import SolverError
 
 __all__ = ["check_summary", "explain", "explained"]
@@ -97,7 +101,13 @@ def _all_nan(section: Mapping[str, Any]) -> bool:
 
 
 def check_summary(summary: Mapping[str, Any], where: str = "", nan_ok: bool = False) -> None:
-    """Refuse a summary with an eccentricity ratio >= 1 or a non-finite number.
+    """Refuse a summary with a film through its wall or a non-finite number.
+
+    A film section whose ``min_film_parameter`` is a number has rough surfaces: its
+    nominal gap may close (an eccentricity ratio above 1, the asperities carrying the
+    load), and it is refused when ``min_film_parameter`` <= :data:`MIN_FILM_PARAMETER`
+    instead. Any other section (smooth surfaces: ``min_film_parameter`` None or absent) is
+    refused at ``max_eccentricity_ratio`` >= 1, a film collapse.
 
     NaN means "not computed" in a summary: a film section (:data:`FILM_SECTIONS`) whose
     numbers are all NaN is skipped, and other sections (e.g. stability multipliers of a
@@ -106,7 +116,8 @@ def check_summary(summary: Mapping[str, Any], where: str = "", nan_ok: bool = Fa
     Parameters
     ----------
     summary
-        Nested summary (``{"piston": {"max_eccentricity_ratio": ...}, ...}``) or flat.
+        Nested summary (``{"piston": {"max_eccentricity_ratio": ...}, ...}``) or flat
+        (one film section's keys).
     where
         Prefix of the names in the message.
     nan_ok
@@ -117,6 +128,8 @@ def check_summary(summary: Mapping[str, Any], where: str = "", nan_ok: bool = Fa
     SolverError
         Naming the quantity and its value.
     """
+    h_sigma = summary.get("min_film_parameter")
+    rough = isinstance(h_sigma, int | float) and math.isfinite(h_sigma)
     for key, value in summary.items():
         name = f"{where}{key}"
         if isinstance(value, Mapping):
@@ -130,7 +143,12 @@ def check_summary(summary: Mapping[str, Any], where: str = "", nan_ok: bool = Fa
             continue
         if math.isinf(value) or (math.isnan(value) and not nan_ok):
             raise SolverError(f"{name} = {value}: the run produced a non-finite number")
-        if key.startswith("max_eccentricity_ratio") and value >= 1.0:
+        if key == "min_film_parameter" and value <= MIN_FILM_PARAMETER:
+            raise SolverError(f"{name} = {value:.3g}: rough surfaces pressed through each "
+                              f"other by more than {-MIN_FILM_PARAMETER:g} roughness heights "
+                              f"(h/sigma > {MIN_FILM_PARAMETER:g} is the limit of the "
+                              "asperity model); this is a film collapse, not a result")
+        if key.startswith("max_eccentricity_ratio") and value >= 1.0 and not rough:
             raise SolverError(f"{name} = {value:.3g}: an eccentricity ratio of 1 or more puts "
                               "the surfaces through each other; this is a film collapse, "
                               "not a result")
