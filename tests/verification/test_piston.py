@@ -144,6 +144,22 @@ def test_viscosity_raises_power_lowers_leakage_and_centres_the_piston():
     assert runs[10].leakage / runs[5].leakage < 0.5
 
 
+def test_largest_eccentricity_counts_only_the_skirt_in_the_bore(baseline):
+    """e is linear along the skirt: over the engaged length 0 <= x' <= l_p its largest is
+    at the top or at the boundary x' = l_p; the bottom, while outside the bore (l_p < L),
+    meets no wall and has no film (a rough skirt tilts far out there at low viscosity)."""
+    from crankfilm.dynamics.piston import PistonRun
+
+    par = _params(baseline, Grid(24, 10))
+    c, L = par.clearance, par.skirt_length
+    out = {"e_top": np.array([0.5, -0.6]) * c, "e_boundary": np.array([0.7, -0.8]) * c,
+           "e_bottom": np.array([1.5, -0.8]) * c,  # step 0: the bottom is out of the bore
+           "l_p": np.array([0.8 * L, L])}
+    run = PistonRun(phi=np.zeros(2), outputs=out, history=np.zeros((2, 2)), cycles=1,
+                    converged=True, change=0.0, params=par)
+    assert run.max_eccentricity_ratio == pytest.approx(0.8, rel=1e-12)
+
+
 def test_film_collapse_names_the_crank_angle_and_the_place(baseline):
     par = _params(baseline, Grid(24, 10))
     with pytest.raises(SolverError, match=r"crank angle 12\.0 deg.*collapse.*x' ="):

@@ -270,9 +270,14 @@ class PistonRun:
 
     @property
     def max_eccentricity_ratio(self) -> float:
-        """Largest ``|e|`` / C_p over the skirt (top and bottom) in the converged cycle."""
+        """Largest ``|e|`` / C_p over the skirt in the bore in the converged cycle.
+
+        ``e`` is linear along the skirt, so the largest is at an end of the engaged
+        length: the top or the boundary x′ = l_p (the bottom while the skirt is wholly in
+        the bore); the part of the skirt outside the bore has no film and no wall to meet.
+        """
         o = self.outputs
-        return float(max(np.abs(o["e_top"]).max(), np.abs(o["e_bottom"]).max())
+        return float(max(np.abs(o["e_top"]).max(), np.abs(o["e_boundary"]).max())
                      / self.params.clearance)
 
     @property
