@@ -35,7 +35,9 @@ def _compute() -> dict:
         out[f"orbit-{model}"] = {**r.summary(), "cycles": r.periodic.cycles,
                                  "x_over_C": (r.position[::9, 0] / 11e-6).tolist(),
                                  "y_over_C": (r.position[::9, 1] / 11e-6).tolist()}
-    case = load_case()
+    # The golden is of the smooth bearings (stored before rough films existed): the case's
+    # default surfaces are rough now, so ask for smooth ones.
+    case = load_case(None, ["main_bearing.roughness=0 um", "sub_bearing.roughness=0 um"])
     run = so.run_crankshaft(adapters.shaft_params(case, grid=GRID), adapters.pin_force(case),
                             steps=90)
     cyc = run.cycle

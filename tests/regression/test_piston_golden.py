@@ -20,8 +20,11 @@ GOLDEN = Path(__file__).with_name("golden_piston.json")
 
 @pytest.mark.slow
 def test_piston_run_reproduces_stored_results():
+    # The golden is of the smooth skirt (stored before rough films existed): the case's
+    # default skirt is rough now, so ask for a smooth one.
     run = run_piston(load_case(None, ["numerics.piston_grid=24x10",
-                                      "numerics.steps_per_cycle=180"]))
+                                      "numerics.steps_per_cycle=180",
+                                      "piston.roughness=0 um"]))
     now = {"cycles": run.cycles, "power": run.power, "leakage": run.leakage,
            "max_eccentricity_ratio": run.max_eccentricity_ratio, "min_film": run.min_film,
            "e_top": run.outputs["e_top"][::15].tolist(),
