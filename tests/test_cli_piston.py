@@ -20,7 +20,9 @@ def test_piston_json_summary_and_files(tmp_path):
     assert r.returncode == 0, r.stderr
     out = json.loads(r.stdout)
     assert set(out) == {"converged", "cycles", "power_W", "leakage_cm3_per_h",
-                        "max_eccentricity_ratio", "min_film_um", "piston_max_multiplier"}
+                        "max_eccentricity_ratio", "min_film_um", "contact_power_W",
+                        "max_contact_force_N", "contact_fraction", "min_film_parameter",
+                        "piston_max_multiplier"}
     assert out["converged"] is True and out["cycles"] >= 2
     assert 0.0 < out["piston_max_multiplier"] < 1.0  # the orbit reported attracts
     assert out["power_W"] > 0 and out["leakage_cm3_per_h"] > 0
@@ -32,6 +34,16 @@ def test_piston_json_summary_and_files(tmp_path):
     assert float(ds["piston_multiplier_abs"].max()) == out["piston_max_multiplier"]
     assert ds["piston_monodromy"].shape == (4, 4)
     assert float(ds["piston_power"].mean()) == __import__("pytest").approx(out["power_W"], rel=1e-9)
+    # the default skirt is rough (σ = 0.3 µm): the film parameter is the smallest film
+    # over σ, the boundary power a part of the total, both as the dataset holds them
+    assert ds.attrs["piston.roughness"] == 3e-7
+    assert out["min_film_parameter"] == pytest.approx(out["min_film_um"] / 0.3, rel=1e-9)
+    assert float(ds["piston_min_film_parameter"].min()) == out["min_film_parameter"]
+    assert 0.0 <= out["contact_power_W"] < out["power_W"]
+    assert float(ds["piston_boundary_power"].mean()) == pytest.approx(
+        out["contact_power_W"], rel=1e-9)
+    assert float(abs(ds["piston_contact_force"]).max()) == out["max_contact_force_N"]
+    assert 0.0 <= out["contact_fraction"] <= 1.0
     assert (tmp_path / "piston_orbits.png").stat().st_size > 10_000
 
 

@@ -13,9 +13,37 @@ from tests.cli import run_cli, run_process
 
 COARSE = ["--set", "numerics.piston_grid=24x10", "--set", "numerics.bearing_grid=36x12",
           "--set", "numerics.steps_per_cycle=120"]
+#: The mixed-lubrication numbers of every film section.
+CONTACT_KEYS = {"contact_power_W", "max_contact_force_N", "contact_fraction",
+                "min_film_parameter"}
+PISTON_KEYS = {"power_W", "leakage_cm3_per_h", "max_eccentricity_ratio", "min_film_um",
+               *CONTACT_KEYS}
 BEARING_KEYS = {"power_W", "leakage_cm3_per_h", "max_eccentricity_ratio", "min_film_um",
                 "max_pressure_MPa", "supply_cm3_per_h", "side_flow_cm3_per_h",
-                "cavitated_fraction"}
+                "cavitated_fraction", *CONTACT_KEYS}
+SIGMA_UM = 0.3  # the case's default roughness of every film
+
+
+def check_contact_numbers(sec: dict, ds: xr.Dataset, bearing: str | None = None) -> None:
+    """The mixed-lubrication numbers of a rough film section agree with its smallest film
+    (h/σ, σ = 0.3 µm) and with the per-step series of the dataset."""
+    if bearing is None:
+        boundary, contact = ds["piston_boundary_power"], ds["piston_contact_force"]
+        # the skirt's smallest film is its smallest nominal gap on the grid: h/σ exactly
+        assert sec["min_film_parameter"] == pytest.approx(sec["min_film_um"] / SIGMA_UM,
+                                                          rel=1e-9)
+    else:
+        boundary = ds["bearing_boundary_power"].sel(bearing=bearing)
+        contact = ds["bearing_contact_force"].sel(bearing=bearing)
+        # h/σ on the grid nodes, the smallest film found between them (finite) or in
+        # closed form (short): equal to the grid's resolution
+        assert sec["min_film_parameter"] == pytest.approx(sec["min_film_um"] / SIGMA_UM,
+                                                          rel=1e-3)
+    assert 0.0 <= sec["contact_power_W"] < sec["power_W"]
+    assert float(boundary.mean()) == pytest.approx(sec["contact_power_W"], rel=1e-9, abs=1e-15)
+    assert float(abs(contact).max()) == pytest.approx(sec["max_contact_force_N"], rel=1e-9,
+                                                      abs=1e-15)
+    assert 0.0 <= sec["contact_fraction"] <= 1.0
 
 
 @pytest.mark.slow
@@ -29,8 +57,7 @@ def test_run_writes_summary_dataset_and_figures(tmp_path):
     assert set(s["stability"]) == {"piston_max_multiplier", "shaft_max_multiplier"}
     assert 0.0 < s["stability"]["piston_max_multiplier"] < 1.0
     assert 0.0 < s["stability"]["shaft_max_multiplier"] < 1.0
-    assert set(s["piston"]) == {"power_W", "leakage_cm3_per_h", "max_eccentricity_ratio",
-                                "min_film_um"}
+    assert set(s["piston"]) == PISTON_KEYS
     assert set(s["main_bearing"]) == BEARING_KEYS == set(s["sub_bearing"])
     assert s["case"] == "baseline" and s["bearing_model"] == "short"
     ds = xr.open_dataset(tmp_path / "result.nc")
@@ -43,6 +70,9 @@ def test_run_writes_summary_dataset_and_figures(tmp_path):
     assert ds["eccentricity"].dims == ("crank_angle", "bearing", "location", "axis")
     assert float(ds["bearing_power"].sel(bearing="main").mean()) == __import__("pytest").approx(
         s["main_bearing"]["power_W"], rel=1e-9)
+    check_contact_numbers(s["piston"], ds)
+    for b in ("main", "sub"):
+        check_contact_numbers(s[f"{b}_bearing"], ds, b)
     for f in ("piston_orbits.png", "bearing_orbits.png", "loads.png"):
         assert (tmp_path / f).stat().st_size > 10_000
 
@@ -67,4 +97,7 @@ def test_tiny_run_reports_the_feed_flow_and_cavitated_share_of_each_bearing(tmp_
     assert "sub bearing: cavitated share of the film" in r.stdout
     ds = xr.open_dataset(tmp_path / "result.nc")
     assert ds.attrs["cavitation"] == "reynolds" and ds.attrs["feed.sub"] == "none"
+    check_contact_numbers(s["piston"], ds)
+    for b in ("main", "sub"):
+        check_contact_numbers(s[f"{b}_bearing"], ds, b)
     ds.close()
