@@ -213,9 +213,12 @@ def test_interrupted_sweep_resumes_without_recomputing(tmp_path, marks, pool):
 
 @pytest.mark.slow
 def test_failing_case_is_recorded_and_the_others_complete(tmp_path, marks, pool):
-    # At 0.05 mPa*s the film cannot carry the side force: the piston hits the bore.
+    # At 0.05 mPa*s the film cannot carry the side force: the piston hits the bore. A film
+    # collapse is smooth physics: the case's default skirt is rough, and its asperities
+    # would carry the load, so the sweep asks for a smooth skirt.
     spec = load_sweep(write_sweep(tmp_path / "s.toml",
-                                  '"oil.viscosity" = ["5 mPa*s", "0.05 mPa*s", "8 mPa*s"]'))
+                                  '"oil.viscosity" = ["5 mPa*s", "0.05 mPa*s", "8 mPa*s"]',
+                                  extra='"piston.roughness" = "0 um"\n'))
     out = tmp_path / "out"
     result = run_sweep(spec, out, counting_job, executor=pool)
     assert (result.n_ok, result.n_failed) == (2, 1)
