@@ -19,6 +19,9 @@ STUDIES = {"baseline", "piston_clearance", "viscosity", "bearing_clearance", "ma
 N_CASES = 2 * (1 + 6 * 3)
 #: And the cavitation comparison's: the baseline point, finite model, under gumbel and jfo.
 N_COMPARED = 2
+#: The mixed-lubrication studies beside the paper's (finite model only), and their cases:
+#: the baseline under jfo, the roughness at 0, 0.3 and 0.8 µm, the diluted oil.
+MIXED = {"baseline_jfo": 1, "roughness": 3, "low_viscosity": 1}
 BEARINGS = ("main_bearing", "sub_bearing")
 
 
@@ -47,6 +50,35 @@ def _models(table: pd.DataFrame, point: str) -> tuple[pd.DataFrame, pd.DataFrame
     return fin, sho
 
 
+def _check_mixed_runs_reported(out: Path, page: str) -> None:
+    """The mixed-lubrication studies ran (finite model), and the report says how each run
+    ended: the headline counts every run, a failed run is listed with its error in its
+    study's table, a run without a periodic orbit is named in the list of those, and only
+    when there is none of either does the report say that every run attracts.
+
+    (At the quick numerics, as of the merge of the mixed-lubrication model, baseline_jfo's
+    piston finds no periodic orbit in 30 revolutions and the diluted-oil point fails: the
+    main bearing's rough surfaces are pressed through each other, h/σ < 0.)"""
+    runs = {p.parent.name: pd.read_csv(p) for p in out.glob("studies/*/sweep.csv")}
+    assert {k: len(runs[k]) for k in MIXED} == MIXED
+    assert all(set(runs[k]["bearing_model"]) == {"finite"} for k in MIXED)
+    table = pd.concat(runs.values())
+    n_failed = int((table["status"] != "ok").sum())
+    n_conv = int(table["converged"].eq(True).sum())
+    headline = re.sub(r"\s+", " ", page)
+    assert f"{len(table)} runs, {n_failed} failed, {n_conv} converged" in headline
+    lost = [f"{k} {r['case_id']} ({r['cycles']} revolutions)" for k, t in runs.items()
+            for _, r in t.iterrows() if r["status"] == "ok" and not bool(r["converged"])]
+    for k in MIXED:
+        for _, r in runs[k][runs[k]["status"] != "ok"].iterrows():
+            assert (f"<td>{html.escape(r['case_id'])}</td><td colspan='6'>failed: "
+                    f"{html.escape(r['error'])}</td>") in page, (k, r["case_id"])
+    for name in lost:
+        assert html.escape(name) in page, name
+    every = "Every run reached an attracting periodic orbit"
+    assert (every in page) == (not lost), lost
+
+
 @pytest.mark.slow
 def test_reproduce_quick_writes_every_figure_table_and_the_report(quick_reproduce):
     # the run itself (``--quick --workers 2``) is the session fixture of tests/conftest.py,
@@ -66,9 +98,10 @@ def test_reproduce_quick_writes_every_figure_table_and_the_report(quick_reproduc
     assert page.count("holds</td>") + page.count("does not hold</td>") >= 15
     assert "Finite model: larger crankshaft orbits" in page
     assert "Fig. 3: the piston top runs close to the thrust side" in page
-    # judged on attracting orbits only: every run's multipliers are listed, all below 1
-    assert "Every run reached an attracting periodic orbit" in page
+    # every run's multipliers are listed; the report names each run that failed or found
+    # no attracting orbit (the paper's studies all attract, below)
     assert page.count("<tr>") >= 15 + 10 + 54 // 2
+    _check_mixed_runs_reported(tmp_path, page)
 
     # What the quick run has to show, finite against short at every study point, both
     # bearings: the finite film carries less (larger orbits) and dissipates more.
@@ -77,7 +110,8 @@ def test_reproduce_quick_writes_every_figure_table_and_the_report(quick_reproduc
     for b in BEARINGS:
         assert (fin[f"{b}.power_W"] > sho[f"{b}.power_W"]).all(), b
     runs = pd.concat([pd.read_csv(p).assign(study=p.parent.name)
-                      for p in tmp_path.glob("studies/*/sweep.csv") if "@" not in p.parent.name])
+                      for p in tmp_path.glob("studies/*/sweep.csv")
+                      if "@" not in p.parent.name and p.parent.name not in MIXED])
     runs["point"] = runs["case_id"].str.split("-").str[0]
     fin, sho = _models(runs, "point")
     for b in BEARINGS:
@@ -102,7 +136,8 @@ def test_reproduce_quick_writes_every_figure_table_and_the_report(quick_reproduc
 
     # A rerun resumes from the stored cases: it recomputes (rewrites) none of them.
     before = _records(tmp_path)
-    assert len([k for k in before if k.endswith("summary.json")]) == N_CASES + N_COMPARED
+    assert len([k for k in before if k.endswith("summary.json")]) == (
+        N_CASES + N_COMPARED + sum(MIXED.values()))
     again = _reproduce(tmp_path)
     assert again.returncode == 0, again.stderr[-3000:]
     assert _records(tmp_path) == before
