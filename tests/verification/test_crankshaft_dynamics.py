@@ -158,8 +158,11 @@ def test_newton_needs_few_iterations_per_step_on_the_crankshaft(periodic_runs):
         assert it.mean() < 2.0
 
 
-def test_film_collapse_names_the_bearing_the_crank_angle_and_h_min(baseline):
-    par = adapters.shaft_params(baseline, grid=GRID)
+def test_film_collapse_names_the_bearing_the_crank_angle_and_h_min():
+    # The film collapse is smooth physics (rough surfaces fail as pressed through each
+    # other instead): the case's default bearings are rough, so ask for smooth ones.
+    smooth = load_case(None, ["main_bearing.roughness=0 um", "sub_bearing.roughness=0 um"])
+    par = adapters.shaft_params(smooth, grid=GRID)
     with pytest.raises(cs.FilmCollapseError,
                        match=r"^(main|sub) bearing: film collapse at crank angle [0-9.]+ deg: "
                              r"h_min = [0-9.e-]+ um <= 0\.22 um"):

@@ -24,8 +24,10 @@ def baseline():
 
 
 def _params(case, grid=None, cavitation="reynolds"):
+    # Smooth-film physics (closed forms, the collapse of a smooth film): the case's default
+    # surfaces are rough, so ask for smooth ones (surface=None) explicitly.
     return dataclasses.replace(adapters.piston_params(case), grid=grid or Grid(48, 24),
-                               cavitation=cavitation)
+                               cavitation=cavitation, surface=None)
 
 
 def test_centred_piston_without_side_load_stays_centred(baseline):

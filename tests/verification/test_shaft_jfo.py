@@ -185,7 +185,8 @@ def test_jfo_position_derivative_on_the_banded_split_equals_its_sparse_lu_twin()
     hist = None  # steady-form terms suffice: both methods take the same terms
     terms = _jfo_terms(sup.bearing, opt.grid, st, sp.omega, opt.viscosity, 0.0, hist)
     dgt, dga, _ = journal_position_fields(sup.bearing, opt.grid, st, sp.omega, opt.viscosity)
-    dc = couette_position_fields(sup.bearing, opt.grid, sp.omega, opt.viscosity)
+    # the case's default bearings are rough: their Couette coefficient depends on h
+    dc = couette_position_fields(sup.bearing, opt.grid, sp.omega, opt.viscosity, state=st)
     assert film.cavitated.mean() > 0.2
     a = jfo.position_derivative(problem, terms, film, dgt, dga, dc, with_theta=True)
     b = jfo.position_derivative(problem, terms, film, dgt, dga, dc, with_theta=True,

@@ -144,8 +144,10 @@ def _piston_params(grid, cavitation: str):
     from crankfilm import adapters
     from crankfilm.config import load_case
 
+    # The closed forms are of the smooth film: the case's default surfaces are rough, so
+    # the checks ask for smooth ones (and a straight skirt) explicitly.
     return dataclasses.replace(adapters.piston_params(load_case(None, [])), grid=grid,
-                               cavitation=cavitation)
+                               cavitation=cavitation, surface=None, profile=None)
 
 
 def sleeve_squeeze_force(par, edot: float) -> float:
