@@ -13,6 +13,7 @@ import pytest
 from crankfilm.constants import CAVITATION_MODELS
 from crankfilm.studies import cavitation as cav
 from crankfilm.studies import reproduce as rp
+from crankfilm.studies.findings import Finding
 
 BEARINGS = ("main_bearing", "sub_bearing")
 
@@ -113,9 +114,9 @@ def test_table2_gains_each_conditions_finite_values_beside_the_base_ones(results
 def test_findings_files_and_report_section_list_the_models_each_finding_holds_under(
         results, tmp_path):
     comp = cav.compare(results, quick=True)
-    found = [rp.Finding("Finite model: higher bearing friction power than the short model.",
-                        "x", True),
-             rp.Finding("Piston: a smaller C_p damps the orbit.", "y", False)]
+    found = [Finding("Finite model: higher bearing friction power than the short model.",
+                     "x", True),
+             Finding("Piston: a smaller C_p damps the orbit.", "y", False)]
     jpath, cpath = cav.write_findings(tmp_path, found, comp)
     data = json.loads(jpath.read_text())
     rows = {r["finding"]: r for r in data["findings"]}
