@@ -111,7 +111,9 @@ def test_skirt_content_change_is_the_net_inflow_of_every_control_volume(baseline
     # back, the wall slides both ways. Each cell's content change is what its faces let in
     # (pressure flow plus the Couette flow of the upstream content), and the film's oil
     # changes by the edge flows plus the part the moving bore end covers or uncovers.
-    par = _params(baseline, cavitation="jfo")
+    # _balance writes the smooth film's face flows (h³, h): the case's default skirt is
+    # rough now (flow factors, mean gap), so the balance asks for a smooth one.
+    par = _params(baseline, cavitation="jfo", surface=None)
     inputs = adapters.cycle_inputs(baseline, 180)
     dt = 2 * np.pi / par.omega / 180
     state, warm = PistonState.at_rest(), None
