@@ -105,11 +105,24 @@ def _cases_along(spec: SweepSpec, out: Path, table: pd.DataFrame) -> xr.Dataset:
     ok = [sc for sc, s in zip(spec.cases, table["status"], strict=True) if s == "ok"]
     if not ok:
         return xr.Dataset(coords={"case": ids})
-    parts = [open_dataset(case_dir(out, sc) / "result.nc") for sc in ok]
+    parts = _common_coords([open_dataset(case_dir(out, sc) / "result.nc") for sc in ok])
     ds = xr.concat(parts, dim=pd.Index([sc.case_id for sc in ok], name="case"),
                    data_vars="all", coords="different", compat="equals", join="outer",
                    combine_attrs="drop_conflicts")
     return ds.reindex(case=ids)
+
+
+def _common_coords(parts: list) -> list:
+    """The datasets with every dimension coordinate any of them has: a field only some
+    cases carry (the asperity pressure where the surfaces touched, the film fraction) brings
+    its node coordinates, which the others then get too (their values are NaN there)."""
+    coords: dict = {}
+    for d in parts:
+        for name in d.dims:
+            if name in d.coords and name not in coords:
+                coords[name] = d.coords[name]
+    return [d.assign_coords({k: v for k, v in coords.items() if k not in d.coords})
+            for d in parts]
 
 
 def _case_coords(spec: SweepSpec, table: pd.DataFrame) -> dict[str, tuple]:
