@@ -27,8 +27,11 @@ def public_api() -> str:
         obj = getattr(crankfilm, name)
         first = (inspect.getdoc(obj) or "").split("\n\n")[0].replace("\n", " ")
         first = first.replace("|", "\\|")
-        target = f"{obj.__module__}.{obj.__qualname__}"
-        role = "class" if inspect.isclass(obj) else "func"
+        if inspect.ismodule(obj):  # a sub-model's module (crankfilm.flow_factors)
+            target, role = obj.__name__, "mod"
+        else:
+            target = f"{obj.__module__}.{obj.__qualname__}"
+            role = "class" if inspect.isclass(obj) else "func"
         rows.append(f"| `crankfilm.{name}` | {first} | "
                     f"{{py:{role}}}`{target}` |")
     return "\n".join(rows) + "\n"
