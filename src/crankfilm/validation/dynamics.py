@@ -166,7 +166,8 @@ def long_plain_march(grid: str = "24x12", steps: int = 180,
     from crankfilm.config import load_case
     from crankfilm.dynamics.piston_orbit import periodic_piston, piston_run, plain_march
 
-    case = load_case(None, [f"numerics.piston_grid={grid}", f"numerics.steps_per_cycle={steps}"])
+    case = load_case(None, [f"numerics.piston_grid={grid}", f"numerics.steps_per_cycle={steps}",
+                            "piston.roughness=0 um"])  # a check of the solver: smooth skirt
     par = adapters.piston_params(case)
     inputs = adapters.cycle_inputs(case, steps)
     res, revs = periodic_piston(par, inputs)
@@ -175,7 +176,8 @@ def long_plain_march(grid: str = "24x12", steps: int = 180,
     shot = np.stack([run.outputs["e_top"], run.outputs["e_bottom"]], -1) / par.clearance
     late = np.array(changes[-40:])
     ratio = float(np.exp(np.polyfit(np.arange(late.size), np.log(late), 1)[0]))
-    case_name = f"baseline piston, {grid}, {steps} steps, march of {revolutions} revolutions"
+    case_name = (f"baseline piston (smooth skirt), {grid}, {steps} steps, march of "
+                 f"{revolutions} revolutions")
     src = "plain march from concentric at rest until the orbit changes < 1e-6 C_p"
     rows = [
         Comparison("Periodic solver", case_name, "orbit (top and bottom), largest difference",
