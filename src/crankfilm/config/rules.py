@@ -115,7 +115,7 @@ def clearances(c: Checker) -> None:
             c.blame(f"{b}.clearance", v[0], why)
 
 
-#: Largest skirt profile (crown height, |taper|, ovality) in clearances [-]: a profile
+#: Largest skirt profile (crown height, ``|taper|``, ovality) in clearances [-]: a profile
 #: several clearances deep leaves a film only near the crown (a typo, or a unit mistake).
 MAX_PROFILE_RATIO = 5.0
 #: The films whose surfaces a case describes.

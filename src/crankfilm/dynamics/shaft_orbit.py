@@ -243,7 +243,7 @@ class CrankshaftRun:
 
     @property
     def contact_fraction(self) -> np.ndarray:
-        """Share of the revolution with |F_c| > 0.01 (|F_h| + |F_c|), per bearing [-]."""
+        """Share of the revolution with ``|F_c| > 0.01 (|F_h| + |F_c|)``, per bearing [-]."""
         return self.cycle.contact_fraction
 
     @property

@@ -186,7 +186,7 @@ class ShaftCycle:
 
     @property
     def contact_fraction(self) -> np.ndarray:
-        """Share of the steps with |F_c| > 0.01 (|F_h| + |F_c|), per bearing [-]."""
+        """Share of the steps with ``|F_c| > 0.01 (|F_h| + |F_c|)``, per bearing [-]."""
         fh = np.hypot(self.force[..., 0], self.force[..., 1])
         return (self.contact_force > 0.01 * (fh + self.contact_force)).mean(axis=0)
 

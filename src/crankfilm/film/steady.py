@@ -131,12 +131,12 @@ class Equilibrium:
 
     @property
     def contact_load_N(self) -> float:
-        """Load the asperities carry, |F_c| [N] (0 on smooth surfaces)."""
+        """Load the asperities carry, ``|F_c|`` [N] (0 on smooth surfaces)."""
         return float(np.hypot(*self.film.loads.contact_force))
 
     @property
     def hydrodynamic_load_N(self) -> float:
-        """Load the film carries, |F_h| [N]."""
+        """Load the film carries, ``|F_h|`` [N]."""
         return float(np.hypot(*self.film.loads.force))
 
     def film_frame_state(self, clearance: float) -> JournalState:
