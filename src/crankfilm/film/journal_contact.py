@@ -18,10 +18,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from crankfilm.film.journal_rough import along_factor
-from crankfilm.film.rough import _asperity_kernels as _k
-from crankfilm.film.rough.flow_factors import SHEAR_MIN, mean_gap, shear_stress_factors
-from crankfilm.film.rough.surface import Roughness
+from crankfilm.film.rough.asperity import asperity_fields
+from crankfilm.film.rough.flow_factors import (
+    SHEAR_MIN,
+    along_flow_factor,
+    mean_gap,
+    shear_stress_factors,
+)
 
 __all__ = ["Contact", "contact", "rough_friction"]
 
@@ -46,21 +49,6 @@ class Contact:
     stiffness: np.ndarray
     pressure: np.ndarray
     torque: float
-
-
-def asperity_fields(h: np.ndarray, surface: Roughness) -> tuple[np.ndarray, np.ndarray]:
-    """p_c [Pa] and ∂p_c/∂h [Pa/m] at the gaps ``h`` [m], evaluated only where H < 12."""
-    H = h / surface.sigma
-    live = H < _k.H_ZERO
-    p = np.zeros_like(h)
-    dp = np.zeros_like(h)
-    if live.any():
-        Hl = np.ascontiguousarray(H[live])
-        f = _k.gt_integrals_flat(Hl, _k.GL_X, _k.GL_W, _k.H_ZERO, _k.SPAN)
-        scale = surface.contact_scale
-        p[live] = scale * f[2]
-        dp[live] = -2.5 * scale / surface.sigma * f[0]
-    return p, dp
 
 
 def contact(bearing, grid, h: np.ndarray, omega: float, unit: np.ndarray, resultants,
@@ -109,7 +97,7 @@ def rough_friction(bearing, grid, p: np.ndarray, h: np.ndarray, fill: np.ndarray
            + phi_fp * h_t / (2.0 * R) * dp_dth)
     torque = float(R * R * dth * (tau @ wz).sum())
     dz = bearing.length / grid.n_axial
-    phi_y = along_factor(H[:, [0, -1]], 1.0 / s.pattern_ratio)[0]
+    phi_y = along_flow_factor(H[:, [0, -1]], 1.0 / s.pattern_ratio)[0]
     g_hi = (3.0 * p[:, -1] - 4.0 * p[:, -2] + p[:, -3]) / (2.0 * dz)
     g_lo = -(-3.0 * p[:, 0] + 4.0 * p[:, 1] - p[:, 2]) / (2.0 * dz)
     q = -(phi_y[:, 1] * h_t[:, -1] ** 3 * g_hi + phi_y[:, 0] * h_t[:, 0] ** 3 * g_lo)

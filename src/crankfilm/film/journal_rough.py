@@ -25,10 +25,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from crankfilm.film.rough.flow_factors import mean_gap, pressure_flow_factors, shear_flow_factor
+from crankfilm.film.rough.flow_factors import along_flow_factor, mean_gap, shear_flow_factor
 from crankfilm.film.rough.surface import Roughness
 
-__all__ = ["FaceFactors", "along_factor", "face_factors", "gap_factors", "rough_couette",
+__all__ = ["FaceFactors", "face_factors", "gap_factors", "rough_couette",
            "rough_sources"]
 
 
@@ -67,8 +67,8 @@ def face_factors(surface: Roughness, h_tf: np.ndarray, h_af: np.ndarray,
     and the nodes ``h`` [m]."""
     s, g = surface.sigma, surface.pattern_ratio
     H_tf, H_af = h_tf / s, h_af / s
-    px, dpx = along_factor(H_tf, g)
-    py, dpy = along_factor(H_af, 1.0 / g)  # φ_y(H, γ) = φ_x(H, 1/γ)
+    px, dpx = along_flow_factor(H_tf, g)
+    py, dpy = along_flow_factor(H_af, 1.0 / g)  # φ_y(H, γ) = φ_x(H, 1/γ)
     c, dc, _ = mean_gap(H_tf)
     couette, dcouette = s * c, dc
     if surface.variance_ratio != 0.0:  # equal roughness: no shear flow
@@ -85,19 +85,6 @@ def face_factors(surface: Roughness, h_tf: np.ndarray, h_af: np.ndarray,
     return FaceFactors(gt=px * h3t, ga=py * h3a, dgt=dpx / s * h3t + 3.0 * px * ht**2 * dht,
                        dga=dpy / s * h3a + 3.0 * py * ha**2 * dha, couette=couette,
                        dcouette=dcouette, slope=slope, curvature=d2 / s)
-
-
-def along_factor(H: np.ndarray, gamma: float) -> tuple[np.ndarray, np.ndarray]:
-    """φ_x(H, γ) and dφ_x/dH [-] as :func:`~crankfilm.film.rough.pressure_flow_factors`
-    gives them, evaluating only the table rows with weight (one at a tabulated γ, such as
-    γ = 1): this runs at every film solve."""
-    from crankfilm.film.rough import flow_factors as ff
-
-    i, j, w = ff._bracket(gamma)
-    Hc, live = ff._clip(H)
-    if w == 0.0 or w == 1.0:
-        return ff._phi_x_row(i if w == 0.0 else j, Hc, live)
-    return pressure_flow_factors(H, gamma)[:2]
 
 
 def gap_factors(surface: Roughness, h: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

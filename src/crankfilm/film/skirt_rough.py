@@ -25,13 +25,10 @@ from functools import lru_cache
 
 import numpy as np
 
-from crankfilm.film.rough._asperity_kernels import H_ZERO
-from crankfilm.film.rough.asperity import gt_integrals
+from crankfilm.film.rough.asperity import asperity_fields
 from crankfilm.film.rough.flow_factors import (
     SHEAR_MIN,
-    _blend,
-    _clip,
-    _phi_x_row,
+    along_flow_factor,
     mean_gap,
     pressure_flow_factors,
     shear_flow_factor,
@@ -89,31 +86,12 @@ class RoughGeometry:
     dp_c: np.ndarray
 
 
-def _pressure_flow(H: np.ndarray, gamma: float):
-    """φ_x(H, γ) and dφ_x/dH alone (:func:`pressure_flow_factors` gives φ_x and φ_y)."""
-    Hc, live = _clip(H)
-    return _blend(gamma, lambda i: _phi_x_row(i, Hc, live))
-
-
-def asperity_fields(h: np.ndarray, surface: Roughness) -> tuple[np.ndarray, np.ndarray]:
-    """p_c [Pa] and ∂p_c/∂h [Pa/m] of the gap ``h``, the integrals only where H < 12."""
-    s = surface.sigma
-    H = h / s
-    near = H < H_ZERO
-    p_c, dp_c = np.zeros_like(h), np.zeros_like(h)
-    if near.any():
-        f = gt_integrals(H[near])  # one evaluation for the value and the derivative
-        p_c[near] = surface.contact_scale * f[2]
-        dp_c[near] = -2.5 * surface.contact_scale / s * f[0]
-    return p_c, dp_c
-
-
 def rough_geometry(surface: Roughness, geo: _Geometry) -> _Geometry:
     """``geo`` with its rough-film coefficients and the rough Poiseuille lever φ_fp h."""
     s, gamma, vr = surface.sigma, surface.pattern_ratio, surface.variance_ratio
     H_n, H_a = geo.h / s, geo.h_af / s
-    phi_t, dphi_t = _pressure_flow(geo.h_tf / s, 1.0 / gamma)  # φ_y(γ) = φ_x(1/γ)
-    phi_a, dphi_a = _pressure_flow(H_a, gamma)
+    phi_t, dphi_t = along_flow_factor(geo.h_tf / s, 1.0 / gamma)  # φ_y(γ) = φ_x(1/γ)
+    phi_a, dphi_a = along_flow_factor(H_a, gamma)
     ga, dga, _ = mean_gap(H_a)
     gap_a, dgap_a = s * ga, dga
     if vr != 0.0:  # the shear flow V_p σ φ_s/2 rides with the Couette flux

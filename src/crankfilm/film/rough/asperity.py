@@ -17,8 +17,8 @@ import numpy as np
 from crankfilm.film.rough import _asperity_kernels as _k
 from crankfilm.film.rough.surface import Roughness
 
-__all__ = ["asperity_pressure", "boundary_shear", "contact_area_ratio", "gt_integral",
-           "gt_integrals", "gt_integrals_reference"]
+__all__ = ["asperity_fields", "asperity_pressure", "boundary_shear", "contact_area_ratio",
+           "gt_integral", "gt_integrals", "gt_integrals_reference"]
 
 _ORDERS = (1.5, 2.0, 2.5)
 
@@ -80,9 +80,22 @@ def asperity_pressure(h: np.ndarray, surface: Roughness | None) -> tuple[np.ndar
     h = np.asarray(h, dtype=float)
     if surface is None or surface.sigma <= 0.0:
         return np.zeros_like(h), np.zeros_like(h)
-    f = gt_integrals(h / surface.sigma)
-    scale = surface.contact_scale
-    return scale * f[2], -2.5 * scale / surface.sigma * f[0]
+    return asperity_fields(h, surface)
+
+
+def asperity_fields(h: np.ndarray, surface: Roughness) -> tuple[np.ndarray, np.ndarray]:
+    """p_c [Pa] and ∂p_c/∂h [Pa/m] of a rough film's gaps ``h`` [m]: one evaluation of
+    the integrals for value and derivative, only where H < 12 (0 above, to 1e-30)."""
+    H = np.asarray(h, dtype=float) / surface.sigma
+    live = H < _k.H_ZERO
+    p, dp = np.zeros_like(H), np.zeros_like(H)
+    if live.any():
+        f = _k.gt_integrals_flat(np.ascontiguousarray(H[live]), _k.GL_X, _k.GL_W,
+                                 _k.H_ZERO, _k.SPAN)
+        scale = surface.contact_scale
+        p[live] = scale * f[2]
+        dp[live] = -2.5 * scale / surface.sigma * f[0]
+    return p, dp
 
 
 def contact_area_ratio(h: np.ndarray, surface: Roughness | None) -> np.ndarray:

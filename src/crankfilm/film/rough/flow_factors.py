@@ -24,8 +24,8 @@ from functools import lru_cache
 import numpy as np
 from scipy.special import erf
 
-__all__ = ["FIT_MIN", "GAMMAS", "SHEAR_MIN", "mean_gap", "pressure_flow_factors",
-           "shear_flow_factor", "shear_stress_factors"]
+__all__ = ["FIT_MIN", "GAMMAS", "SHEAR_MIN", "along_flow_factor", "mean_gap",
+           "pressure_flow_factors", "shear_flow_factor", "shear_stress_factors"]
 
 #: Tabulated Peklenik numbers γ.
 GAMMAS = np.array([1 / 9, 1 / 6, 1 / 3, 1.0, 3.0, 6.0, 9.0])
@@ -105,6 +105,17 @@ def pressure_flow_factors(H: np.ndarray, gamma: float = 1.0):
     px, dpx = _blend(gamma, lambda i: _phi_x_row(i, Hc, live))
     py, dpy = _blend(1.0 / gamma, lambda i: _phi_x_row(i, Hc, live))
     return px, dpx, py, dpy
+
+
+def along_flow_factor(H: np.ndarray, gamma: float = 1.0):
+    """φ_x(H, γ) and dφ_x/dH alone (:func:`pressure_flow_factors` gives φ_x and φ_y), the
+    table rows with no weight skipped (one row at a tabulated γ): the films call it at
+    every solve. φ_y(H, γ) = φ_x(H, 1/γ)."""
+    Hc, live = _clip(H)
+    i, j, w = _bracket(gamma)
+    if w in (0.0, 1.0):
+        return _phi_x_row(i if w == 0.0 else j, Hc, live)
+    return _blend(gamma, lambda k: _phi_x_row(k, Hc, live))
 
 
 def shear_flow_factor(H: np.ndarray, gamma: float = 1.0):
