@@ -23,12 +23,13 @@ Sign conventions of the outputs:
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from crankfilm.constants import MIN_FILM_PARAMETER
-from crankfilm.dynamics.piston_newton import newton, trust_newton
+from crankfilm.dynamics.piston_newton import film_stiffness, newton, trust_newton
 from crankfilm.dynamics.recorder import Recorder
 from crankfilm.errors import SolverError
 from crankfilm.film.reynolds import FilmSolution
@@ -72,12 +73,18 @@ class CycleInputs:
 class PistonState:
     """Position (e_t, e_b) [m] and velocity [m/s] of the skirt axis.
 
-    ``dv`` is the velocity change of the last step, used only to predict the next one.
+    ``dv`` is the velocity change of the last step, used only to predict the next one;
+    ``stiffness`` and ``friction_q`` are the film's ∂(F_h, M_h + M_f)/∂(e_t, e_b)
+    [N/m, N] and ∂F_f,X/∂(e_t, e_b) [N/m] at the end of the last step (asperities
+    excluded), used only in the next step's Newton matrix (None: not known, e.g. at the
+    start of a revolution).
     """
 
     q: np.ndarray
     v: np.ndarray
     dv: np.ndarray | None = None
+    stiffness: np.ndarray | None = None
+    friction_q: np.ndarray | None = None
 
     @classmethod
     def at_rest(cls) -> PistonState:
@@ -139,7 +146,7 @@ def step_piston(par: PistonParams, state: PistonState, k: int, inputs: CycleInpu
 
 
 def step_tangent(par: PistonParams, step: PistonStep, k: int, inputs: CycleInputs,
-                 dt: float) -> np.ndarray:
+                 dt: float, film: PistonFilm | None = None) -> np.ndarray:
     """∂(q, v)_{n+1}/∂(q, v)_n of an accepted backward-Euler step, shape (4, 4).
 
     Differentiating ``M (v' - v)/dt = G(q + dt v', v')`` (friction feedback included)
@@ -153,7 +160,8 @@ def step_tangent(par: PistonParams, step: PistonStep, k: int, inputs: CycleInput
     M = par.mass_matrix
     lever = par.pin - par.com
     where = f"piston at crank angle {np.degrees(inputs.phi[k]) % 360:.1f} deg"
-    film = with_stiffness(par, step.film, inputs.v_p[k], where)
+    if film is None or film.stiffness is None:
+        film = with_stiffness(par, step.film, inputs.v_p[k], where)
     arm = inputs.dT[k][1] * np.array([1.0, lever])  # ∂G/∂F_f through T_y
     g_v = film.jacobian + np.outer(arm, film.friction_v)
     g_q = film.stiffness + np.outer(arm, film.friction_q)
@@ -345,6 +353,11 @@ def piston_cycle(par: PistonParams, inputs: CycleInputs, state: PistonState,
         state, st = step_piston(par, start, k, inputs, dt, warm,
                                 guess=None if guess is None else guess[k])
         warm = st.film.solution
+        stiff = None
+        if not jfo:  # the film's stiffness, for the tangent and the next step's Newton
+            stiff = with_stiffness(par, st.film, inputs.v_p[k], "piston")
+            kq, fq = film_stiffness(stiff)
+            state = dataclasses.replace(state, stiffness=kq, friction_q=fq)
         rec.record(k, step_outputs(k, par, inputs, state, st))
         if jfo:
             rec.record(k, {"theta": warm.theta, "content": warm.volume,
@@ -357,7 +370,7 @@ def piston_cycle(par: PistonParams, inputs: CycleInputs, state: PistonState,
                                                       inputs.dT[k][1], dt, phi_t, dirs)
                 l_prev = warm.l_p
             else:
-                phi_t = step_tangent(par, st, k, inputs, dt) @ phi_t
+                phi_t = step_tangent(par, st, k, inputs, dt, stiff) @ phi_t
             tangents[k] = phi_t
     out = rec.arrays
     if jfo:

@@ -7,6 +7,8 @@ exact matrix for a jfo film that carries no load until it fills.
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 
 from crankfilm.constants import MIN_FILM_PARAMETER
@@ -15,7 +17,12 @@ from crankfilm.film.rough.surface import is_rough
 from crankfilm.film.skirt import Penetration, eccentricity_at, skirt_film
 from crankfilm.film.skirt_tangent import step_derivatives
 
-__all__ = ["newton", "trust_newton"]
+__all__ = ["film_stiffness", "newton", "trust_newton"]
+
+#: A plain step accepts ``v + dv`` unsolved once its residual is within this many times
+#: ``newton_tol`` (Newton's next residual, C |r|² with C ≤ 10 measured on the baseline,
+#: is then 1e-9 of the loads, 100 times inside the default tolerance 1e-7).
+ACCEPT = 100.0
 
 
 def newton(par, state, k, inputs, dt, warm, v, newton_tol, max_newton, mode, where):
@@ -30,6 +37,9 @@ def newton(par, state, k, inputs, dt, warm, v, newton_tol, max_newton, mode, whe
     v_prev = np.zeros(2)
     start = warm  # under jfo, the content this step starts from
     base, lam = None, 1.0
+    # With the film's stiffness in the matrix, a Reynolds or Gumbel step accepts its last
+    # Newton correction on its size, without solving the film again.
+    accept = mode == "plain" and par.cavitation != "jfo" and state.stiffness is not None
     for it in range(1, max_newton + 1 if mode == "plain" else 3 * max_newton + 1):
         q = state.q + dt * v
         # A Newton step that would push the skirt through the wall is shortened.
@@ -61,11 +71,13 @@ def newton(par, state, k, inputs, dt, warm, v, newton_tol, max_newton, mode, whe
             lam *= 0.5  # Armijo on |r| in velocity units
             v = base[1] + lam * base[2]
             continue
-        if film.contact is None:
-            dv = -np.linalg.solve(M / dt - film.jacobian, r)
-        else:  # the asperities' stiffness is large and local: it belongs in the matrix
-            dv = -np.linalg.solve(M / dt - film.jacobian - dt * _contact_stiffness(
-                par, film, inputs, k), r)
+        dv = -np.linalg.solve(_step_matrix(par, film, inputs, k, dt, state), r)
+        if accept and np.abs(r).max() <= ACCEPT * newton_tol * scale:
+            # Quadratic convergence: the corrected velocity's residual, ~C |r|² with C of
+            # order 1-10, is far inside the tolerance; no further film solve is needed.
+            film = _corrected(film, state, dv, dt)
+            return (state.q + dt * (v + dv), v + dv, film,
+                    inputs.T0[k] + film.friction * inputs.dT[k], it)
         base, lam, v_prev = (merit, v, dv), 1.0, v
         v = v + dv
     raise SolverError(f"{where}: Newton on the piston velocities did not converge "
@@ -137,6 +149,47 @@ def _newton_matrix(par, film, inputs, k, dt):
     arm = inputs.dT[k][1] * np.array([1.0, par.pin - par.com])
     g_v, g_q = (x[:2] + np.outer(arm, x[2]) for x in (d.loads_v, d.loads_q))
     return par.mass_matrix / dt - g_v - dt * g_q
+
+
+def _step_matrix(par, film, inputs, k, dt, state):
+    """``M/dt - G_v - dt G_q`` of a Reynolds or Gumbel step: G_v exact at the iterate
+    (friction feedback included), the asperities' G_q exact (large and local), the film's
+    G_q that of the end of the last step (``state.stiffness``; None: left out). The film's
+    stiffness changes by O(dt) from step to step, so Newton converges quadratically."""
+    arm = inputs.dT[k][1] * np.array([1.0, par.pin - par.com])
+    J = par.mass_matrix / dt - film.jacobian - np.outer(arm, film.friction_v)
+    if state.stiffness is not None:
+        J = J - dt * (state.stiffness + np.outer(arm, state.friction_q))
+    if film.contact is not None:
+        J = J - dt * _contact_stiffness(par, film, inputs, k)
+    return J
+
+
+def film_stiffness(film) -> tuple[np.ndarray, np.ndarray]:
+    """The film's own ∂(F_h, M_h + M_f)/∂(e_t, e_b) [N/m, N] and ∂F_f,X/∂(e_t, e_b) [N/m],
+    asperities excluded, of a film with its position derivatives
+    (:func:`~crankfilm.film.skirt.with_stiffness`)."""
+    if film.contact is None:
+        return film.stiffness, film.friction_q
+    return film.stiffness - film.contact.stiffness, film.friction_q - film.contact.friction_q
+
+
+def _corrected(film, state, dv, dt):
+    """``film`` with its loads moved to the velocity ``v + dv`` by the step's linearisation
+    (the film's position part from ``state.stiffness``), so that the equation of motion
+    holds for the loads reported with the accepted velocity."""
+    dq = dt * dv
+    force, moment = np.array([film.force, film.moment]) + film.jacobian @ dv + (
+        state.stiffness @ dq)
+    friction = film.friction + film.friction_v @ dv + state.friction_q @ dq
+    contact = film.contact
+    if contact is not None:
+        cf, cm = np.array([contact.force, contact.moment]) + contact.stiffness @ dq
+        cfr = contact.friction + contact.friction_q @ dq
+        contact = dataclasses.replace(contact, force=cf, moment=cm, friction=cfr)
+        friction = friction + contact.friction_q @ dq
+    return dataclasses.replace(film, force=float(force), moment=float(moment),
+                               friction=float(friction), contact=contact)
 
 
 def _contact_stiffness(par, film, inputs, k):
