@@ -110,9 +110,10 @@ def step_piston(par: PistonParams, state: PistonState, k: int, inputs: CycleInpu
 
     Newton on the end velocities ``v``: ``M (v - v_n)/dt = G(q_n + dt v, v)``, with the
     film damping ∂G/∂v from the unit-velocity pressure fields (exact for the cavitation
-    set) and the film stiffness neglected in the Newton matrix (``dt K`` is of order
-    1e-2 of the damping at one degree per step). The friction force is fed back into
-    the pin force at every iteration. ``guess`` replaces the linear predictor of the end
+    set), the friction's feedback into the pin force, and the film stiffness of the end
+    of the last step (``state.stiffness``) in the Newton matrix. Under reynolds and
+    gumbel a correction whose residual is within ``ACCEPT`` times the tolerance is
+    accepted without a further film solve (:mod:`crankfilm.dynamics.piston_newton`). ``guess`` replaces the linear predictor of the end
     velocities (e.g. a neighbouring revolution's, moved along its tangent).
     """
     where = f"piston at crank angle {np.degrees(inputs.phi[k]) % 360:.1f} deg"
