@@ -113,8 +113,9 @@ def step_piston(par: PistonParams, state: PistonState, k: int, inputs: CycleInpu
     set), the friction's feedback into the pin force, and the film stiffness of the end
     of the last step (``state.stiffness``) in the Newton matrix. Under reynolds and
     gumbel a correction whose residual is within ``ACCEPT`` times the tolerance is
-    accepted without a further film solve (:mod:`crankfilm.dynamics.piston_newton`). ``guess`` replaces the linear predictor of the end
-    velocities (e.g. a neighbouring revolution's, moved along its tangent).
+    accepted without a further film solve (:mod:`crankfilm.dynamics.piston_newton`).
+    ``guess`` replaces the linear predictor of the end velocities (e.g. a neighbouring
+    revolution's, moved along its tangent).
     """
     where = f"piston at crank angle {np.degrees(inputs.phi[k]) % 360:.1f} deg"
     # Linear predictor: the quasi-static piston's velocity changes smoothly step to step.

@@ -25,7 +25,12 @@ from crankfilm.dynamics.piston import (
     piston_from_vector,
     piston_vector,
 )
-from crankfilm.dynamics.shooting import CycleEval, ShootingResult, attracting_orbit
+from crankfilm.dynamics.shooting import (
+    CycleEval,
+    ShootingResult,
+    attracting_orbit,
+    coarse_tolerance,
+)
 from crankfilm.film.journal import Grid
 
 #: Revolution budget of a coarse level, per revolution allowed on the case's numerics.
@@ -111,14 +116,14 @@ def periodic_piston(par: PistonParams, inputs: CycleInputs, tol: float = 1e-4,
     level = coarse_level(par, inputs) if coarsen else None
     # A coarse revolution costs a quarter of one on the case's numerics (and is not
     # counted in its revolutions): the coarse search may take COARSE_BUDGET times as many.
-    coarse = (periodic_piston(*level, 10.0 * tol, COARSE_BUDGET * max_total)[0] if level
-              else None)
+    coarse = (periodic_piston(*level, coarse_tolerance(tol, par.cavitation == "jfo"),
+                              COARSE_BUDGET * max_total)[0] if level else None)
     # Under jfo the film content is carried, not shot: Newton on the mechanical state
     # converges linearly at first (the content lags a revolution), so it gets more
     # iterations per orbit.
     newton = {"max_iter": JFO_NEWTON_ITERATIONS if par.cavitation == "jfo" else 12}
     if coarse is not None and coarse.converged:
-        result = attracting_orbit(logged, coarse.orbit.state, tol=tol, max_total=max_total,
+        result = attracting_orbit(logged, coarse.orbit.refined, tol=tol, max_total=max_total,
                                   on_cycle=on_cycle, **newton)
         g = level[0].grid
         note = (f"; started from the attracting orbit on {g.n_theta}x{g.n_axial}, "

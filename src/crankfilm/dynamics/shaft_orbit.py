@@ -27,7 +27,12 @@ import numpy as np
 from crankfilm.dynamics import crankshaft as cs
 from crankfilm.dynamics.journal import BodyState
 from crankfilm.dynamics.shaft_tangent import film_stiffness, local_state
-from crankfilm.dynamics.shooting import CycleEval, ShootingResult, attracting_orbit
+from crankfilm.dynamics.shooting import (
+    CycleEval,
+    ShootingResult,
+    attracting_orbit,
+    coarse_tolerance,
+)
 from crankfilm.errors import InputError
 from crankfilm.film.journal import Grid
 
@@ -312,9 +317,10 @@ def run_crankshaft(params: cs.CrankshaftParams,
         grid = Grid(2 * ((g.n_theta + 2) // 4), g.n_axial // 2)
         coarse_par = dataclasses.replace(
             params, films=dataclasses.replace(params.films, grid=grid))
-        coarse = run_crankshaft(coarse_par, pins[1::2], n // 2, 10.0 * tol, max_cycles)
+        coarse = run_crankshaft(coarse_par, pins[1::2], n // 2, coarse_tolerance(
+            tol, params.films.cavitation == "jfo"), max_cycles)
         if coarse.converged:
-            start = refine_start(coarse.result.orbit.state, params.body.n)
+            start = refine_start(coarse.result.orbit.refined, params.body.n)
             note = (f"; started from the attracting orbit on {grid.n_theta}x{grid.n_axial}, "
                     f"{n // 2} steps ({coarse.cycles} revolutions there)")
     result, revs = periodic_shaft(params, pins, cycle_fn, tol=tol, max_total=max_cycles,

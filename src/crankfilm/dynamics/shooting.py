@@ -73,12 +73,21 @@ class Orbit:
         Floquet multipliers, largest magnitude first.
     iterations : int
         Newton iterations that found it.
+    correction : ndarray or None
+        Newton's last correction ``(M - I)⁻¹ (x* - P(x*))``, within the tolerance.
     """
 
     state: np.ndarray
     cycle: CycleEval
     multipliers: np.ndarray
     iterations: int
+    correction: np.ndarray | None = None
+
+    @property
+    def refined(self) -> np.ndarray:
+        """``state`` moved by Newton's last correction: the orbit's start to second order
+        in the correction (a coarse level's orbit, handed to the finer level)."""
+        return self.state if self.correction is None else self.state + self.correction
 
     @property
     def max_multiplier(self) -> float:
@@ -117,6 +126,22 @@ class ShootingResult:
     converged: bool = False
     residual: float = float("inf")
     message: str = ""
+
+
+#: Newton tolerance of a coarse level [scaled units]: its orbit is only the start of
+#: Newton on the finer one, which begins a discretisation error away from it (1e-3 to
+#: 1e-2 on the baseline), so it stops at 3 % of the clearance and hands over its orbit
+#: moved by its last correction (:attr:`Orbit.refined`, quadratically closer).
+COARSE_TOLERANCE = 0.03
+
+
+def coarse_tolerance(tol: float, jfo: bool) -> float:
+    """The Newton tolerance of a coarse level below one solved to ``tol``.
+
+    Under jfo the film content lags the shooting state and Newton converges linearly,
+    so a coarse orbit there keeps ten times the tolerance of the level above.
+    """
+    return 10.0 * tol if jfo else max(tol, COARSE_TOLERANCE)
 
 
 def floquet(monodromy: np.ndarray) -> np.ndarray:
@@ -192,7 +217,7 @@ def newton_orbit(cycle: Callable[[np.ndarray, bool], CycleEval], x0: np.ndarray,
         # periodic orbit, is within tol (the residual alone would not say it: a slow mode
         # amplifies it by 1/(1 - λ)).
         if float(np.max(np.abs(dx))) < tol or ev.residual < 1e-3 * tol:
-            return Orbit(x, ev, floquet(ev.monodromy), it), ev
+            return Orbit(x, ev, floquet(ev.monodromy), it, dx), ev
         # Progress is judged on the deflated residual m(x) |F|, the function whose root
         # Newton seeks: near a deflated point |F| alone may be smaller than at the root.
         merit = ev.residual * _deflation_factor(x, deflate)
