@@ -1,0 +1,115 @@
+"""The speed of the main jobs: the commands' wall times, their revolutions, and where the
+time of each goes.
+
+Run: ``python benchmarks/bench_speed.py [--repeat 3] [--skip-commands]``.
+
+1. Wall time of each command as a user runs it (a fresh process, warm numba cache),
+   median of ``--repeat``: ``crankfilm piston``, ``crankfilm run`` (finite),
+   ``crankfilm run --bearing-model short``, the JFO shaft run
+   (``--set numerics.cavitation=jfo --set numerics.piston_cavitation=reynolds``), and
+   ``python -c "import crankfilm.cli"``.
+2. In this process, one coupled run per bearing model split into its parts: every
+   revolution of the piston and of the shaft is timed and counted per level (grid and
+   steps), the rest (start-up, outputs, the dataset) is what remains; the CLI's files
+   and figures are in the command's time only.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from collections import defaultdict
+
+COMMANDS = {
+    "crankfilm piston": ["piston"],
+    "crankfilm run": ["run"],
+    "crankfilm run --bearing-model short": ["run", "--bearing-model", "short"],
+    "crankfilm run (jfo shaft, reynolds piston)": [
+        "run", "--set", "numerics.cavitation=jfo", "--set", "numerics.piston_cavitation=reynolds"],
+}
+
+
+def _wall(cmd: list[str], repeat: int) -> float:
+    subprocess.run(cmd, check=True, capture_output=True)  # numba caches
+    walls = []
+    for _ in range(repeat):
+        t = time.perf_counter()
+        subprocess.run(cmd, check=True, capture_output=True)
+        walls.append(time.perf_counter() - t)
+    return statistics.median(walls)
+
+
+def commands(repeat: int) -> None:
+    """Median wall time of each command, in fresh processes."""
+    print(f"{'command':48s} median of {repeat} [s]")
+    with tempfile.TemporaryDirectory() as tmp:
+        for name, args in COMMANDS.items():
+            out = ["--out", tmp] if args[0] == "run" else []
+            cmd = [sys.executable, "-m", "crankfilm", *args, *out]
+            print(f"{name:48s} {_wall(cmd, repeat):8.2f}", flush=True)
+    cmd = [sys.executable, "-c", "import crankfilm.cli"]
+    name = 'python -c "import crankfilm.cli"'
+    print(f"{name:48s} {_wall(cmd, repeat):8.2f}", flush=True)
+
+
+def parts(model: str, overrides: list[str]) -> None:
+    """One coupled run, its revolutions timed per body and level."""
+    from crankfilm.config import load_case
+    from crankfilm.dynamics import crankshaft, piston
+    from crankfilm.runs import simulate
+
+    spent: dict[tuple, list[float]] = defaultdict(list)
+
+    def timed(fn, body):
+        def wrapper(par, *args, **kwargs):
+            t = time.perf_counter()
+            try:
+                return fn(par, *args, **kwargs)
+            finally:
+                g = par.grid if body == "piston" else par.films.grid
+                n = len(args[0].phi) if body == "piston" else len(args[0])
+                i = 3 if body == "piston" else 2  # position of ``tangent``
+                tangent = args[i] if len(args) > i else kwargs.get("tangent", False)
+                key = (body, f"{g.n_theta}x{g.n_axial}/{n}", "tangent" if tangent else "plain")
+                spent[key].append(time.perf_counter() - t)
+        return wrapper
+
+    piston.piston_cycle, pc = timed(piston.piston_cycle, "piston"), piston.piston_cycle
+    crankshaft.shaft_cycle, sc = timed(crankshaft.shaft_cycle, "shaft"), crankshaft.shaft_cycle
+    import crankfilm.dynamics.piston_orbit as po
+    po.piston_cycle = piston.piston_cycle
+    try:
+        case = load_case(None, overrides)
+        t = time.perf_counter()
+        simulate(case, model)
+        total = time.perf_counter() - t
+    finally:
+        piston.piston_cycle = po.piston_cycle = pc
+        crankshaft.shaft_cycle = sc
+    print(f"\n{model} run {' '.join(overrides)}: {total:.2f} s in this process")
+    print(f"  {'body':7s} {'level':12s} {'kind':8s} {'revs':>4s} {'s':>7s} {'s/rev':>7s}")
+    for (body, level, kind), ts in spent.items():
+        print(f"  {body:7s} {level:12s} {kind:8s} {len(ts):4d} {sum(ts):7.2f} "
+              f"{sum(ts) / len(ts):7.2f}")
+    rest = total - sum(sum(ts) for ts in spent.values())
+    print(f"  {'rest (start-up, outputs, dataset)':37s} {rest:7.2f}")
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--skip-commands", action="store_true")
+    args = ap.parse_args()
+    if not args.skip_commands:
+        commands(args.repeat)
+    parts("finite", [])
+    parts("short", [])
+    parts("finite", ["numerics.cavitation=jfo", "numerics.piston_cavitation=reynolds"])
+
+
+if __name__ == "__main__":
+    main()
