@@ -25,6 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from crankfilm.dynamics import crankshaft as cs
+from crankfilm.dynamics.film_content import FilmCarry
 from crankfilm.dynamics.journal import BodyState
 from crankfilm.dynamics.shaft_tangent import film_stiffness, local_state
 from crankfilm.dynamics.shooting import (
@@ -35,6 +36,7 @@ from crankfilm.dynamics.shooting import (
 )
 from crankfilm.errors import InputError
 from crankfilm.film.journal import Grid
+from crankfilm.film.multilevel import prolong
 
 
 def state_scale(body) -> np.ndarray:
@@ -100,17 +102,18 @@ def quasi_static_start(params, pin_force: np.ndarray, max_iter: int = 40) -> Bod
     return rest  # no quasi-static position found: the paper's start instead
 
 
-def shaft_cycle_map(params, pins: np.ndarray, cycle_fn):
+def shaft_cycle_map(params, pins: np.ndarray, cycle_fn, warm0: tuple | None = None):
     """``(x, tangent) -> CycleEval`` of the shaft under the pin forces ``pins`` (n, 2).
 
     ``cycle_fn(carry, tangent)`` integrates one revolution (see
     :func:`crankfilm.dynamics.crankshaft.shaft_cycle`) and returns ``((state, warm), orbit, cycle,
-    monodromy)``.
+    monodromy)``. ``warm0`` is what the first revolution's films start from (None: cold,
+    under jfo full films); each later one starts from where the last one ended.
     """
     body = params.body
     n = pins.shape[0]
     dt = 2.0 * np.pi / (params.omega * n)
-    warm: list = [None]
+    warm: list = [warm0]
     sc = state_scale(body)
 
     def cycle(x: np.ndarray, tangent: bool) -> CycleEval:
@@ -126,11 +129,13 @@ def shaft_cycle_map(params, pins: np.ndarray, cycle_fn):
 
 def periodic_shaft(params, pins: np.ndarray, cycle_fn, tol: float = 1e-4,
                    max_total: int = 30, progress=None,
-                   start: np.ndarray | None = None) -> tuple[ShootingResult, list]:
+                   start: np.ndarray | None = None,
+                   warm: tuple | None = None) -> tuple[ShootingResult, list]:
     """Attracting periodic orbit of the shaft from its quasi-static start.
 
     ``start``, a shooting vector (e.g. the orbit on a coarser level), replaces the
-    quasi-static start.
+    quasi-static start; ``warm``, what the films of the first revolution start from
+    (under jfo, e.g. the film content of that coarser orbit, :func:`prolonged_content`).
 
     Returns
     -------
@@ -138,7 +143,7 @@ def periodic_shaft(params, pins: np.ndarray, cycle_fn, tol: float = 1e-4,
     revolutions : list of CycleEval
         Every revolution integrated, in order.
     """
-    cycle, dt = shaft_cycle_map(params, pins, cycle_fn)
+    cycle, dt = shaft_cycle_map(params, pins, cycle_fn, warm)
     revs: list[CycleEval] = []
 
     def logged(x, tangent):
@@ -182,6 +187,23 @@ def _settled(cycle, x0, tol, budget, progress, jfo, rounds: int = 3) -> Shooting
         result = attracting_orbit(cycle, result.orbit.state, tol=tol, max_total=budget,
                                   on_cycle=progress, max_step=1.0)
     return result
+
+
+def prolonged_content(coarse: cs.ShaftCycle, grid: Grid) -> tuple | None:
+    """Under jfo, each film's content at the end of a coarse orbit, interpolated to
+    ``grid`` (every other node coarse), as the carry of the first fine revolution: the
+    fine Newton then starts with the content near its periodic value instead of full
+    films, which the first revolutions would have to carry off. None without jfo, or if
+    the grids do not nest."""
+    theta = coarse.theta
+    if theta is None or theta.shape[0] < 2:
+        return None
+    n_t, n_nodes = grid.n_theta, grid.n_axial + 1
+    if theta.shape[2:] != (n_t // 2, (n_nodes + 1) // 2) or n_t % 2 or n_nodes % 2 == 0:
+        return None
+    fine = [[np.clip(prolong(theta[k, b], n_t, n_nodes), 0.0, 1.0) for b in
+             range(theta.shape[1])] for k in (-1, -2)]
+    return tuple(FilmCarry(None, now, before) for now, before in zip(*fine, strict=True))
 
 
 def refine_start(x: np.ndarray, n: int) -> np.ndarray:
@@ -311,7 +333,7 @@ def run_crankshaft(params: cs.CrankshaftParams,
     def cycle_fn(carry, tangent):
         return cs.shaft_cycle(params, pins, carry, tangent)
 
-    start, note = None, ""
+    start, warm, note = None, None, ""
     g = params.films.grid
     if coarsen and n % 2 == 0 and n // 2 >= 90 and g.n_theta >= 24 and g.n_axial >= 8:
         grid = Grid(2 * ((g.n_theta + 2) // 4), g.n_axial // 2)
@@ -321,10 +343,11 @@ def run_crankshaft(params: cs.CrankshaftParams,
             tol, params.films.cavitation == "jfo"), max_cycles)
         if coarse.converged:
             start = refine_start(coarse.result.orbit.refined, params.body.n)
+            warm = prolonged_content(coarse.cycle, g)
             note = (f"; started from the attracting orbit on {grid.n_theta}x{grid.n_axial}, "
                     f"{n // 2} steps ({coarse.cycles} revolutions there)")
     result, revs = periodic_shaft(params, pins, cycle_fn, tol=tol, max_total=max_cycles,
-                                  progress=on_cycle, start=start)
+                                  progress=on_cycle, start=start, warm=warm)
     result = dataclasses.replace(result, message=result.message + note)
     ev = result.orbit.cycle if result.orbit is not None else revs[-1]
     return CrankshaftRun(params, result, ev.extra, len(revs))

@@ -44,7 +44,7 @@ def coarsen(gt: np.ndarray, ga: np.ndarray, f0: np.ndarray, p_lo: np.ndarray,
             np.ascontiguousarray(p_lo[0::2]), np.ascontiguousarray(p_hi[0::2]), held_c)
 
 
-def _prolong(p_c: np.ndarray, n_t: int, n_nodes: int) -> np.ndarray:
+def prolong(p_c: np.ndarray, n_t: int, n_nodes: int) -> np.ndarray:
     """Linear interpolation of a coarse nodal field to the fine nodes (periodic in θ)."""
     p = np.empty((n_t, n_nodes))
     p[0::2, 0::2] = p_c
@@ -67,7 +67,7 @@ def coarse_start(gt, ga, f0, p_lo, p_hi, held, max_iter: int = 60) -> np.ndarray
                                         max_iter)[:3]
     if status != _kernels.OK:
         return None
-    p = _prolong(out[0], f0.shape[0], f0.shape[1])
+    p = prolong(out[0], f0.shape[0], f0.shape[1])
     # A few projected over-relaxation sweeps on the fine grid move the interpolated
     # boundaries most of the remaining node (the error there is local, not smooth).
     _kernels.projected_sweeps(gt, ga, f0, held, SMOOTH_OMEGA, SMOOTH_SWEEPS, p)
@@ -79,6 +79,6 @@ def prolonged_start(coarse_p: np.ndarray, n_theta: int, n_nodes: int):
     coarse solution's pressure ``coarse_p`` (same film frame, every other node)."""
     from crankfilm.film.problem import FilmSolution
 
-    p = _prolong(coarse_p, n_theta, n_nodes)
+    p = prolong(coarse_p, n_theta, n_nodes)
     return FilmSolution(p=p, dp=np.zeros((0,) + p.shape), cavitated=p[:, 1:-1] <= 0.0,
                         iterations=0)
