@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
@@ -105,20 +107,6 @@ def test_finite_bearing_tends_to_short_bearing_as_l_over_d_vanishes(eps):
     assert abs(ratios[0] - 1) > abs(ratios[1] - 1) > abs(ratios[2] - 1)
 
 
-def test_compiled_tilted_columns_match_numpy_twin():
-    from crankfilm.film import short_bearing as sb
-    from crankfilm.film.journal import JournalBearing, JournalState, zeta_nodes
-
-    b = JournalBearing(8e-3, 19.5e-3, 11e-6)
-    g = Grid(48, 16)
-    st = JournalState(x=4e-6, y=-3e-6, alpha=2e-4, beta=-1.5e-4, dx=2e-3, dy=-1e-3,
-                      dalpha=0.05, dbeta=0.08)
-    z = zeta_nodes(b, g)
-    _, p_np = sb._tilted(b, g, st, 373.0, 5e-3, z)
-    _, p_nb = sb._tilted_compiled(b, g, st, 373.0, 5e-3, z)
-    np.testing.assert_allclose(p_nb, p_np, rtol=0, atol=1e-12 * np.abs(p_np).max())
-
-
 def test_tilted_short_bearing_tends_to_the_aligned_closed_form():
     """A vanishing tilt must give the aligned closed form (quadrature vs closed form)."""
     from crankfilm.film.bearing import solve_bearing
@@ -133,42 +121,127 @@ def test_tilted_short_bearing_tends_to_the_aligned_closed_form():
     np.testing.assert_allclose(ft.jacobian[:2, :2], fa.jacobian[:2, :2], rtol=1e-6)
 
 
-@pytest.mark.parametrize("tilt", [(0.0, 0.0), (1e-4, -2e-4)])
-def test_compiled_short_position_derivative_equals_its_complex_step_twin(tilt):
-    from crankfilm.film.bearing import solve_bearing
-    from crankfilm.film.journal import Grid, JournalBearing, JournalState
-    from crankfilm.film.short_bearing import (
-        position_derivative_short,
-        position_derivative_short_reference,
-    )
-
-    b, g = JournalBearing(8e-3, 19.5e-3, 11e-6), Grid(72, 24)
-    st = JournalState(x=4e-6, y=-3e-6, alpha=tilt[0], beta=tilt[1], dx=1e-3, dy=2e-3,
-                      dalpha=0.1, dbeta=0.05)
-    sol = solve_bearing(b, g, st, 373.0, 5e-3, "short").solution
-    fast = position_derivative_short(b, g, st, 373.0, 5e-3, sol)
-    twin = position_derivative_short_reference(b, g, st, 373.0, 5e-3, sol)
-    assert np.abs(fast - twin).max() <= 1e-10 * np.abs(twin).max()
+_B = (8e-3, 19.5e-3, 11e-6)
+_TWIN_STATES = {
+    "tilted": dict(x=4e-6, y=-3e-6, alpha=2e-4, beta=-1.5e-4, dx=2e-3, dy=-1e-3, dalpha=0.05,
+                   dbeta=0.08),
+    "tilted, eccentric": dict(x=6e-6, y=4e-6, alpha=1e-4, beta=-2e-4, dx=1e-3, dy=2e-3,
+                              dalpha=0.1, dbeta=0.05),
+    "aligned": dict(x=4e-6, y=-3e-6, dx=1e-3, dy=2e-3, dalpha=0.1, dbeta=0.05),
+    "aligned, steady": dict(x=5e-6, y=-2e-6),
+}
+_TWIN_GRIDS = [(48, 16), (72, 24), (36, 13)]  # 13: the trapezoidal axial rule
 
 
-def test_compiled_aligned_short_sums_equal_their_numpy_twin():
-    from crankfilm.film import short_loads as sl
+def _twin_case(name, grid):
+    from crankfilm.film.journal import JournalBearing, JournalState
 
-    rng = np.random.default_rng(5)
-    a_h, b_h = rng.standard_normal((5, 2)), rng.standard_normal((5, 2)) * 100.0
-    h_h = np.array([1e-5, 4e-6, -3e-6])
-    th, w = sl._theta_points(sl._cuts(a_h[0], b_h[0], 4e-3), np.radians(5.0))
-    got = sl._aligned_sums(a_h, b_h, h_h, th, w, 8e-3, 9.75e-3)
-    ref = sl.aligned_sums_reference(a_h, b_h, h_h, th, w, 8e-3, 9.75e-3)
-    np.testing.assert_allclose(got, ref, rtol=0, atol=1e-12 * np.abs(ref).max())
+    return JournalBearing(*_B), Grid(*grid), JournalState(**_TWIN_STATES[name])
+
+
+def _close(got, ref, rtol=1e-12):
+    """``got`` equals ``ref`` to ``rtol`` of the largest ``|ref|``."""
+    np.testing.assert_allclose(got, ref, rtol=0, atol=rtol * np.abs(ref).max())
+
+
+def _columns(b, g, st, n_f=5, position=True):
+    """The compiled tilted columns (pressure, derivative of field 0) of ``st``."""
+    from crankfilm.film import _short_kernels as sk
+    from crankfilm.film import short_bearing as sb
+
+    cos, sin, z, _ = sb._frame(b, g)
+    h_lo, h_slope, f_lo, f_slope, d = sk._column_data(
+        b.clearance, b.length, sb.state_vector(st), 373.0, 5e-3, cos, sin, z[0], z[-1], n_f,
+        position)
+    return sk.tilted_columns(h_lo, h_slope, f_lo, f_slope, d[0], d[1], d[2], d[3], z,
+                             sb._GL_X, sb._GL_W)
+
+
+@pytest.mark.parametrize("grid", _TWIN_GRIDS)
+@pytest.mark.parametrize("name", ["tilted", "tilted, eccentric"])
+def test_compiled_tilted_columns_match_numpy_twin(name, grid):
+    from crankfilm.film import _short_twin as tw
+    from crankfilm.film.journal import zeta_nodes
+
+    b, g, st = _twin_case(name, grid)
+    _, p_np = tw.tilted_fields(b, g, st, 373.0, 5e-3, zeta_nodes(b, g))
+    _close(_columns(b, g, st, position=False)[0], p_np)
+
+
+@pytest.mark.parametrize("grid", _TWIN_GRIDS)
+@pytest.mark.parametrize("name", list(_TWIN_STATES))
+def test_compiled_column_derivative_equals_its_complex_step_twin(name, grid):
+    """Forward mode through the column quadrature = complex step through its numpy form."""
+    from crankfilm.film import _short_twin as tw
+    from crankfilm.film.reynolds import gumbel_weight
+
+    b, g, st = _twin_case(name, grid)
+    p, dp = _columns(b, g, st, n_f=1)
+    _close(dp * gumbel_weight(p[0]), tw.position_derivative(b, g, st, 373.0, 5e-3))
+
+
+@pytest.mark.parametrize("grid", _TWIN_GRIDS)
+@pytest.mark.parametrize("name", list(_TWIN_STATES))
+def test_compiled_short_film_equals_its_numpy_twin(name, grid):
+    """Pressure, unit fields, cavitated set, film and resultants of the one compiled pass."""
+    from crankfilm.film._short_twin import short_film_reference
+    from crankfilm.film.short_bearing import solve_short
+
+    b, g, st = _twin_case(name, grid)
+    sol, h = solve_short(b, g, st, 373.0, 5e-3)
+    p0, dp, cav, h_ref, res = short_film_reference(b, g, st, 373.0, 5e-3)
+    _close(sol.p, p0)
+    _close(sol.dp, dp)
+    _close(h, h_ref)
+    np.testing.assert_array_equal(sol.cavitated, cav)
+    for k in range(5):  # each field's force and moment on its own scale
+        _close(sol.resultants[k, :2], res[k, :2])
+        _close(sol.resultants[k, 2:], res[k, 2:])
+
+
+@pytest.mark.parametrize("grid", _TWIN_GRIDS)
+@pytest.mark.parametrize("name", list(_TWIN_STATES))
+def test_compiled_short_position_jacobian_equals_its_complex_step_twin(name, grid):
+    from crankfilm.film._short_twin import short_position_jacobian_reference
+    from crankfilm.film.short_bearing import short_position_jacobian
+
+    b, g, st = _twin_case(name, grid)
+    got = short_position_jacobian(b, g, st, 373.0, 5e-3)
+    ref = short_position_jacobian_reference(b, g, st, 373.0, 5e-3)
+    # In the units of the state: per C of (x, y), per C/L of the tilt; moments per L.
+    scale = np.array([1.0, 1.0, 1.0 / b.length, 1.0 / b.length])[:, None] * np.array(
+        [b.clearance, b.clearance, b.clearance / b.length, b.clearance / b.length])
+    _close(got * scale, ref * scale)
+
+
+@pytest.mark.parametrize("name", ["aligned", "tilted"])
+def test_compiled_exact_sums_and_their_derivative_equal_their_numpy_twin(name):
+    """Boundary-following θ panels and exact ζ integrals (five fields), and ∂/∂(x, y) of
+    the film's at fixed limits against a complex step through the numpy form."""
+    from crankfilm.film import _short_twin as tw
+    from crankfilm.film._short_sums_kernels import exact_sums, harmonics
+    from crankfilm.film.short_bearing import _GL_W, _GL_X, state_vector
+
+    b, g, st = _twin_case(name, (72, 24))
+    a_h, b_h, h_h, da, dh = harmonics(b.clearance, state_vector(st), 373.0, 5e-3)
+    got, dgot = exact_sums(a_h, b_h, h_h, da, dh, b.length, b.radius, g.dtheta, _GL_X, _GL_W,
+                           True)
+    _close(got, tw.exact_resultants(b, st, 373.0, 5e-3, g.dtheta))
+    step = 1e-30 * b.clearance
+    for k, name in enumerate(("x", "y")):
+        cst = replace(st, **{name: getattr(st, name) + 1j * step})
+        _close(dgot[:, k], tw.exact_resultants(b, cst, 373.0, 5e-3, g.dtheta)[0].imag / step)
 
 
 def test_compiled_aligned_nodal_sums_equal_the_nodal_rule_on_the_aligned_film():
     """The tilted journal's correction subtracts the aligned film's nodal sums: the same as
-    solving the aligned film on the nodes and integrating it by the loads' rule."""
+    solving the aligned film on the nodes and integrating it by the loads' rule; and
+    their (x, y) derivative, the nodal rule on the complex step through the columns."""
+    from crankfilm.film import _short_twin as tw
+    from crankfilm.film._short_sums_kernels import harmonics, nodal_sums
     from crankfilm.film.journal import JournalBearing, JournalState
     from crankfilm.film.loads import _weights, pressure_resultants
-    from crankfilm.film.short_bearing import solve_short
+    from crankfilm.film.short_bearing import solve_short, state_vector
     from crankfilm.film.short_loads import aligned_nodal_resultants
 
     b = JournalBearing(8e-3, 19.5e-3, 11e-6)
@@ -178,3 +251,9 @@ def test_compiled_aligned_nodal_sums_equal_the_nodal_rule_on_the_aligned_film():
     ref = pressure_resultants(np.concatenate([sol.p[None], sol.dp]), b, g)
     got = aligned_nodal_resultants(b, g, st, 373.0, 5e-3, _weights(g, b)[1])
     np.testing.assert_allclose(got, ref, rtol=0, atol=1e-11 * np.abs(ref).max())
+    a_h, b_h, h_h, da, dh = harmonics(b.clearance, state_vector(st), 373.0, 5e-3)
+    _, dgot = nodal_sums(a_h, b_h, h_h, da, dh, np.cos(g.theta), np.sin(g.theta),
+                         (g.s - 0.5) * b.length, _weights(g, b)[1], g.dtheta, b.length,
+                         b.radius, True)
+    dref = pressure_resultants(tw.position_derivative(b, g, st, 373.0, 5e-3)[:2], b, g).T
+    _close(dgot, dref)

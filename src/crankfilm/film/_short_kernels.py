@@ -1,117 +1,260 @@
-"""Compiled kernel of the short-bearing columns (numba), out of :mod:`crankfilm.film._kernels`."""
+"""Compiled short-bearing film (numba): pressure, resultants and position derivative of
+one film in one call (:func:`short_film`), and the tilted columns' quadrature.
+
+The numpy twins (today's numpy forms, for the tests) are in :mod:`crankfilm.film._short_twin`.
+"""
 
 from __future__ import annotations
 
 import numpy as np
 from numba import njit
 
-
-@njit(cache=True, fastmath=True, inline="always")
-def _gauss_point(z, j, x_g, w_g, h_lo, h_slope):
-    """Gauss point of interval j: ζ - ζ_0, the weight of 1/h³ there, and h."""
-    half = 0.5 * (z[j + 1] - z[j])
-    u = 0.5 * (z[j + 1] + z[j]) - z[0] + half * x_g
-    h = h_lo + h_slope * u
-    return u, half * w_g / (h * h * h), h
+from crankfilm.film._short_sums_kernels import add_column, exact_sums, harmonics, nodal_sums
 
 
 @njit(cache=True, fastmath=True)
-def short_columns(h_lo, h_slope, f_lo, f_slope, z, gl_x, gl_w):
-    """Short-bearing pressure of tilted columns: ``(h³ p')' = f`` with p = 0 at both ends.
+def tilted_columns(h_lo, h_slope, f_lo, f_slope, dh_lo, dh_slope, df_lo, df_slope, z, gl_x,
+                   gl_w):
+    """Short-bearing pressure of tilted columns, ``(h³ p')' = f`` with p = 0 at both ends,
+    and the forward-mode derivative of field 0.
 
     Per column ``i`` the film is ``h = h_lo[i] + h_slope[i] u`` and each source field
-    ``f_k = f_lo[k, i] + f_slope[k, i] u`` with ``u = ζ - z[0]``; then
-    ``p = I1 + c I0`` with ``I1 = ∫ F/h³``, ``I0 = ∫ 1/h³``, ``F = ∫ f`` (exact), and
-    Gauss–Legendre points ``gl_x``/``gl_w`` on every grid interval.
+    ``f_k = f_lo[k, i] + f_slope[k, i] u`` with ``u = ζ - z[0]``; then ``p = I1 + c I0``
+    with ``I1 = ∫ F/h³``, ``I0 = ∫ 1/h³``, ``F = ∫ f`` (exact), by Gauss–Legendre points
+    ``gl_x``/``gl_w`` on every grid interval. ``dh_lo``, ``dh_slope``, ``df_lo``,
+    ``df_slope`` (n_q, n_t) are the derivatives of field 0's column data per parameter;
+    the quadrature is differentiated alongside (forward mode), so ``dp`` is the exact
+    derivative of the same discrete formula (n_q = 0: none). F is a quadratic in u, so
+    every field's integrals are combinations of the moments ``∫ u^m/h³`` (m ≤ 2), and
+    the derivative's of ``∫ u^m/h⁴`` (m ≤ 3): the quadrature runs once per column.
 
     Returns
     -------
     p : ndarray, shape (n_f, n_t, n_z)
+    dp : ndarray, shape (n_q, n_t, n_z)
     """
     n_f, n_t = f_lo.shape
+    n_q = dh_lo.shape[0]
     n_z = z.shape[0]
     p = np.zeros((n_f, n_t, n_z))
-    i1 = np.empty(n_z)
+    dp = np.zeros((n_q, n_t, n_z))
+    m = np.zeros((3, n_z))  # cumulative ∫ u^m / h³
+    r = np.zeros((4, n_z))  # cumulative ∫ u^m / h⁴
     for i in range(n_t):
+        m0 = m1 = m2 = 0.0
+        r0 = r1 = r2 = r3 = 0.0
+        for j in range(n_z - 1):
+            half = 0.5 * (z[j + 1] - z[j])
+            mid = 0.5 * (z[j + 1] + z[j]) - z[0]
+            for g in range(gl_x.shape[0]):
+                u = mid + half * gl_x[g]
+                inv = 1.0 / (h_lo[i] + h_slope[i] * u)
+                w = half * gl_w[g] * inv * inv * inv
+                m0 += w
+                m1 += w * u
+                m2 += w * u * u
+                if n_q:
+                    wr = w * inv
+                    r0 += wr
+                    r1 += wr * u
+                    r2 += wr * u * u
+                    r3 += wr * u * u * u
+            m[0, j + 1], m[1, j + 1], m[2, j + 1] = m0, m1, m2
+            r[0, j + 1], r[1, j + 1], r[2, j + 1], r[3, j + 1] = r0, r1, r2, r3
         for k in range(n_f):
-            a0 = f_lo[k, i]
-            a1 = f_slope[k, i]
-            s0 = 0.0
-            s1 = 0.0
-            i1[0] = 0.0
-            for j in range(n_z - 1):
-                for g in range(gl_x.shape[0]):
-                    u, w, _ = _gauss_point(z, j, gl_x[g], gl_w[g], h_lo[i], h_slope[i])
-                    s0 += w
-                    s1 += (a0 * u + 0.5 * a1 * u * u) * w
-                i1[j + 1] = s1
-                p[k, i, j + 1] = s0  # I0 so far; combined below
-            c = -s1 / s0
+            a0, a1 = f_lo[k, i], 0.5 * f_slope[k, i]
+            c = -(a0 * m1 + a1 * m2) / m0
             for j in range(1, n_z - 1):
-                p[k, i, j] = i1[j] + c * p[k, i, j]
-            p[k, i, n_z - 1] = 0.0
+                p[k, i, j] = a0 * m[1, j] + a1 * m[2, j] + c * m[0, j]
+        a0, a1 = f_lo[0, i], 0.5 * f_slope[0, i]
+        s1 = a0 * m1 + a1 * m2
+        c = -s1 / m0
+        for q in range(n_q):
+            e0, e1 = -3.0 * dh_lo[q, i], -3.0 * dh_slope[q, i]
+            g0, g1 = df_lo[q, i], 0.5 * df_slope[q, i]
+            ds0 = e0 * r0 + e1 * r1
+            # d∫F/h³ = ∫ dF/h³ - 3 ∫ F dh/h⁴, F = a0 u + a1 u², dh = -(e0 + e1 u)/3
+            ds1 = g0 * m1 + g1 * m2 + a0 * (e0 * r1 + e1 * r2) + a1 * (e0 * r2 + e1 * r3)
+            dc = -(ds1 * m0 - s1 * ds0) / (m0 * m0)
+            for j in range(1, n_z - 1):
+                di0 = e0 * r[0, j] + e1 * r[1, j]
+                di1 = (g0 * m[1, j] + g1 * m[2, j] + a0 * (e0 * r[1, j] + e1 * r[2, j])
+                       + a1 * (e0 * r[2, j] + e1 * r[3, j]))
+                dp[q, i, j] = di1 + dc * m[0, j] + c * di0
+    return p, dp
+
+
+@njit(cache=True)
+def short_columns(h_lo, h_slope, f_lo, f_slope, z, gl_x, gl_w):
+    """The pressure of :func:`tilted_columns` alone, shape (n_f, n_t, n_z)."""
+    none = np.zeros((0, h_lo.shape[0]))
+    return tilted_columns(h_lo, h_slope, f_lo, f_slope, none, none, none, none, z, gl_x,
+                          gl_w)[0]
+
+
+@njit(cache=True, inline="always")
+def _source(k, cs, sn, zeta, st, w6, w12):
+    """Source field k at (θ, ζ): ``f_0 = 6 μ ω ∂h/∂θ + 12 μ ∂h/∂t``, then per unit
+    velocity ``12 μ ∂h/∂(dx, dy, dalpha, dbeta)`` (``w6 = 6 μ ω``, ``w12 = 12 μ``)."""
+    if k == 0:
+        dh_dtheta = (st[0] + zeta * st[3]) * sn - (st[1] - zeta * st[2]) * cs
+        return w6 * dh_dtheta + (st[4] * (-w12 * cs) + st[5] * (-w12 * sn)
+                                 + st[6] * (w12 * zeta * sn) + st[7] * (-w12 * zeta * cs))
+    if k == 1:
+        return -w12 * cs
+    if k == 2:
+        return -w12 * sn
+    if k == 3:
+        return w12 * zeta * sn
+    return -w12 * zeta * cs
+
+
+@njit(cache=True)
+def _column_data(C, L, st, omega, mu, cos, sin, z0, z1, n_f, position):
+    """Film and sources of every column as ``lo + slope u`` (u = ζ - z0, z1 the far edge),
+    and with ``position`` field 0's derivatives per (x, y, alpha, beta)."""
+    n_t = cos.shape[0]
+    w6, w12 = 6.0 * mu * omega, 12.0 * mu
+    h_lo, h_slope = np.empty(n_t), np.empty(n_t)
+    f_lo, f_slope = np.empty((n_f, n_t)), np.empty((n_f, n_t))
+    n_q = 4 if position else 0
+    d = np.zeros((4, n_q, n_t))  # dh_lo, dh_slope, df_lo, df_slope
+    for i in range(n_t):
+        c, s = cos[i], sin[i]
+        h_lo[i] = C - (st[0] + z0 * st[3]) * c - (st[1] - z0 * st[2]) * s
+        h_slope[i] = (C - (st[0] + z1 * st[3]) * c - (st[1] - z1 * st[2]) * s - h_lo[i]) / L
+        for k in range(n_f):
+            f_lo[k, i] = _source(k, c, s, z0, st, w6, w12)
+            f_slope[k, i] = (_source(k, c, s, z1, st, w6, w12) - f_lo[k, i]) / L
+        if position:  # h = C - (x + ζβ) cos θ - (y - ζα) sin θ
+            # and f_0 = 6 μ ω ((x + ζβ) sin θ - (y - ζα) cos θ) + (velocity terms)
+            d[0, 0, i], d[0, 1, i], d[0, 2, i], d[0, 3, i] = -c, -s, z0 * s, -z0 * c
+            d[1, 2, i], d[1, 3, i] = s, -c
+            d[2, 0, i], d[2, 1, i] = w6 * s, -w6 * c
+            d[2, 2, i], d[2, 3, i] = w6 * z0 * c, w6 * z0 * s
+            d[3, 2, i], d[3, 3, i] = w6 * c, w6 * s
+    return h_lo, h_slope, f_lo, f_slope, d
+
+
+@njit(cache=True)
+def _aligned_fields(C, L, st, omega, mu, cos, sin, z, n_f):
+    """Closed-form pressure of an aligned journal, ``p = a/(2h³)(ζ² - L²/4) + b/(6h³)(ζ³
+    - ζ L²/4)`` for ``f = a + b ζ``; shape (n_f, n_t, n_z)."""
+    n_t, n_z = cos.shape[0], z.shape[0]
+    w6, w12 = 6.0 * mu * omega, 12.0 * mu
+    p = np.empty((n_f, n_t, n_z))
+    for i in range(n_t):
+        c, s = cos[i], sin[i]
+        inv = 1.0 / (C - st[0] * c - st[1] * s) ** 3
+        for k in range(n_f):
+            a = _source(k, c, s, 0.0, st, w6, w12)
+            b = _source(k, c, s, 1.0, st, w6, w12) - a
+            for j in range(n_z):
+                zz = z[j]
+                p[k, i, j] = (a * 0.5 * (zz**2 - 0.25 * L**2)
+                              + b / 6.0 * (zz**3 - 0.25 * L**2 * zz)) * inv
     return p
 
 
-@njit(cache=True, fastmath=True)
-def short_columns_tangent(h_lo, h_slope, f_lo, f_slope, dh_lo, dh_slope, df_lo, df_slope, z,
-                          gl_x, gl_w):
-    """Pressure of field 0 of :func:`short_columns` and its derivatives (forward mode).
+@njit(cache=True)
+def _cavitate(p):
+    """The Reynolds/Gümbel condition per node: clipped field 0, the unit fields weighted
+    as :func:`crankfilm.film.reynolds.gumbel_weight` does, the cavitated interior, and
+    the weights' tolerance (1e-10 of the largest ``|p_0|``)."""
+    n_f, n_t, n_z = p.shape
+    tol = 1e-10 * np.abs(p[0]).max()
+    p0 = np.empty((n_t, n_z))
+    dp = np.empty((n_f - 1, n_t, n_z))
+    cav = np.empty((n_t, n_z - 2), dtype=np.bool_)
+    for i in range(n_t):
+        for j in range(n_z):
+            v = p[0, i, j]
+            p0[i, j] = v if v > 0.0 else 0.0
+            wt = 1.0 if v > tol else (0.5 if v >= -tol else 0.0)
+            for k in range(1, n_f):
+                dp[k - 1, i, j] = p[k, i, j] * wt
+            if 0 < j < n_z - 1:
+                cav[i, j - 1] = not v > 0.0
+    return p0, dp, cav, tol
 
-    ``dh_lo``, ``dh_slope``, ``df_lo``, ``df_slope`` (n_q, n_t) are the derivatives of the
-    column data per unit of each parameter q; every accumulation of the quadrature is
-    differentiated alongside (dual numbers by hand), so the result is the exact
-    derivative of the same discrete formula. Loops over columns and Gauss points, like
-    :func:`short_columns`; the complex step through :func:`crankfilm.film.short_bearing._tilted`
-    is its test twin.
+
+@njit(cache=True)
+def _nodal(fields, p0, tol, cos, sin, z, wz, clip_first):
+    """Nodal sums (n, 4) of ``fields`` (n, n_t, n_z) weighted by the full film of ``p0``
+    (field 0 clipped instead if ``clip_first``), without the factor R Δθ."""
+    out = np.zeros((fields.shape[0], 4))
+    for i in range(cos.shape[0]):
+        for k in range(fields.shape[0]):
+            add_column(out[k], fields[k, i], p0[i], clip_first and k == 0, tol, wz, z, cos[i],
+                       sin[i])
+    return out
+
+
+@njit(cache=True)
+def short_film(C, L, R, st, omega, mu, cos, sin, z, wz, dth, gl_x, gl_w, fields, position):
+    """One short-bearing film: pressure, resultants and position Jacobian.
+
+    Parameters
+    ----------
+    C, L, R
+        Clearance, length, radius [m].
+    st : ndarray, shape (8,)
+        (x, y, alpha, beta, dx, dy, dalpha, dbeta) [m, rad, m/s, rad/s].
+    omega, mu
+        Journal speed [rad/s], viscosity [Pa s].
+    cos, sin, z, wz, dth
+        cos θ, sin θ of the nodes, ζ nodes [m], axial weights [m], Δθ [rad].
+    gl_x, gl_w
+        Gauss–Legendre rule on [-1, 1] (the tilted columns and the θ panels).
+    fields, position : bool
+        Compute the pressure fields and their resultants; the position Jacobian.
 
     Returns
     -------
-    p : ndarray, shape (n_t, n_z)
-    dp : ndarray, shape (n_q, n_t, n_z)
+    p0, dp, cav, h
+        Cavitated pressure (n_t, n_z) [Pa], unit-velocity fields (4, n_t, n_z), cavitated
+        interior (n_t, n_z - 2), film at the nodes (n_t, n_z) [m] (empty without
+        ``fields``; ``h`` always).
+    res : ndarray, shape (5, 4)
+        Resultants of the film and per unit velocity [N, N m, ...] (zeros without ``fields``).
+    jac : ndarray, shape (4, 4)
+        ∂(F_X, F_Y, M_X, M_Y)/∂(x, y, alpha, beta) (zeros without ``position``).
     """
-    n_q, n_t = dh_lo.shape
-    n_z = z.shape[0]
-    p = np.zeros((n_t, n_z))
-    dp = np.zeros((n_q, n_t, n_z))
-    i0 = np.empty(n_z)
-    i1 = np.empty(n_z)
-    di0 = np.empty((n_q, n_z))
-    di1 = np.empty((n_q, n_z))
-    ds0 = np.empty(n_q)
-    ds1 = np.empty(n_q)
+    n_t, n_z = cos.shape[0], z.shape[0]
+    aligned = st[2] == 0.0 and st[3] == 0.0
+    n_f = 5 if fields else 1
+    h = np.empty((n_t, n_z))
     for i in range(n_t):
-        a0 = f_lo[i]
-        a1 = f_slope[i]
-        s0 = 0.0
-        s1 = 0.0
-        ds0[:] = 0.0
-        ds1[:] = 0.0
-        i0[0] = 0.0
-        i1[0] = 0.0
-        di0[:, 0] = 0.0
-        di1[:, 0] = 0.0
-        for j in range(n_z - 1):
-            for g in range(gl_x.shape[0]):
-                u, w, h = _gauss_point(z, j, gl_x[g], gl_w[g], h_lo[i], h_slope[i])
-                F = a0 * u + 0.5 * a1 * u * u
-                s0 += w
-                s1 += F * w
-                for k in range(n_q):
-                    dw = -3.0 * w * (dh_lo[k, i] + dh_slope[k, i] * u) / h
-                    dF = df_lo[k, i] * u + 0.5 * df_slope[k, i] * u * u
-                    ds0[k] += dw
-                    ds1[k] += dF * w + F * dw
-            i0[j + 1] = s0
-            i1[j + 1] = s1
-            for k in range(n_q):
-                di0[k, j + 1] = ds0[k]
-                di1[k, j + 1] = ds1[k]
-        c = -s1 / s0
-        for j in range(1, n_z - 1):
-            p[i, j] = i1[j] + c * i0[j]
-        for k in range(n_q):
-            dc = -(ds1[k] * s0 - s1 * ds0[k]) / (s0 * s0)
-            for j in range(1, n_z - 1):
-                dp[k, i, j] = di1[k, j] + dc * i0[j] + c * di0[k, j]
-    return p, dp
+        for j in range(n_z):
+            h[i, j] = C - (st[0] + z[j] * st[3]) * cos[i] - (st[1] - z[j] * st[2]) * sin[i]
+    h_lo, h_slope, f_lo, f_slope, d = _column_data(C, L, st, omega, mu, cos, sin, z[0],
+                                                   z[n_z - 1], n_f, position)
+    if aligned:  # the closed form; the tilt columns of the Jacobian by the quadrature
+        p = _aligned_fields(C, L, st, omega, mu, cos, sin, z, n_f)
+        p_q, dpos = tilted_columns(h_lo, h_slope, f_lo[:1], f_slope[:1], d[0], d[1], d[2],
+                                   d[3], z, gl_x, gl_w)
+    else:
+        p, dpos = tilted_columns(h_lo, h_slope, f_lo, f_slope, d[0], d[1], d[2], d[3], z,
+                                 gl_x, gl_w)
+        p_q = p
+    p0, dp, cav, tol = _cavitate(p)
+    a_h, b_h, h_h, da, dh = harmonics(C, st, omega, mu)
+    exact, d_exact = exact_sums(a_h[:n_f], b_h[:n_f], h_h, da, dh, L, R, dth, gl_x, gl_w,
+                                position)
+    if not aligned:  # the aligned film's nodal sums at mid-plane: its quadrature error
+        nodal, d_nodal = nodal_sums(a_h[:n_f], b_h[:n_f], h_h, da, dh, cos, sin, z, wz, dth,
+                                    L, R, position)
+    res = np.zeros((5, 4))
+    if fields and aligned:
+        res[:] = exact
+    elif fields:  # nodal sums + the aligned film's quadrature correction
+        res[:] = _nodal(p, p[0], tol, cos, sin, z, wz, True) * (R * dth) + exact - nodal
+    jac = np.zeros((4, 4))
+    if position:
+        tol_q = tol if not aligned else 1e-10 * np.abs(p_q[0]).max()
+        jac[:] = _nodal(dpos, p_q[0], tol_q, cos, sin, z, wz, False).T * (R * dth)
+        if aligned:
+            jac[:, :2] = d_exact
+        else:
+            jac[:, :2] += d_exact - d_nodal
+    return p0, dp, cav, h, res, jac

@@ -123,8 +123,8 @@ def position_jacobian(bearing: JournalBearing, grid: Grid, state: JournalState, 
     """∂(F_X, F_Y, M_X, M_Y)/∂(x, y, alpha, beta) of a solved film, exact on its cavitation set.
 
     The finite model differentiates the discrete problem (one more back-substitution per
-    coordinate, :func:`crankfilm.film.reynolds.position_derivative`); the short model by a
-    complex step through its column quadrature (exact to rounding). The feed line and the
+    coordinate, :func:`crankfilm.film.reynolds.position_derivative`); the short model by
+    forward mode through its compiled film (exact to rounding). The feed line and the
     cavitation set stay where ``film`` has them.
 
     Parameters

@@ -1,0 +1,95 @@
+"""Cost of the short-bearing film on the baseline shaft: one film solve, one position
+Jacobian, one revolution (medians of wall times).
+
+Run: ``python benchmarks/bench_short_film.py [--repeat 5] [--profile]``. The baseline
+case's shaft with short bearings under the case's prescribed pin force
+(:func:`crankfilm.adapters.pin_force`), from its quasi-static start:
+
+* ``solve_bearing``: per call, at the main and sub bearing's states of the second
+  revolution's steps (tilted journals, rough surfaces as the case has them);
+* ``position_jacobian``: per call, at the same states;
+* ``revolution``: one revolution with its monodromy matrix (``tangent=True``), as the
+  shaft's orbit search integrates it. ``--profile`` prints where its time goes.
+"""
+
+from __future__ import annotations
+
+import argparse
+import cProfile
+import dataclasses
+import pstats
+import statistics
+import time
+
+import numpy as np
+
+from crankfilm import adapters
+from crankfilm.config import load_case
+from crankfilm.dynamics import crankshaft as cs
+from crankfilm.dynamics import shaft_orbit as so
+from crankfilm.dynamics.shaft_tangent import local_state
+from crankfilm.film.bearing import position_jacobian, solve_bearing
+
+
+def _median_us(fn, calls, repeat: int) -> float:
+    """Median over ``repeat`` passes of the mean time per call [µs]."""
+    for c in calls:
+        fn(*c)  # compile / warm caches
+    ts = []
+    for _ in range(repeat):
+        t = time.perf_counter()
+        for c in calls:
+            fn(*c)
+        ts.append((time.perf_counter() - t) / len(calls))
+    return 1e6 * statistics.median(ts)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--repeat", type=int, default=5)
+    ap.add_argument("--profile", action="store_true")
+    a = ap.parse_args()
+    case = load_case(None, [])
+    n = case.numerics.steps_per_cycle
+    par = adapters.shaft_params(case, model="short")
+    pins = adapters.pin_force(case)(2.0 * np.pi * np.arange(1, n + 1) / n)
+    dt = 2.0 * np.pi / (par.omega * n)
+    qs = so.quasi_static_start(par, pins[-1])
+    carry = (dataclasses.replace(qs, q_prev=qs.q, v_prev=qs.v), None)
+    carry = cs.shaft_cycle(par, pins, carry)[0]  # one revolution towards the orbit
+    body, opt = par.body, par.body.options
+    g = opt.grid
+    print(f"short film, baseline shaft: grid {g.n_theta}x{g.n_axial}, {n} steps/revolution, "
+          f"surfaces {'rough' if par.bearings[0].bearing.surface else 'smooth'}")
+    # The states the films see over a revolution (both bearings), and their films.
+    state, warm = carry
+    solves, jacs = [], []
+    for i in range(n):
+        q_ext = par.pin_load(pins[i]) + par.unbalance_load(par.omega * (state.t + dt))
+        state, res, warm = cs._step(body, state, dt, q_ext, warm)
+        for sup, film in zip(body.supports, res.films, strict=True):
+            st = local_state(sup, state.q, state.v)
+            solves.append((sup.bearing, g, st, body.omega, opt.viscosity, "short",
+                           opt.cavitation))
+            jacs.append((sup.bearing, g, st, body.omega, opt.viscosity, film, "short",
+                         opt.cavitation))
+    t_solve = _median_us(solve_bearing, solves, a.repeat)
+    t_jac = _median_us(position_jacobian, jacs, a.repeat)
+    print(f"  solve_bearing(model='short'):     {t_solve:8.1f} µs per call "
+          f"({len(solves)} states)")
+    print(f"  position_jacobian(model='short'): {t_jac:8.1f} µs per call")
+    walls = []
+    for _ in range(a.repeat):
+        t = time.perf_counter()
+        cs.shaft_cycle(par, pins, carry, tangent=True)
+        walls.append(time.perf_counter() - t)
+    print(f"  one revolution with its tangent:  {statistics.median(walls):8.3f} s "
+          f"(median of {a.repeat})")
+    if a.profile:
+        prof = cProfile.Profile()
+        prof.runcall(cs.shaft_cycle, par, pins, carry, True)
+        pstats.Stats(prof).sort_stats("tottime").print_stats(20)
+
+
+if __name__ == "__main__":
+    main()
