@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from crankfilm.film._short_sums_kernels import add_column, exact_sums, harmonics, nodal_sums
+from crankfilm.film._short_sums_kernels import exact_sums, harmonics, nodal_sums
 
 
 @njit(cache=True, fastmath=True)
@@ -40,6 +40,8 @@ def tilted_columns(h_lo, h_slope, f_lo, f_slope, dh_lo, dh_slope, df_lo, df_slop
     dp = np.zeros((n_q, n_t, n_z))
     m = np.zeros((3, n_z))  # cumulative ∫ u^m / h³
     r = np.zeros((4, n_z))  # cumulative ∫ u^m / h⁴
+    A = np.zeros(n_z)
+    B = np.zeros(n_z)
     for i in range(n_t):
         m0 = m1 = m2 = 0.0
         r0 = r1 = r2 = r3 = 0.0
@@ -69,18 +71,22 @@ def tilted_columns(h_lo, h_slope, f_lo, f_slope, dh_lo, dh_slope, df_lo, df_slop
         a0, a1 = f_lo[0, i], 0.5 * f_slope[0, i]
         s1 = a0 * m1 + a1 * m2
         c = -s1 / m0
+        # dp = dI1 + dc I0 + c dI0 with dI0 = e0 R0 + e1 R1 and dI1 = g0 M1 + g1 M2 +
+        # a0 (e0 R1 + e1 R2) + a1 (e0 R2 + e1 R3): dp = g0 M1 + g1 M2 + e0 A + e1 B + dc M0
+        if n_q:
+            for j in range(1, n_z - 1):
+                A[j] = a0 * r[1, j] + a1 * r[2, j] + c * r[0, j]
+                B[j] = a0 * r[2, j] + a1 * r[3, j] + c * r[1, j]
         for q in range(n_q):
             e0, e1 = -3.0 * dh_lo[q, i], -3.0 * dh_slope[q, i]
             g0, g1 = df_lo[q, i], 0.5 * df_slope[q, i]
             ds0 = e0 * r0 + e1 * r1
-            # d∫F/h³ = ∫ dF/h³ - 3 ∫ F dh/h⁴, F = a0 u + a1 u², dh = -(e0 + e1 u)/3
+            # d∫F/h³ = ∫ dF/h³ - 3 ∫ F dh/h⁴ for F = a0 u + a1 u²
             ds1 = g0 * m1 + g1 * m2 + a0 * (e0 * r1 + e1 * r2) + a1 * (e0 * r2 + e1 * r3)
             dc = -(ds1 * m0 - s1 * ds0) / (m0 * m0)
             for j in range(1, n_z - 1):
-                di0 = e0 * r[0, j] + e1 * r[1, j]
-                di1 = (g0 * m[1, j] + g1 * m[2, j] + a0 * (e0 * r[1, j] + e1 * r[2, j])
-                       + a1 * (e0 * r[2, j] + e1 * r[3, j]))
-                dp[q, i, j] = di1 + dc * m[0, j] + c * di0
+                dp[q, i, j] = (g0 * m[1, j] + g1 * m[2, j] + e0 * A[j] + e1 * B[j]
+                               + dc * m[0, j])
     return p, dp
 
 
@@ -143,50 +149,68 @@ def _aligned_fields(C, L, st, omega, mu, cos, sin, z, n_f):
     n_t, n_z = cos.shape[0], z.shape[0]
     w6, w12 = 6.0 * mu * omega, 12.0 * mu
     p = np.empty((n_f, n_t, n_z))
+    P2 = np.empty(n_z)
+    P3 = np.empty(n_z)
+    for j in range(n_z):
+        P2[j] = 0.5 * (z[j] * z[j] - 0.25 * L * L)
+        P3[j] = (z[j] * z[j] * z[j] - 0.25 * L * L * z[j]) / 6.0
     for i in range(n_t):
         c, s = cos[i], sin[i]
-        inv = 1.0 / (C - st[0] * c - st[1] * s) ** 3
+        inv_h = 1.0 / (C - st[0] * c - st[1] * s)
+        inv = inv_h * inv_h * inv_h
         for k in range(n_f):
             a = _source(k, c, s, 0.0, st, w6, w12)
-            b = _source(k, c, s, 1.0, st, w6, w12) - a
+            b = (_source(k, c, s, 1.0, st, w6, w12) - a) * inv
+            a *= inv
             for j in range(n_z):
-                zz = z[j]
-                p[k, i, j] = (a * 0.5 * (zz**2 - 0.25 * L**2)
-                              + b / 6.0 * (zz**3 - 0.25 * L**2 * zz)) * inv
+                p[k, i, j] = a * P2[j] + b * P3[j]
     return p
+
+
+@njit(cache=True)
+def _full_film(p0, tol):
+    """Weights of :func:`crankfilm.film.reynolds.gumbel_weight` of the field ``p0``: 1 where
+    ``p0 > tol``, 1/2 where ``|p0| ≤ tol``, else 0."""
+    wt = np.empty_like(p0)
+    for i in range(p0.shape[0]):
+        for j in range(p0.shape[1]):
+            v = p0[i, j]
+            wt[i, j] = 1.0 if v > tol else (0.5 if v >= -tol else 0.0)
+    return wt
 
 
 @njit(cache=True)
 def _cavitate(p):
     """The Reynolds/Gümbel condition per node: clipped field 0, the unit fields weighted
-    as :func:`crankfilm.film.reynolds.gumbel_weight` does, the cavitated interior, and
-    the weights' tolerance (1e-10 of the largest ``|p_0|``)."""
+    by their full film (1e-10 of the largest ``|p_0|`` the boundary's tolerance), the
+    cavitated interior."""
     n_f, n_t, n_z = p.shape
-    tol = 1e-10 * np.abs(p[0]).max()
-    p0 = np.empty((n_t, n_z))
+    wt = _full_film(p[0], 1e-10 * np.abs(p[0]).max())
+    p0 = np.maximum(p[0], 0.0)
     dp = np.empty((n_f - 1, n_t, n_z))
-    cav = np.empty((n_t, n_z - 2), dtype=np.bool_)
-    for i in range(n_t):
-        for j in range(n_z):
-            v = p[0, i, j]
-            p0[i, j] = v if v > 0.0 else 0.0
-            wt = 1.0 if v > tol else (0.5 if v >= -tol else 0.0)
-            for k in range(1, n_f):
-                dp[k - 1, i, j] = p[k, i, j] * wt
-            if 0 < j < n_z - 1:
-                cav[i, j - 1] = not v > 0.0
-    return p0, dp, cav, tol
+    for k in range(1, n_f):
+        dp[k - 1] = p[k] * wt
+    cav = p[0, :, 1:n_z - 1] <= 0.0
+    return p0, dp, cav, wt
 
 
 @njit(cache=True)
-def _nodal(fields, p0, tol, cos, sin, z, wz, clip_first):
-    """Nodal sums (n, 4) of ``fields`` (n, n_t, n_z) weighted by the full film of ``p0``
-    (field 0 clipped instead if ``clip_first``), without the factor R Δθ."""
+def _nodal(fields, wt, cos, sin, z, wz):
+    """Nodal sums (n, 4) of ``fields`` (n, n_t, n_z) times ``wt`` (n_t, n_z), without
+    the factor R Δθ."""
     out = np.zeros((fields.shape[0], 4))
-    for i in range(cos.shape[0]):
-        for k in range(fields.shape[0]):
-            add_column(out[k], fields[k, i], p0[i], clip_first and k == 0, tol, wz, z, cos[i],
-                       sin[i])
+    for k in range(fields.shape[0]):
+        for i in range(cos.shape[0]):
+            col = 0.0
+            colz = 0.0
+            for j in range(z.shape[0]):
+                v = fields[k, i, j] * wt[i, j] * wz[j]
+                col += v
+                colz += v * z[j]
+            out[k, 0] -= col * cos[i]
+            out[k, 1] -= col * sin[i]
+            out[k, 2] += colz * sin[i]
+            out[k, 3] -= colz * cos[i]
     return out
 
 
@@ -237,7 +261,7 @@ def short_film(C, L, R, st, omega, mu, cos, sin, z, wz, dth, gl_x, gl_w, fields,
         p, dpos = tilted_columns(h_lo, h_slope, f_lo, f_slope, d[0], d[1], d[2], d[3], z,
                                  gl_x, gl_w)
         p_q = p
-    p0, dp, cav, tol = _cavitate(p)
+    p0, dp, cav, wt = _cavitate(p)
     a_h, b_h, h_h, da, dh = harmonics(C, st, omega, mu)
     exact, d_exact = exact_sums(a_h[:n_f], b_h[:n_f], h_h, da, dh, L, R, dth, gl_x, gl_w,
                                 position)
@@ -248,11 +272,14 @@ def short_film(C, L, R, st, omega, mu, cos, sin, z, wz, dth, gl_x, gl_w, fields,
     if fields and aligned:
         res[:] = exact
     elif fields:  # nodal sums + the aligned film's quadrature correction
-        res[:] = _nodal(p, p[0], tol, cos, sin, z, wz, True) * (R * dth) + exact - nodal
+        one = np.ones_like(p0)
+        res[0] = _nodal(p0.reshape(1, n_t, n_z), one, cos, sin, z, wz)[0] * (R * dth)
+        res[1:] = _nodal(dp, one, cos, sin, z, wz) * (R * dth)
+        res += exact - nodal
     jac = np.zeros((4, 4))
     if position:
-        tol_q = tol if not aligned else 1e-10 * np.abs(p_q[0]).max()
-        jac[:] = _nodal(dpos, p_q[0], tol_q, cos, sin, z, wz, False).T * (R * dth)
+        wt_q = wt if not aligned else _full_film(p_q[0], 1e-10 * np.abs(p_q[0]).max())
+        jac[:] = _nodal(dpos, wt_q, cos, sin, z, wz).T * (R * dth)
         if aligned:
             jac[:, :2] = d_exact
         else:

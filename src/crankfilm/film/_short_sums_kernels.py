@@ -104,10 +104,11 @@ def _point(th, w, a_h, b_h, h_h, da, dh, L, R, derivative, out, dout):
     """One quadrature point of :func:`exact_sums`, added to ``out`` (and ``dout``)."""
     half = 0.5 * L
     q = half * half
+    third = 1.0 / 3.0  # (multiplications: this runs at ~300 points per film)
     cs = np.cos(th)
     sn = np.sin(th)
     a0 = a_h[0, 0] * cs + a_h[0, 1] * sn
-    c0 = (b_h[0, 0] * cs + b_h[0, 1] * sn) / 3.0
+    c0 = (b_h[0, 0] * cs + b_h[0, 1] * sn) * third
     # Where field 0 is positive: a0 + c0 ζ < 0.
     if c0 > 0.0:
         z1, z2 = -half, min(max(-a0 / c0, -half), half)
@@ -115,14 +116,15 @@ def _point(th, w, a_h, b_h, h_h, da, dh, L, R, derivative, out, dout):
         z1, z2 = min(max(-a0 / c0, -half), half), half
     else:
         z1, z2 = -half, (half if a0 < 0.0 else -half)
-    i0 = z2 * (z2 * z2 / 3.0 - q) - z1 * (z1 * z1 / 3.0 - q)
-    i1 = z2 * z2 * (z2 * z2 / 4.0 - q / 2.0) - z1 * z1 * (z1 * z1 / 4.0 - q / 2.0)
-    i2 = z2 * z2 * z2 * (z2 * z2 / 5.0 - q / 3.0) - z1 * z1 * z1 * (z1 * z1 / 5.0 - q / 3.0)
-    h = h_h[0] + h_h[1] * cs + h_h[2] * sn
-    scale = w / (2.0 * h * h * h)
+    s1, s2 = z1 * z1, z2 * z2
+    i0 = z2 * (s2 * third - q) - z1 * (s1 * third - q)
+    i1 = s2 * (0.25 * s2 - 0.5 * q) - s1 * (0.25 * s1 - 0.5 * q)
+    i2 = z2 * s2 * (0.2 * s2 - q * third) - z1 * s1 * (0.2 * s1 - q * third)
+    inv_h = 1.0 / (h_h[0] + h_h[1] * cs + h_h[2] * sn)
+    scale = 0.5 * w * inv_h * inv_h * inv_h
     for k in range(a_h.shape[0]):
         a = a_h[k, 0] * cs + a_h[k, 1] * sn
-        c = (b_h[k, 0] * cs + b_h[k, 1] * sn) / 3.0
+        c = (b_h[k, 0] * cs + b_h[k, 1] * sn) * third
         col = (a * i0 + c * i1) * scale
         colz = (a * i1 + c * i2) * scale
         out[k, 0] -= R * col * cs
@@ -134,7 +136,7 @@ def _point(th, w, a_h, b_h, h_h, da, dh, L, R, derivative, out, dout):
         colz = (a0 * i1 + c0 * i2) * scale
         for p in range(2):
             d_a = da[p, 0] * cs + da[p, 1] * sn
-            rel = -3.0 * (dh[p, 0] + dh[p, 1] * cs + dh[p, 2] * sn) / h  # of 1/h³
+            rel = -3.0 * (dh[p, 0] + dh[p, 1] * cs + dh[p, 2] * sn) * inv_h  # of 1/h³
             dcol = d_a * i0 * scale + col * rel
             dcolz = d_a * i1 * scale + colz * rel
             dout[0, p] -= R * dcol * cs
@@ -153,52 +155,59 @@ def nodal_sums(a_h, b_h, h_h, da, dh, cos, sin, z, wz, dth, L, R, derivative):
     n_t, n_z = cos.shape[0], z.shape[0]
     p = np.empty((n_f, n_t, n_z))
     dp = np.zeros((2, n_t, n_z))
+    # ζ profiles of the closed form, p = (a P2 + b P3)/h³ for f = a + b ζ
+    P2 = np.empty(n_z)
+    P3 = np.empty(n_z)
+    for j in range(n_z):
+        P2[j] = 0.5 * (z[j] * z[j] - 0.25 * L * L)
+        P3[j] = (z[j] * z[j] * z[j] - 0.25 * L * L * z[j]) / 6.0
     pmax = 0.0
     for i in range(n_t):
         cs, sn = cos[i], sin[i]
-        h = h_h[0] + h_h[1] * cs + h_h[2] * sn
-        inv = 1.0 / h**3
+        inv_h = 1.0 / (h_h[0] + h_h[1] * cs + h_h[2] * sn)
+        inv = inv_h * inv_h * inv_h
         for k in range(n_f):
-            a = a_h[k, 0] * cs + a_h[k, 1] * sn
-            b = b_h[k, 0] * cs + b_h[k, 1] * sn
+            a = (a_h[k, 0] * cs + a_h[k, 1] * sn) * inv
+            b = (b_h[k, 0] * cs + b_h[k, 1] * sn) * inv
             for j in range(n_z):
-                zz = z[j]
-                p[k, i, j] = (a * 0.5 * (zz * zz - 0.25 * L * L)
-                              + b / 6.0 * (zz * zz * zz - 0.25 * L * L * zz)) * inv
+                p[k, i, j] = a * P2[j] + b * P3[j]
         if derivative:  # b_0 does not move with (x, y): only a_0 and h do
             for q in range(2):
-                d_a = da[q, 0] * cs + da[q, 1] * sn
-                rel = -3.0 * (dh[q, 0] + dh[q, 1] * cs + dh[q, 2] * sn) / h
+                d_a = (da[q, 0] * cs + da[q, 1] * sn) * inv
+                rel = -3.0 * (dh[q, 0] + dh[q, 1] * cs + dh[q, 2] * sn) * inv_h
                 for j in range(n_z):
-                    zz = z[j]
-                    dp[q, i, j] = d_a * 0.5 * (zz * zz - 0.25 * L * L) * inv + p[0, i, j] * rel
+                    dp[q, i, j] = d_a * P2[j] + p[0, i, j] * rel
         for j in range(n_z):
             pmax = max(pmax, abs(p[0, i, j]))
     tol = 1e-10 * pmax
     out = np.zeros((n_f, 4))
     dout = np.zeros((4, 2))
+    wt = np.empty(n_z)  # the unit fields' weights
+    wp = np.empty(n_z)  # the clipped film's
     for i in range(n_t):
-        for k in range(n_f):
-            add_column(out[k], p[k, i], p[0, i], k == 0, tol, wz, z, cos[i], sin[i])
+        for j in range(n_z):
+            v = p[0, i, j]
+            wt[j] = 1.0 if v > tol else (0.5 if v >= -tol else 0.0)
+            wp[j] = 1.0 if v > 0.0 else 0.0
+        _add_column(out[0], p[0, i], wp, wz, z, cos[i], sin[i])
+        for k in range(1, n_f):
+            _add_column(out[k], p[k, i], wt, wz, z, cos[i], sin[i])
         if derivative:
             for q in range(2):
-                add_column(dout[:, q], dp[q, i], p[0, i], False, tol, wz, z, cos[i], sin[i])
+                _add_column(dout[:, q], dp[q, i], wt, wz, z, cos[i], sin[i])
     return out * (R * dth), dout * (R * dth)
 
 
 @njit(cache=True, inline="always")
-def add_column(out, v, p0, clip, tol, wz, z, cs, sn):
-    """One column's nodal sums (F_X, F_Y, M_X, M_Y) of field ``v`` added to ``out`` (4,):
-    ``max(v, 0)`` if ``clip``, else ``v`` weighted by the full film of ``p0``."""
+def _add_column(out, v, wt, wz, z, cs, sn):
+    """One column's nodal sums (F_X, F_Y, M_X, M_Y) of the field ``v`` weighted by ``wt``,
+    added to ``out``."""
     col = 0.0
     colz = 0.0
     for j in range(v.shape[0]):
-        if clip:
-            u = max(v[j], 0.0)
-        else:
-            u = v[j] * (1.0 if p0[j] > tol else (0.5 if p0[j] >= -tol else 0.0))
-        col += u * wz[j]
-        colz += u * wz[j] * z[j]
+        u = v[j] * wt[j] * wz[j]
+        col += u
+        colz += u * z[j]
     out[0] -= col * cs
     out[1] -= col * sn
     out[2] += colz * sn
