@@ -236,9 +236,9 @@ def short_film(C, L, R, st, omega, mu, cos, sin, z, wz, dth, gl_x, gl_w, fields,
     Returns
     -------
     p0, dp, cav, h
-        Cavitated pressure (n_t, n_z) [Pa], unit-velocity fields (4, n_t, n_z), cavitated
-        interior (n_t, n_z - 2), film at the nodes (n_t, n_z) [m] (empty without
-        ``fields``; ``h`` always).
+        Cavitated pressure (n_t, n_z) [Pa], unit-velocity fields (4, n_t, n_z) [Pa/unit]
+        (none without ``fields``), cavitated interior (n_t, n_z - 2), film at the nodes
+        (n_t, n_z) [m].
     res : ndarray, shape (5, 4)
         Resultants of the film and per unit velocity [N, N m, ...] (zeros without ``fields``).
     jac : ndarray, shape (4, 4)
@@ -255,8 +255,10 @@ def short_film(C, L, R, st, omega, mu, cos, sin, z, wz, dth, gl_x, gl_w, fields,
                                                    z[n_z - 1], n_f, position)
     if aligned:  # the closed form; the tilt columns of the Jacobian by the quadrature
         p = _aligned_fields(C, L, st, omega, mu, cos, sin, z, n_f)
-        p_q, dpos = tilted_columns(h_lo, h_slope, f_lo[:1], f_slope[:1], d[0], d[1], d[2],
-                                   d[3], z, gl_x, gl_w)
+        p_q, dpos = p, np.zeros((0, n_t, n_z))
+        if position:
+            p_q, dpos = tilted_columns(h_lo, h_slope, f_lo[:1], f_slope[:1], d[0], d[1],
+                                       d[2], d[3], z, gl_x, gl_w)
     else:
         p, dpos = tilted_columns(h_lo, h_slope, f_lo, f_slope, d[0], d[1], d[2], d[3], z,
                                  gl_x, gl_w)
@@ -265,6 +267,7 @@ def short_film(C, L, R, st, omega, mu, cos, sin, z, wz, dth, gl_x, gl_w, fields,
     a_h, b_h, h_h, da, dh = harmonics(C, st, omega, mu)
     exact, d_exact = exact_sums(a_h[:n_f], b_h[:n_f], h_h, da, dh, L, R, dth, gl_x, gl_w,
                                 position)
+    nodal, d_nodal = exact, d_exact  # (aligned: the correction vanishes)
     if not aligned:  # the aligned film's nodal sums at mid-plane: its quadrature error
         nodal, d_nodal = nodal_sums(a_h[:n_f], b_h[:n_f], h_h, da, dh, cos, sin, z, wz, dth,
                                     L, R, position)
