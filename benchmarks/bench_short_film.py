@@ -5,11 +5,16 @@ Run: ``python benchmarks/bench_short_film.py [--repeat 5] [--profile]``. The bas
 case's shaft with short bearings under the case's prescribed pin force
 (:func:`crankfilm.adapters.pin_force`), from its quasi-static start:
 
-* ``solve_bearing``: per call, at the main and sub bearing's states of the second
-  revolution's steps (tilted journals, rough surfaces as the case has them);
+* ``solve_short``: the short film alone (pressure, unit fields, resultants), per call, at
+  the main and sub bearing's states of the second revolution's steps (tilted journals);
+* ``solve_bearing``: the same with the loads (friction, leakage and, on the case's rough
+  surfaces, the asperity contact and the rough-film friction);
 * ``position_jacobian``: per call, at the same states;
 * ``revolution``: one revolution with its monodromy matrix (``tangent=True``), as the
   shaft's orbit search integrates it. ``--profile`` prints where its time goes.
+
+Times are CPU times of this process (``time.process_time``): the machine is shared, and
+wall times move with the others' load.
 """
 
 from __future__ import annotations
@@ -29,6 +34,7 @@ from crankfilm.dynamics import crankshaft as cs
 from crankfilm.dynamics import shaft_orbit as so
 from crankfilm.dynamics.shaft_tangent import local_state
 from crankfilm.film.bearing import position_jacobian, solve_bearing
+from crankfilm.film.short_bearing import solve_short
 
 
 def _median_us(fn, calls, repeat: int) -> float:
@@ -37,10 +43,10 @@ def _median_us(fn, calls, repeat: int) -> float:
         fn(*c)  # compile / warm caches
     ts = []
     for _ in range(repeat):
-        t = time.perf_counter()
+        t = time.process_time()
         for c in calls:
             fn(*c)
-        ts.append((time.perf_counter() - t) / len(calls))
+        ts.append((time.process_time() - t) / len(calls))
     return 1e6 * statistics.median(ts)
 
 
@@ -73,16 +79,18 @@ def main() -> None:
                            opt.cavitation))
             jacs.append((sup.bearing, g, st, body.omega, opt.viscosity, film, "short",
                          opt.cavitation))
+    t_short = _median_us(solve_short, [c[:5] for c in solves], a.repeat)
     t_solve = _median_us(solve_bearing, solves, a.repeat)
     t_jac = _median_us(position_jacobian, jacs, a.repeat)
-    print(f"  solve_bearing(model='short'):     {t_solve:8.1f} µs per call "
+    print(f"  solve_short:                      {t_short:8.1f} µs per call "
           f"({len(solves)} states)")
+    print(f"  solve_bearing(model='short'):     {t_solve:8.1f} µs per call")
     print(f"  position_jacobian(model='short'): {t_jac:8.1f} µs per call")
     walls = []
     for _ in range(a.repeat):
-        t = time.perf_counter()
+        t = time.process_time()
         cs.shaft_cycle(par, pins, carry, tangent=True)
-        walls.append(time.perf_counter() - t)
+        walls.append(time.process_time() - t)
     print(f"  one revolution with its tangent:  {statistics.median(walls):8.3f} s "
           f"(median of {a.repeat})")
     if a.profile:
