@@ -11,10 +11,13 @@ and the figures and the report label clearances in µm and viscosities in mPa·s
 
 from __future__ import annotations
 
+import importlib
+import sys
 from functools import lru_cache
+from types import ModuleType
 
-__all__ = ["M3S_TO_CM3H", "M_TO_UM", "PAS_TO_MPAS", "PA_TO_MPA", "KG_TO_G", "registry",
-           "summary_unit", "to_cm3_per_h", "to_mpa", "to_um"]
+__all__ = ["M3S_TO_CM3H", "M_TO_UM", "PAS_TO_MPAS", "PA_TO_MPA", "KG_TO_G", "pint_module",
+           "registry", "summary_unit", "to_cm3_per_h", "to_mpa", "to_um"]
 
 #: 1 m in µm.
 M_TO_UM = 1e6
@@ -53,12 +56,41 @@ def summary_unit(name: str) -> str:
     return next((u for suffix, u in _SUFFIX_UNITS if name.endswith(suffix)), "1")
 
 
+def pint_module() -> ModuleType:
+    """pint, imported without dask: import pint only through this function.
+
+    pint imports ``dask.base`` at its own import when dask is installed (for quantities
+    that wrap dask arrays, which crankfilm never makes): some 0.15 s on every command
+    that reads a case. pint asks ``importlib.util.find_spec("dask")``, which answers None
+    while ``sys.modules["dask"]`` is None; the entry is removed right after, so dask
+    imports as usual later (the sweeps use it); only a thread importing dask during that
+    first import of pint would be refused. Where dask or pint is loaded already, this is a
+    plain import.
+    """
+    if "pint" in sys.modules or "dask" in sys.modules:
+        return importlib.import_module("pint")
+    sys.modules["dask"] = None  # type: ignore[assignment]
+    try:
+        return importlib.import_module("pint")
+    finally:
+        if sys.modules.get("dask", 0) is None:
+            del sys.modules["dask"]
+
+
 @lru_cache(maxsize=1)
 def registry():
-    """The shared pint registry (built lazily: it costs a few tenths of a second)."""
-    import pint
+    """The shared pint registry, built on first use.
 
-    ureg = pint.UnitRegistry()
+    pint's own disk cache (``cache_folder=":auto:"``, the user's cache folder) keeps its
+    parsed unit definitions: parsing them is most of the cost of a registry (about 1 s
+    against 0.15 s on a busy 2-core machine), paid on every command that reads a case.
+    Where the cache cannot be written or read, the definitions are parsed afresh.
+    """
+    pint = pint_module()
+    try:
+        ureg = pint.UnitRegistry(cache_folder=":auto:")
+    except Exception:  # an unwritable cache folder, a cache file cut short by another run
+        ureg = pint.UnitRegistry()
     ureg.define("rpm = revolution / minute")
     ureg.define("rev = revolution")  # "3 rev/s": the short name users write
     return ureg

@@ -7,7 +7,6 @@ from typing import Annotated
 
 import typer
 
-from crankfilm import adapters
 from crankfilm.cli.options import CaseArg, SetOpt, load_cli_case
 
 #: Columns of loads.csv, in order.
@@ -29,6 +28,7 @@ def loads(
     """
     import numpy as np
 
+    from crankfilm import adapters
     from crankfilm.mechanism.loads import crank_torque, mechanism_loads
     from crankfilm.results.files import prepare_out_dir, write_atomic
     from crankfilm.results.plots import loads_figure

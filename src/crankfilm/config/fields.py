@@ -6,10 +6,12 @@ A field is declared with one of :func:`quantity`, :func:`number`, :func:`whole`,
 field's ``metadata``) holds ``kind``, ``unit`` (SI, as stored), ``show`` (the unit of
 files and ``case show``), ``span`` (the allowed range, as text), ``doc``, ``source``
 (``paper``: stated in Kim & Han 2004; ``representative``: chosen for a small refrigerator
-compressor), ``type`` (the pydantic type) and ``check`` (``check(si_value) -> why |
-None``). :func:`section` makes a class of such fields a frozen dataclass that pydantic
-validates. Units go through the strict grammar of :mod:`crankfilm.config.quantity`;
-ranges are ``Field`` constraints; :func:`why` puts pydantic's errors in our words.
+compressor), ``type`` (a function returning the pydantic type: :func:`field_type`) and
+``check`` (``check(si_value) -> why | None``). The pydantic types are built on first use:
+a quantity's SI bounds need pint, slow to import. :func:`section` makes a class of such
+fields a frozen dataclass that pydantic validates once :func:`resolve_types` has typed its
+fields. Units go through the strict grammar of :mod:`crankfilm.config.quantity`; ranges are
+``Field`` constraints; :func:`why` puts pydantic's errors in our words.
 """
 
 from __future__ import annotations
@@ -18,7 +20,7 @@ import dataclasses
 import json
 import math
 from dataclasses import dataclass
-from functools import partial
+from functools import cache, partial
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
@@ -37,8 +39,9 @@ from crankfilm.config.quantity import parse_quantity
 from crankfilm.errors import InputError
 from crankfilm.units import registry
 
-__all__ = ["choice", "fail", "format_value", "grid", "number", "path", "quantity", "section",
-           "si_text", "text", "validate_field", "whole", "why"]
+__all__ = ["choice", "fail", "field_type", "format_value", "grid", "number", "path",
+           "quantity", "resolve_types", "section", "si_text", "text", "validate_field", "whole",
+           "why"]
 
 _MISSING = dataclasses.MISSING
 #: Fewest grid nodes in each direction the film solvers take.
@@ -102,14 +105,32 @@ def _file_path(value: Any, info: ValidationInfo) -> Path | None:
 
 
 def _field(kind: str, doc: str, source: str, ann: Any, default: Any = _MISSING, **md: Any):
+    # "type" is built on first use (field_type): a quantity's SI bounds need pint, which
+    # costs tenths of a second, and most imports of the schema validate nothing.
     md = {"kind": kind, "unit": "", "show": "", "span": "", "doc": doc, "source": source,
-          "type": ann, **md}
+          "type": cache(ann if isinstance(ann, partial) else lambda: ann),
+          **md}
     md["check"] = partial(_check, md)
     return dataclasses.field(default=default, metadata=md)
 
 
+def field_type(md: dict[str, Any]) -> Any:
+    """The pydantic type (an ``Annotated``) of the field whose metadata is ``md``."""
+    return md["type"]()
+
+
 def _si_bound(x: float, show: str, unit: str) -> float:
     return float(registry().Quantity(x, show).to(unit).magnitude)
+
+
+def _quantity_type(unit: str, show: str, rng: tuple[float, float], positive: bool) -> Any:
+    lo, hi = (_si_bound(x, show, unit) for x in rng)
+    # pydantic applies the metadata in order: the text becomes SI, then the inner float
+    # type checks gt=0 (so a negative size reads "must be positive"), then the range.
+    # Bounds converted to SI may be off in the last bit: compare with a relative margin.
+    return Annotated[float, Field(allow_inf_nan=False, **({"gt": 0.0} if positive else {})),
+                     BeforeValidator(partial(_to_si, unit=unit)),
+                     Field(ge=lo - 1e-12 * abs(lo), le=hi + 1e-12 * abs(hi))]
 
 
 def quantity(unit: str, show: str, rng: tuple[float, float], doc: str, source: str, *,
@@ -121,13 +142,7 @@ def quantity(unit: str, show: str, rng: tuple[float, float], doc: str, source: s
     values <= 0 first. An optional field (``default=None``) says in ``unset`` what its
     absence means (the field table's default column).
     """
-    lo, hi = (_si_bound(x, show, unit) for x in rng)
-    # pydantic applies the metadata in order: the text becomes SI, then the inner float
-    # type checks gt=0 (so a negative size reads "must be positive"), then the range.
-    # Bounds converted to SI may be off in the last bit: compare with a relative margin.
-    ann = Annotated[float, Field(allow_inf_nan=False, **({"gt": 0.0} if positive else {})),
-                    BeforeValidator(partial(_to_si, unit=unit)),
-                    Field(ge=lo - 1e-12 * abs(lo), le=hi + 1e-12 * abs(hi))]
+    ann = partial(_quantity_type, unit, show, rng, positive)
     return _field("quantity", doc, source, ann, default, unit=unit, show=show,
                   span=f"[{rng[0]:g}, {rng[1]:g}] {show}", positive=positive,
                   non_negative=rng[0] == 0.0, unset=unset)
@@ -184,12 +199,17 @@ def path(doc: str):
 
 
 def section(cls: type) -> type:
-    """A frozen dataclass whose fields pydantic validates by their metadata's ``type``."""
+    """A frozen dataclass whose fields pydantic validates by their metadata's ``type``
+    (once :func:`resolve_types` has put the types on the fields)."""
     cls = dataclass(frozen=True)(cls)
-    for f in dataclasses.fields(cls):
-        f.type = f.metadata["type"]
     cls.__pydantic_config__ = ConfigDict(extra="forbid")
     return cls
+
+
+def resolve_types(cls: type) -> None:
+    """Give each field of the section ``cls`` its pydantic type (before pydantic reads it)."""
+    for f in dataclasses.fields(cls):
+        f.type = field_type(f.metadata)
 
 
 # --------------------------------------------------------------------------------------
@@ -230,7 +250,7 @@ _ADAPTERS: dict[int, TypeAdapter] = {}
 def _adapter(md: dict[str, Any]) -> TypeAdapter:
     key = id(md["type"])
     if key not in _ADAPTERS:
-        _ADAPTERS[key] = TypeAdapter(md["type"])
+        _ADAPTERS[key] = TypeAdapter(field_type(md))
     return _ADAPTERS[key]
 
 

@@ -2,9 +2,10 @@
 
 Validation runs before any work and collects every problem into one
 :class:`~crankfilm.errors.CaseError`, each line ``section.field = value: why`` with the
-value as the user wrote it: first pydantic's per-field validation (:data:`schema.CASE`,
-its errors put in our words by :func:`crankfilm.config.schema.why`), then the rules that
-tie fields together (:mod:`crankfilm.config.rules`), on the fields that passed.
+value as the user wrote it: first pydantic's per-field validation
+(:func:`~crankfilm.config.schema.case_adapter`, its errors put in our words by
+:func:`crankfilm.config.fields.why`), then the rules that tie fields together
+(:mod:`crankfilm.config.rules`), on the fields that passed.
 """
 
 from __future__ import annotations
@@ -20,7 +21,7 @@ from pydantic import ValidationError
 from crankfilm.config import rules
 from crankfilm.config.fields import si_text, validate_field, why
 from crankfilm.config.render import BASELINE_NAME, baseline_text
-from crankfilm.config.schema import CASE, SECTIONS, Case
+from crankfilm.config.schema import SECTIONS, Case, case_adapter
 from crankfilm.errors import CaseError, InputError
 from crankfilm.textfiles import read_text
 
@@ -185,7 +186,7 @@ def _from_raw(raw: dict, overrides: Iterable[str], name: str, base_dir: Path | N
     context = {"base_dir": base_dir}
     case = None
     try:
-        case = CASE.validate_python(raw, context=context)
+        case = case_adapter().validate_python(raw, context=context)
     except ValidationError as exc:
         problems += _problems(exc, raw)
     bad = {p.field for p in problems}

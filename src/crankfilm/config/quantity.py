@@ -86,8 +86,9 @@ def _parse_units(unit_text: str):
 
 
 def _unit(unit_text: str, text: str, field: str):
-    import pint
+    from crankfilm.units import pint_module
 
+    pint = pint_module()
     for name in _NAMES.findall(unit_text):
         try:
             _parse_units(name)
@@ -126,9 +127,9 @@ def parse_quantity(text: Any, unit: str, field: str) -> float:
         Naming ``field``, if the text breaks the grammar, names an unknown or ambiguous
         unit, has the wrong dimension or is not finite.
     """
-    import pint
+    from crankfilm.units import pint_module, registry
 
-    from crankfilm.units import registry
+    pint = pint_module()
 
     ureg = registry()
     target = _parse_units(unit or "dimensionless")

@@ -16,6 +16,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass
+from functools import cache
 from pathlib import Path
 from typing import Annotated, Any
 
@@ -28,6 +29,7 @@ from crankfilm.config.fields import (
     number,
     path,
     quantity,
+    resolve_types,
     section,
     text,
     whole,
@@ -44,9 +46,9 @@ from crankfilm.constants import (
     STEPS_PER_CYCLE,
 )
 
-__all__ = ["CASE", "FEED_CHOICES", "SECTIONS", "Bearing", "Case", "Crank", "Crankshaft",
+__all__ = ["FEED_CHOICES", "SECTIONS", "Bearing", "Case", "Crank", "Crankshaft",
            "EccentricMass", "Gas", "Numerics", "Oil", "Operating", "Piston", "Rod",
-           "field_check", "field_table", "spec"]
+           "case_adapter", "field_check", "field_table", "spec"]
 
 
 # --------------------------------------------------------------------------------------
@@ -340,8 +342,13 @@ class Case:
     numerics: Numerics = dataclasses.field(default_factory=Numerics)
 
 
-#: The pydantic validator of a whole case in raw form (context: ``base_dir`` of gas.table).
-CASE = TypeAdapter(Case)
+@cache
+def case_adapter() -> TypeAdapter:
+    """The pydantic validator of a whole case in raw form (context: ``base_dir`` of
+    gas.table); built on first use, since building it takes tenths of a second."""
+    for cls in SECTIONS.values():
+        resolve_types(cls)
+    return TypeAdapter(Case)
 
 
 def spec(section_name: str, name: str) -> dict[str, Any]:

@@ -14,13 +14,16 @@ from __future__ import annotations
 import io
 import warnings
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
-import pandas as pd
 from numpy.typing import NDArray
 
 from crankfilm.errors import InputError
 from crankfilm.textfiles import check_readable, read_text
+
+if TYPE_CHECKING:  # pandas is imported where a table is read: it costs ~0.4 s
+    import pandas as pd
 
 __all__ = ["LOAD_COLUMNS", "PRESSURE_COLUMNS", "read_load_table", "read_pressure_table"]
 
@@ -55,6 +58,8 @@ def read_pressure_table(path: str | Path, field_name: str = "gas.table"
     InputError
         If the file is missing, unreadable or its values make no periodic curve.
     """
+    import pandas as pd
+
     path = check_readable(path, field_name, "file")
 
     def bad(why: str) -> InputError:
@@ -91,6 +96,8 @@ def read_pressure_table(path: str | Path, field_name: str = "gas.table"
 
 def _load_cells(path: str | Path) -> pd.DataFrame:
     """The load table's cells as stripped text, the columns of :data:`LOAD_COLUMNS`."""
+    import pandas as pd
+
     p = Path(path)
     text = read_text(p, "LOADS", "file (a CSV with columns " + ", ".join(LOAD_COLUMNS) + ")")
     lines = [ln for ln in text.splitlines() if ln.strip() and not ln.lstrip().startswith("#")]
@@ -129,6 +136,8 @@ def read_load_table(path: str | Path) -> tuple[NDArray, NDArray]:
     InputError
         Naming the file or the column, the offending value and what is allowed.
     """
+    import pandas as pd
+
     name = Path(path).name
     cells = _load_cells(path)
     text = cells.apply(lambda col: col.str.strip())
