@@ -7,6 +7,7 @@ from typing import Annotated
 
 import typer
 
+from crankfilm.cli.compiling import announce_compiling
 from crankfilm.cli.display import print_table, summary_rows
 from crankfilm.cli.options import (
     GRID,
@@ -172,6 +173,7 @@ def _dimensionless_mode(l_over_d, eccentricity, model, cavitation, fd, g, as_jso
     from crankfilm.film.coefficients import dimensionless_coefficients
 
     steady.check_eccentricity(eccentricity)  # (0, EPS_MAX], and finite
+    announce_compiling()
     out = steady.dimensionless(l_over_d, eccentricity, model, cavitation, fd, g)
     out.update(dimensionless_coefficients(l_over_d, eccentricity, model, cavitation, fd, g))
     if as_json:
@@ -193,6 +195,7 @@ def _dimensional_mode(si, model, cavitation, fd, g, speed_range, table, as_json,
     from crankfilm.units import to_cm3_per_h, to_mpa, to_um
 
     jb = JournalBearing(si["radius"], si["length"], si["clearance"], surface)
+    announce_compiling()
     eq = steady.equilibrium(jb, si["speed"], si["viscosity"], si["load"], model, cavitation,
                             fd, g)
     ld = eq.film.loads

@@ -7,6 +7,7 @@ from typing import Annotated
 
 import typer
 
+from crankfilm.cli.compiling import announce_compiling
 from crankfilm.cli.display import print_table, summary_rows
 from crankfilm.cli.options import (
     GRID,
@@ -156,6 +157,7 @@ def _solve(jb, si, table, model, cavitation, feed, g, steps, mass, tol, max_cycl
     from crankfilm.film.bearing import solve_bearing
     from crankfilm.film.journal import JournalState
 
+    announce_compiling()
     try:
         res = solve_orbit(jb, si["speed"], si["viscosity"], table, model, cavitation, feed, g,
                           steps=steps, mass=mass, tol=tol, max_cycles=max_cycles,

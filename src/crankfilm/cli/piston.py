@@ -10,6 +10,7 @@ from typing import Annotated
 
 import typer
 
+from crankfilm.cli.compiling import announce_compiling
 from crankfilm.cli.display import cycle_progress, print_table, summary_rows
 from crankfilm.cli.options import CaseArg, JsonOpt, SetOpt, load_cli_case
 
@@ -50,6 +51,7 @@ def piston(
     if out is not None:
         prepare_out_dir(out)
     n = c.numerics
+    announce_compiling()
     t0 = time.perf_counter()
     with cycle_progress("piston", n.max_cycles, n.orbit_tolerance,
                         enabled=not as_json and sys.stderr.isatty()) as on_cycle, explained(c):

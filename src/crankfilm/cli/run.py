@@ -9,6 +9,7 @@ from typing import Annotated
 
 import typer
 
+from crankfilm.cli.compiling import announce_compiling
 from crankfilm.cli.display import cycle_progress, print_table
 from crankfilm.cli.options import BearingModel, CaseArg, SetOpt, load_cli_case
 
@@ -37,6 +38,7 @@ def run(
     prepare_out_dir(out)  # before the run, not after it
     n = c.numerics
     model = bearing_model.value if bearing_model is not None else n.bearing_model
+    announce_compiling()
     with cycle_progress(f"{c.name} ({model})", n.max_cycles, n.orbit_tolerance,
                         enabled=sys.stderr.isatty()) as on_cycle, explained(c):
         sim = simulate(c, model, progress=on_cycle)
