@@ -52,3 +52,11 @@ def test_loading_a_case_needs_pint_and_pydantic_only_and_leaves_dask_importable(
     assert loaded_after(code) == {"pint", "pydantic"}
     # pint is imported with dask hidden (crankfilm.units.pint_module); dask imports after.
     assert "dask" in loaded_after(code + "\nimport dask.base")
+
+
+@pytest.mark.slow
+def test_a_piston_run_without_files_loads_neither_xarray_nor_pandas():
+    # xarray (with pandas) is imported where a dataset is made or a file written.
+    code = ("from crankfilm.runs import run_piston, simulate\n"
+            "from crankfilm.results import diagnose, netcdf, summaries")
+    assert not loaded_after(code) & {"xarray", "pandas", "matplotlib", "dask"}

@@ -13,9 +13,9 @@ from __future__ import annotations
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
-import xarray as xr
 
 from crankfilm import adapters
 from crankfilm.constants import BEARING_MODELS
@@ -25,6 +25,9 @@ from crankfilm.dynamics.piston_orbit import periodic_piston, piston_run
 from crankfilm.errors import InputError
 from crankfilm.results.datasets import run_dataset
 from crankfilm.results.summaries import BEARINGS, run_summary
+
+if TYPE_CHECKING:  # xarray is imported where the dataset is made (results.datasets)
+    import xarray as xr
 
 __all__ = ["BEARINGS", "Simulation", "run_case", "run_piston", "simulate"]
 

@@ -43,7 +43,6 @@ def piston(
     """
     from crankfilm.results.diagnose import check_summary, explained
     from crankfilm.results.files import prepare_out_dir, write_atomic
-    from crankfilm.results.netcdf import save_dataset
     from crankfilm.results.summaries import piston_cli_summary
     from crankfilm.runs import run_piston
 
@@ -61,6 +60,7 @@ def piston(
     check_summary(summary)
     if out is not None:
         from crankfilm.results.datasets import piston_dataset
+        from crankfilm.results.netcdf import save_dataset
         from crankfilm.results.plots import piston_orbits
 
         ds = piston_dataset(run, c)

@@ -28,11 +28,12 @@ import dataclasses
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import xarray as xr
 
 from crankfilm.units import to_cm3_per_h
 
-if TYPE_CHECKING:
+if TYPE_CHECKING:  # xarray (and pandas under it) is imported where a dataset is made
+    import xarray as xr
+
     from crankfilm.config import Case
     from crankfilm.dynamics.piston import PistonRun
     from crankfilm.dynamics.shaft_orbit import CrankshaftRun
@@ -166,6 +167,8 @@ def piston_dataset(run: PistonRun, case: Case) -> xr.Dataset:
         "leakage_sign": "positive from the cylinder towards the crankcase (minus the flow "
                         "into the cylinder)",
     }
+    import xarray as xr
+
     data, coords = piston_variables(run), _coords(run, shaft=False)
     _add_piston_theta(run, data, coords)
     ds = xr.Dataset(data, coords=coords, attrs={**attrs, "cavitation": run.params.cavitation})
@@ -277,6 +280,8 @@ def run_dataset(case: Case, model: str, piston: PistonRun, shaft: CrankshaftRun,
                 summary: dict) -> xr.Dataset:
     """``result.nc``: every state, load, pressure, power and flow of the coupled run over
     the converged cycle, with the orbits' stability and the summary as attributes."""
+    import xarray as xr
+
     data = {**piston_variables(piston), **bearing_variables(shaft),
             **stability_variables("shaft", shaft.multipliers, shaft.monodromy)}
     coords = _coords(piston, shaft=True)

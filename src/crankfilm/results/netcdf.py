@@ -9,10 +9,12 @@ from __future__ import annotations
 import os
 import threading
 from pathlib import Path
-
-import xarray as xr
+from typing import TYPE_CHECKING
 
 from crankfilm.results.files import write_atomic
+
+if TYPE_CHECKING:  # xarray (and pandas under it) is imported where a file is read
+    import xarray as xr
 
 __all__ = ["ENGINE", "NETCDF_LOCK", "open_dataset", "save_dataset"]
 
@@ -42,5 +44,7 @@ def save_dataset(ds: xr.Dataset, path: str | os.PathLike) -> Path:
 
 def open_dataset(path: str | os.PathLike) -> xr.Dataset:
     """The dataset at ``path``, loaded into memory (the file is closed on return)."""
+    import xarray as xr
+
     with NETCDF_LOCK:
         return xr.load_dataset(path, engine=ENGINE)
