@@ -67,7 +67,9 @@ def pint_module() -> ModuleType:
     first import of pint would be refused. Where dask or pint is loaded already, this is a
     plain import.
     """
-    if "pint" in sys.modules or "dask" in sys.modules:
+    if (pint := sys.modules.get("pint")) is not None:
+        return pint
+    if "dask" in sys.modules:
         return importlib.import_module("pint")
     sys.modules["dask"] = None  # type: ignore[assignment]
     try:

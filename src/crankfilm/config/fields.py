@@ -105,8 +105,9 @@ def _file_path(value: Any, info: ValidationInfo) -> Path | None:
 
 
 def _field(kind: str, doc: str, source: str, ann: Any, default: Any = _MISSING, **md: Any):
-    # "type" is built on first use (field_type): a quantity's SI bounds need pint, which
-    # costs tenths of a second, and most imports of the schema validate nothing.
+    # ``ann``: the pydantic type, or a partial that builds it. "type" is built on first use
+    # (field_type): a quantity's SI bounds need pint, which costs tenths of a second, and
+    # most imports of the schema validate nothing.
     md = {"kind": kind, "unit": "", "show": "", "span": "", "doc": doc, "source": source,
           "type": cache(ann if isinstance(ann, partial) else lambda: ann),
           **md}

@@ -85,6 +85,14 @@ def _parse_units(unit_text: str):
     return registry().parse_units(unit_text)
 
 
+@lru_cache(maxsize=64)
+def _need(unit: str) -> str:
+    """What a value for the target ``unit`` needs, for the messages ("" for a pure number);
+    cached: formatting a pint unit costs more than converting a value."""
+    target = _parse_units(unit)
+    return f"needs a unit convertible to {target:~P}" if not target.dimensionless else ""
+
+
 def _unit(unit_text: str, text: str, field: str):
     from crankfilm.units import pint_module
 
@@ -134,7 +142,7 @@ def parse_quantity(text: Any, unit: str, field: str) -> float:
     ureg = registry()
     target = _parse_units(unit or "dimensionless")
     angular = "rad" in unit
-    need = f"needs a unit convertible to {target:~P}" if not target.dimensionless else ""
+    need = _need(unit or "dimensionless")
     if isinstance(text, bool) or not isinstance(text, str | int | float):
         raise InputError(field, _shown(str(text)), "needs a number or a quantity with unit "
                          '(text such as "11 um")')
