@@ -10,6 +10,7 @@ from typing import Annotated
 
 import typer
 
+from crankfilm.cli.compiling import announce_compiling
 from crankfilm.cli.display import cycle_progress, print_table, summary_rows
 from crankfilm.cli.options import CaseArg, JsonOpt, SetOpt, load_cli_case
 
@@ -42,7 +43,6 @@ def piston(
     """
     from crankfilm.results.diagnose import check_summary, explained
     from crankfilm.results.files import prepare_out_dir, write_atomic
-    from crankfilm.results.netcdf import save_dataset
     from crankfilm.results.summaries import piston_cli_summary
     from crankfilm.runs import run_piston
 
@@ -50,6 +50,7 @@ def piston(
     if out is not None:
         prepare_out_dir(out)
     n = c.numerics
+    announce_compiling()
     t0 = time.perf_counter()
     with cycle_progress("piston", n.max_cycles, n.orbit_tolerance,
                         enabled=not as_json and sys.stderr.isatty()) as on_cycle, explained(c):
@@ -59,6 +60,7 @@ def piston(
     check_summary(summary)
     if out is not None:
         from crankfilm.results.datasets import piston_dataset
+        from crankfilm.results.netcdf import save_dataset
         from crankfilm.results.plots import piston_orbits
 
         ds = piston_dataset(run, c)
