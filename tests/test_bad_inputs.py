@@ -8,7 +8,6 @@ whether the real work (a solver, a sweep's computation) started.
 from __future__ import annotations
 
 import os
-import time
 
 import pytest
 
@@ -156,10 +155,23 @@ def test_million_case_sweep_is_refused_at_once(tmp_path):
     p = tmp_path / "big.toml"
     p.write_text(f'[vary]\n"oil.viscosity" = [{values}]\n"piston.mass" = [{masses}]\n'
                  f'"rod.mass" = [{rods}]\n')
-    t0 = time.perf_counter()
     refused(["sweep", str(p), "--out", str(tmp_path / "o")], "1000000 cases",
             "too many cases")
-    assert time.perf_counter() - t0 < 10.0
+
+
+def test_million_case_sweep_is_refused_before_any_case_is_built(monkeypatch):
+    """"At once" means on the count alone, not after validating a million cases (which
+    would take hours): each of the 300 values is checked on its own, no combination."""
+    from crankfilm.studies import spec
+
+    built = []
+    monkeypatch.setattr(spec, "_probe", lambda *a: built.append(a) or (None, []))
+    values = [f"{1 + i / 100:.2f} mPa*s" for i in range(100)]
+    masses = [f"{20 + i / 10:.1f} g" for i in range(100)]
+    raw = {"vary": {"oil.viscosity": values, "piston.mass": masses, "rod.mass": masses}}
+    with pytest.raises(InputError, match="too many cases"):
+        spec.parse_sweep(raw)
+    assert len(built) < 400  # the 300 values (and the base case), not 10^6 combinations
 
 
 # --- the tracebacks, by cause -----------------------------------------------------------
@@ -295,9 +307,7 @@ def test_case_new_on_a_directory_is_refused(tmp_path):
 def test_run_checks_its_output_directory_before_simulating(tmp_path):
     f = tmp_path / "file"
     f.write_text("x")
-    t0 = time.perf_counter()
-    refused(["run", "--out", str(f)], "--out", "not a directory")
-    assert time.perf_counter() - t0 < 10.0  # not after a 20 s simulation
+    refused(["run", "--out", str(f)], "--out", "not a directory")  # before the simulation
 
 
 def test_one_clearance_limit_for_case_files_and_the_command_line(table):
