@@ -26,6 +26,7 @@ import numpy as np
 
 from crankfilm.constants import CAVITATION_MODELS, COLLAPSE_FRACTION, MIN_FILM_PARAMETER
 from crankfilm.errors import InputError, SolverError
+from crankfilm.film import _skirt_kernels as _k
 from crankfilm.film import jfo, reynolds, skirt_jfo, skirt_rough
 from crankfilm.film.jfo import JFOTerms
 from crankfilm.film.journal import Grid
@@ -36,7 +37,7 @@ from crankfilm.film.skirt_geometry import (
     _field_integrals,
     _Geometry,
     _geometry,
-    _weights,
+    cosines,
     eccentricity_at,  # noqa: F401 (re-exported: crankfilm.dynamics.piston)
     shear_through_gap,
 )
@@ -234,12 +235,12 @@ def skirt_film(par: PistonParams, q: np.ndarray, v: np.ndarray, v_p: float, l_p:
     R, L, C, mu = par.radius, par.skirt_length, par.clearance, par.viscosity
     geo = _geometry(par, q, l_p)
     h_min = float(geo.h.min())
-    if is_rough(par.surface):
+    rough = is_rough(par.surface)
+    if rough:
         if h_min <= MIN_FILM_PARAMETER * par.surface.sigma:
             raise Penetration(f"{where}: skirt pressed through the bore, h_min/sigma = "
                               f"{h_min / par.surface.sigma:.3f} (limit "
                               f"{MIN_FILM_PARAMETER:g})")
-        geo = skirt_rough.rough_geometry(par.surface, geo)
     elif h_min <= par.collapse_fraction * C:
         i, j = np.unravel_index(np.argmin(geo.h), geo.h.shape)
         raise SolverError(
@@ -247,8 +248,8 @@ def skirt_film(par: PistonParams, q: np.ndarray, v: np.ndarray, v_p: float, l_p:
             f"{geo.x[j] * 1e3:.2f} mm below the top, theta = {np.degrees(g.theta[i]):.0f} deg "
             f"from +Y (limit {par.collapse_fraction:g} C_p)")
     n_t = g.n_theta
-    if geo.rough is None:
-        cos_n = np.cos(g.theta)[:, None]
+    if not rough:
+        cos_n = cosines(g)[:, None]
         gt = geo.h_tf**3 / (R * g.dtheta) ** 2
         ga = geo.h_af**3 / geo.dx**2
         # Field k + 1 is the source per unit ė_k: 12 μ ∂h/∂ė_k.
@@ -259,8 +260,7 @@ def skirt_film(par: PistonParams, q: np.ndarray, v: np.ndarray, v_p: float, l_p:
         if geo.slope is not None:  # the profile's own wedge, 6 μ V_p ∂δ/∂x′
             f[0] += 6.0 * mu * v_p * geo.slope[None, :]
     else:
-        gt, ga = skirt_rough.conductances(geo, R * g.dtheta)[:2]
-        f = skirt_rough.reynolds_sources(geo, mu, v, v_p)
+        geo, gt, ga, f = skirt_rough.rough_film(par.surface, geo, R * g.dtheta, mu, v, v_p)
     prob = FilmProblem(gt=gt, ga=ga, f=f, p_lo=np.full(n_t, p_top), p_hi=np.zeros(n_t),
                        held=np.zeros((n_t, g.n_axial - 1), dtype=bool))
     if par.cavitation == "jfo":
@@ -269,13 +269,9 @@ def skirt_film(par: PistonParams, q: np.ndarray, v: np.ndarray, v_p: float, l_p:
     else:
         sol, terms, swept = reynolds.solve(prob, par.cavitation, warm=warm, where=where), None, 0.
     fields = np.concatenate([sol.p[None], sol.dp])
-    film = _skirt_loads(par, sol, geo, fields, v_p, h_min, terms)
-    contact = None
-    if geo.rough is not None:
-        contact = skirt_rough.contact_loads(par, geo, v_p)
-        film = dataclasses.replace(film, friction=film.friction + contact.friction)
-    return dataclasses.replace(film, problem=prob, geometry=geo, terms=terms, swept=swept,
-                               contact=contact, velocity=v)
+    contact = None if geo.rough is None else skirt_rough.contact_loads(par, geo, v_p)
+    return _skirt_loads(par, sol, geo, fields, v_p, h_min, terms, problem=prob, swept=swept,
+                        contact=contact, velocity=v)
 
 
 class Penetration(SolverError):
@@ -316,7 +312,7 @@ def with_stiffness(par: PistonParams, film: PistonFilm, v_p: float,
             df = skirt_rough.reynolds_source_derivative(geo, mu, film.velocity, v_p)
         else:
             # Couette source 6 μ V_p ∂h/∂x′ = -6 μ V_p (e_b - e_t)/L cos θ.
-            cos_n = np.cos(g.theta)[:, None]
+            cos_n = cosines(g)[:, None]
             df = np.broadcast_to(np.stack([6.0 * mu * v_p / L * cos_n,
                                            -6.0 * mu * v_p / L * cos_n]),
                                  (2, g.n_theta, g.n_axial + 1))
@@ -341,40 +337,51 @@ def with_stiffness(par: PistonParams, film: PistonFilm, v_p: float,
     return dataclasses.replace(film, stiffness=stiffness, friction_q=friction_q, **extra)
 
 
+_NO_EDGES = np.zeros((0, 2))
+
+
 def _skirt_loads(par: PistonParams, sol: FilmSolution, geo: _Geometry, fields: np.ndarray,
-                 v_p: float, h_min: float, terms: JFOTerms | None = None) -> PistonFilm:
+                 v_p: float, h_min: float, terms: JFOTerms | None = None, *,
+                 contact: ContactLoads | None = None, **extra) -> PistonFilm:
     """Loads of field 0 and their velocity derivatives from the unit fields.
 
     Under jfo the Couette shear acts on the oil present, θ μ V_p / h, and the edge flows
-    are the discrete balance's through the first and last rings of faces.
+    are the discrete balance's through the first and last rings of faces. ``contact``'s
+    friction is added to the film's; ``extra`` goes to the :class:`PistonFilm` as is.
+    Compiled integrals (:func:`crankfilm.film._skirt_kernels.film_loads`; the numpy twin
+    :func:`crankfilm.film._skirt_twin.skirt_loads_reference`).
     """
     R, mu = par.radius, par.viscosity
     dth = par.grid.dtheta
-    cos_n = np.cos(par.grid.theta)
-    h, x = geo.h, geo.x
-    w = _weights(geo)
-    force, moment, fr_p = _field_integrals(par, geo, fields)
-    rg = geo.rough
+    h, rg = geo.h, geo.rough
     couette = mu * v_p / h if rg is None else mu * v_p * rg.shear
     if terms is None:
         if rg is None:
-            flux = v_p * h / 2.0 - h**3 / (12.0 * mu) * np.gradient(sol.p, geo.dx, axis=1)
-            q_edges = R * dth * flux.sum(axis=0)
+            gap = h[:, [0, -1]]
+            cond = gap**3
         else:
-            q_edges = skirt_rough.edge_flows(geo, sol.p, mu, v_p, R * dth)
+            gap, cond = rg.edge_gap, rg.edge_phi * rg.gap_n[:, [0, -1]] ** 3
         share = sol.cavitated.sum() / (sol.cavitated.shape[0] * par.grid.n_axial)
     else:
         couette = couette * sol.theta
+        gap = cond = _NO_EDGES
+        share = skirt_jfo.cavitated_share(sol, par.grid.n_axial)
+    ints, out = _k.film_loads(np.ascontiguousarray(fields), np.ascontiguousarray(geo.lever),
+                              couette, h, geo.x, float(geo.dx), float(par.com), float(R),
+                              float(dth), cosines(par.grid), gap, cond, float(mu),
+                              float(v_p))
+    q_top, q_bottom = out[2], out[3]
+    if terms is not None:
         q_edges = skirt_jfo.face_flows(mu, sol, terms, geo.h_af, geo.dx, v_p, R * dth,
                                        geo.rough)
-        share = skirt_jfo.cavitated_share(sol, par.grid.n_axial)
-    friction = float(-R * dth * (couette @ w).sum() + fr_p[0])
-    moment[0] += float(-R**2 * dth * ((couette @ w) @ cos_n))
-    j = int(np.argmin(h.min(axis=0)))
+        q_top, q_bottom = q_edges[0], q_edges[-1]
+    friction = float(out[0] + ints[2, 0])
+    if contact is not None:
+        friction = friction + contact.friction
     return PistonFilm(
-        solution=sol, force=float(force[0]), moment=float(moment[0]),
-        jacobian=np.array([force[1:3], moment[1:3]]), friction=friction,
-        friction_v=fr_p[1:3], q_top=float(q_edges[0]), q_bottom=float(q_edges[-1]),
-        min_film=h_min, min_film_at=float(x[j]), max_pressure=float(sol.p.max()),
-        cavitated_share=float(share),
+        solution=sol, force=float(ints[0, 0]), moment=float(ints[1, 0] + out[1]),
+        jacobian=ints[:2, 1:3].copy(), friction=friction,
+        friction_v=ints[2, 1:3].copy(), q_top=float(q_top), q_bottom=float(q_bottom),
+        min_film=h_min, min_film_at=float(geo.x[int(out[5])]), max_pressure=float(out[4]),
+        cavitated_share=float(share), geometry=geo, terms=terms, contact=contact, **extra,
     )

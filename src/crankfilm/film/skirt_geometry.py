@@ -14,6 +14,7 @@ from functools import lru_cache
 
 import numpy as np
 
+from crankfilm.film import _skirt_kernels as _k
 from crankfilm.film.journal import Grid
 from crankfilm.film.rough.profile import SkirtProfile
 
@@ -100,13 +101,30 @@ def _weights(geo: _Geometry) -> np.ndarray:
     return w
 
 
+@lru_cache(maxsize=64)
+def cosines(grid: Grid) -> np.ndarray:
+    """cos θ of the circumferential nodes [-] (read-only; once per grid)."""
+    out = np.cos(grid.theta)
+    out.flags.writeable = False
+    return out
+
+
 def _field_integrals(par, geo: _Geometry, fields: np.ndarray):
     """Lateral force, moment (pressure + its shear) and axial shear force of pressure fields.
 
     Linear in the fields, so the same integrals give the loads of the actual pressure and
     their derivatives from the unit and position fields. Returns arrays over the fields
-    [N, N m, N].
+    [N, N m, N] (compiled: :func:`crankfilm.film._skirt_kernels.field_integrals`; the
+    numpy twin :func:`field_integrals_reference`).
     """
+    out = _k.field_integrals(np.ascontiguousarray(fields), np.ascontiguousarray(geo.lever),
+                             geo.x, float(geo.dx), float(par.com), float(par.radius),
+                             float(par.grid.dtheta), cosines(par.grid))
+    return out[0], out[1], out[2]
+
+
+def field_integrals_reference(par, geo: _Geometry, fields: np.ndarray):
+    """Numpy twin of :func:`_field_integrals`."""
     R, a_g = par.radius, par.com
     dth = par.grid.dtheta
     cos_n = np.cos(par.grid.theta)
@@ -122,6 +140,25 @@ def _field_integrals(par, geo: _Geometry, fields: np.ndarray):
 
 def shear_through_gap(par, geo: _Geometry, p: np.ndarray, theta, v_p: float) -> np.ndarray:
     """Friction and its moment through h itself, per unit (e_t, e_b), shape (2, 2).
+
+    Rows (F_f,X, M_f) [N/m, N]: the Couette shear μ V_p θ/h (rough: times φ_f + φ_fs)
+    and the Poiseuille lever h/2 (rough: φ_fp h/2) change with the gap at fixed p.
+    ``theta``: the film fraction (n_t, n_x + 1) or 1 [-]. Compiled
+    (:func:`crankfilm.film._skirt_kernels.gap_shear`; the numpy twin
+    :func:`shear_through_gap_reference`).
+    """
+    theta = np.broadcast_to(np.asarray(theta, dtype=float), geo.h.shape)
+    rg = geo.rough
+    dshear, dlever = (geo.h, geo.h) if rg is None else (rg.dshear, rg.dlever)
+    return _k.gap_shear(np.ascontiguousarray(p), np.ascontiguousarray(theta), geo.h, dshear,
+                        dlever, rg is not None, geo.shape_n, float(geo.dx), float(par.radius),
+                        float(par.grid.dtheta), cosines(par.grid), float(par.viscosity),
+                        float(v_p))
+
+
+def shear_through_gap_reference(par, geo: _Geometry, p: np.ndarray, theta, v_p: float
+                                ) -> np.ndarray:
+    """Numpy twin of :func:`shear_through_gap`.
 
     Rows (F_f,X, M_f) [N/m, N]: the Couette shear μ V_p θ/h (rough: times φ_f + φ_fs)
     and the Poiseuille lever h/2 (rough: φ_fp h/2) change with the gap at fixed p.

@@ -13,29 +13,25 @@ with the same resultants as the film pressure, and a boundary shear
 ``μ_b p_c tanh(V_p/u_s)`` along +x′ like the Couette shear. Both depend on the position
 only, through h: their derivatives are local, ``∂p_c/∂h ∂h/∂q``.
 
-Every coefficient is evaluated once per geometry (:func:`rough_geometry`) with its
-derivative with respect to h; the Greenwood–Tripp integrals only where H < 12.
+Every coefficient is evaluated once per geometry, with its derivative with respect to h,
+in one compiled pass that also gives the Reynolds problem (:func:`rough_film`; the
+Greenwood–Tripp integrals only where H < 12); the numpy twins are in
+:mod:`crankfilm.film._skirt_twin`.
 """
 
 from __future__ import annotations
 
-import dataclasses
 from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
 
-from crankfilm.film.rough.asperity import asperity_fields
-from crankfilm.film.rough.flow_factors import (
-    SHEAR_MIN,
-    along_flow_factor,
-    mean_gap,
-    pressure_flow_factors,
-    shear_flow_factor,
-    shear_stress_factors,
-)
+from crankfilm.film import _skirt_kernels as _k
+from crankfilm.film.rough import _asperity_kernels as _ak
+from crankfilm.film.rough import _factor_kernels as _fk
+from crankfilm.film.rough.flow_factors import shear_stress_factors
 from crankfilm.film.rough.surface import Roughness
-from crankfilm.film.skirt_geometry import _Geometry, _weights
+from crankfilm.film.skirt_geometry import _Geometry, cosines
 
 
 @dataclass(frozen=True)
@@ -63,6 +59,9 @@ class RoughGeometry:
         ∂(φ_fp h)/∂h at the nodes [-] (the lever itself is the geometry's ``lever``).
     p_c, dp_c : ndarray
         Asperity pressure [Pa] and ∂p_c/∂h [Pa/m] at the nodes.
+    edge_phi, edge_gap : ndarray, shape (n_t, 2) or None
+        φ_x and the Couette gap h_T + σ φ_s at the top and bottom edge nodes [-, m] (for
+        the edge flows; None from the numpy twin).
     """
 
     surface: Roughness
@@ -84,44 +83,48 @@ class RoughGeometry:
     dlever: np.ndarray
     p_c: np.ndarray
     dp_c: np.ndarray
+    edge_phi: np.ndarray | None = None
+    edge_gap: np.ndarray | None = None
 
 
-def rough_geometry(surface: Roughness, geo: _Geometry) -> _Geometry:
-    """``geo`` with its rough-film coefficients and the rough Poiseuille lever φ_fp h."""
-    s, gamma, vr = surface.sigma, surface.pattern_ratio, surface.variance_ratio
-    H_n, H_a = geo.h / s, geo.h_af / s
-    phi_t, dphi_t = along_flow_factor(geo.h_tf / s, 1.0 / gamma)  # φ_y(γ) = φ_x(1/γ)
-    phi_a, dphi_a = along_flow_factor(H_a, gamma)
-    ga, dga, _ = mean_gap(H_a)
-    gap_a, dgap_a = s * ga, dga
-    if vr != 0.0:  # the shear flow V_p σ φ_s/2 rides with the Couette flux
-        fs, dfs = shear_flow_factor(H_a, gamma)
-        gap_a, dgap_a = gap_a + s * vr * fs, dgap_a + vr * dfs
-    cond_t, dcond_t = _conductance_factor(phi_t, dphi_t, geo.h_tf / s, s)
-    cond_a, dcond_a = _conductance_factor(phi_a, dphi_a, H_a, s)
-    gn, dgn, d2gn = mean_gap(H_n)
-    # The Couette shear (φ_f + φ_fs)/h stays finite as h -> 0 (φ_f ~ 1.7 H): below
-    # H = SHEAR_MIN it keeps its value there, where the nominal gap closes.
-    Hs = np.maximum(H_n, SHEAR_MIN)
-    c, dc, fp, dfp = shear_factors(Hs, gamma, vr)
-    live = H_n > SHEAR_MIN
-    p_c, dp_c = asperity_fields(geo.h, surface)
+@lru_cache(maxsize=16)
+def _constants(surface: Roughness) -> tuple:
+    """What the rough-film kernel needs of the surface, once per surface: the table rows
+    around its γ (and 1/γ for φ_y) with their weights in ln γ, the shear-stress table."""
+    g, vr = float(surface.pattern_ratio), float(surface.variance_ratio)
+    out = (_fk.pressure_rows(g), _fk.pressure_rows(1.0 / g), _fk.shear_flow_rows(g), vr,
+           _fk.shear_pressure_rows(g), _shear_table(g, vr), float(_TABLE_H[1]), _fk.SERIES,
+           float(surface.contact_scale), _ak.GL_X, _ak.GL_W, float(_ak.SPAN),
+           float(_ak.H_ZERO))
+    for a in out:
+        if isinstance(a, np.ndarray):
+            a.flags.writeable = False
+    return out
+
+
+def rough_film(surface: Roughness, geo: _Geometry, width: float, mu: float, v: np.ndarray,
+               v_p: float) -> tuple[_Geometry, np.ndarray, np.ndarray, np.ndarray]:
+    """``geo`` with its rough-film coefficients and lever φ_fp h, and the rough Reynolds
+    problem's conductances gt, ga and source fields (3, n_t, n_x + 1) (``width`` = R Δθ
+    [m], ``mu`` [Pa s], ``v`` (ė_t, ė_b) [m/s], ``v_p`` [m/s]).
+
+    One compiled pass (:func:`crankfilm.film._skirt_kernels.rough_film`); the numpy twin
+    is :func:`crankfilm.film._skirt_twin.rough_film_reference`.
+    """
+    N, T, A, E = _k.rough_film(geo.h, geo.h_tf, geo.h_af, geo.shape_n, float(surface.sigma),
+                               *_constants(surface), float(width), float(geo.dx), float(mu),
+                               float(v[0]), float(v[1]), float(v_p))
     rg = RoughGeometry(
-        surface=surface, phi_t=phi_t, dphi_t=dphi_t / s, phi_a=phi_a, dphi_a=dphi_a / s,
-        cond_t=cond_t, dcond_t=dcond_t, cond_a=cond_a, dcond_a=dcond_a,
-        gap_a=gap_a, dgap_a=dgap_a, gap_n=s * gn, dgap_n=dgn, d2gap_n=d2gn / s,
-        shear=c / (s * Hs), dshear=np.where(live, (dc / Hs - c / Hs**2) / s**2, 0.0),
-        dlever=np.where(live, dfp, 0.0) * gn + fp * dgn, p_c=p_c, dp_c=dp_c)
-    # The Poiseuille lever φ_fp h on the mean gap too (positive where h closes).
-    return dataclasses.replace(geo, lever=fp * s * gn, rough=rg)
-
-
-def _conductance_factor(phi, dphi_dH, H, sigma):
-    """φ h_T³ [m³] and its h-derivative [m²] from φ(H), dφ/dH and H at faces."""
-    g, dg, _ = mean_gap(H)
-    hT = sigma * g
-    return phi * hT**3, dphi_dH / sigma * hT**3 + 3.0 * phi * hT**2 * dg
-
+        surface=surface, phi_t=T[_k.T_PHI], dphi_t=T[_k.T_DPHI], phi_a=A[_k.A_PHI],
+        dphi_a=A[_k.A_DPHI], cond_t=T[_k.T_COND], dcond_t=T[_k.T_DCOND],
+        cond_a=A[_k.A_COND], dcond_a=A[_k.A_DCOND], gap_a=A[_k.A_GAP], dgap_a=A[_k.A_DGAP],
+        gap_n=N[_k.N_GAP], dgap_n=N[_k.N_DGAP], d2gap_n=N[_k.N_D2GAP], shear=N[_k.N_SHEAR],
+        dshear=N[_k.N_DSHEAR], dlever=N[_k.N_DLEVER], p_c=N[_k.N_PC], dp_c=N[_k.N_DPC],
+        edge_phi=E[0], edge_gap=E[1])
+    out = _Geometry(x=geo.x, dx=geo.dx, h=geo.h, h_tf=geo.h_tf, h_af=geo.h_af,
+                    shape_n=geo.shape_n, shape_tf=geo.shape_tf, shape_af=geo.shape_af,
+                    slope=geo.slope, lever=N[_k.N_LEVER], rough=rg)
+    return out, T[_k.T_G], A[_k.A_G], N[_k.N_F:_k.N_F + 3]
 
 #: Knots of the shear-stress factor tables (:func:`shear_factors`) [-].
 _TABLE_H = np.linspace(0.0, 40.0, 8001)
@@ -193,16 +196,6 @@ def _node_difference(face: np.ndarray, dx: float) -> np.ndarray:
     return out
 
 
-def reynolds_sources(geo: _Geometry, mu: float, v: np.ndarray, v_p: float) -> np.ndarray:
-    """Source fields (3, n_t, n_x + 1) of the rough Reynolds film: field 0 the actual
-    state (Couette on h_T + σφ_s, conservative; squeeze on h_T), 1, 2 per unit ė_k."""
-    rg = geo.rough
-    f = np.empty((3,) + geo.h.shape)
-    f[1:] = 12.0 * mu * rg.dgap_n * geo.shape_n
-    f[0] = 6.0 * mu * v_p * _node_difference(rg.gap_a, geo.dx) + v[0] * f[1] + v[1] * f[2]
-    return f
-
-
 def reynolds_source_derivative(geo: _Geometry, mu: float, v: np.ndarray,
                                v_p: float) -> np.ndarray:
     """∂f_0/∂(e_t, e_b) of :func:`reynolds_sources`, shape (2, n_t, n_x + 1)."""
@@ -210,21 +203,6 @@ def reynolds_source_derivative(geo: _Geometry, mu: float, v: np.ndarray,
     couette = 6.0 * mu * v_p * _node_difference(rg.dgap_a * geo.shape_af, geo.dx)
     rate = v[0] * geo.shape_n[0] + v[1] * geo.shape_n[1]
     return couette + (12.0 * mu * rg.d2gap_n * rate) * geo.shape_n
-
-
-def edge_flows(geo: _Geometry, p: np.ndarray, mu: float, v_p: float, width: float):
-    """Flows along +x′ through the top and bottom edge nodes (rough Reynolds film) [m³/s]:
-    the Couette flow on h_T + σφ_s, the pressure flow φ h_T³ as in the conductances."""
-    rg, s = geo.rough, geo.rough.surface
-    cols = [0, -1]
-    H = geo.h[:, cols] / s.sigma
-    phi = pressure_flow_factors(H, s.pattern_ratio)[0]
-    h_t = rg.gap_n[:, cols]
-    gap = h_t
-    if s.variance_ratio != 0.0:
-        gap = gap + s.sigma * s.variance_ratio * shear_flow_factor(H, s.pattern_ratio)[0]
-    dpdx = np.gradient(p, geo.dx, axis=1)[:, cols]
-    return width * (v_p * gap / 2.0 - phi * h_t**3 / (12.0 * mu) * dpdx).sum(axis=0)
 
 
 @dataclass(frozen=True)
@@ -256,20 +234,17 @@ class ContactLoads:
 
 
 def contact_loads(par, geo: _Geometry, v_p: float) -> ContactLoads:
-    """Asperity force, moment and boundary friction of ``geo`` (``par``: PistonParams)."""
+    """Asperity force, moment and boundary friction of ``geo`` (``par``: PistonParams).
+
+    Compiled (:func:`crankfilm.film._skirt_kernels.contact_sums`); the numpy twin is
+    :func:`crankfilm.film._skirt_twin.contact_loads_reference`.
+    """
     rg, s = geo.rough, geo.rough.surface
-    R, a_g, dth = par.radius, par.com, par.grid.dtheta
-    cos_n = np.cos(par.grid.theta)
-    w = _weights(geo)
-    wm = w * (geo.x - a_g)
     slide = s.boundary_friction * np.tanh(v_p / s.slip_speed)  # τ_b = slide p_c along +x′
-    fields = np.concatenate([rg.p_c[None], rg.dp_c[None] * geo.shape_n])  # p_c, ∂p_c/∂q
-    lateral = -R * dth * ((fields @ w) @ cos_n)
-    tilt = -R * dth * ((fields @ wm) @ cos_n)
-    friction = -R * dth * slide * (fields @ w).sum(axis=1)
-    tilt = tilt - R**2 * dth * slide * ((fields @ w) @ cos_n)  # lever R cos θ, like M_f
-    return ContactLoads(force=float(lateral[0]), moment=float(tilt[0]),
-                        friction=float(friction[0]),
-                        stiffness=np.array([lateral[1:], tilt[1:]]),
-                        friction_q=friction[1:],
+    out = _k.contact_sums(rg.p_c, rg.dp_c, geo.shape_n, geo.x, float(geo.dx),
+                          float(par.com), float(par.radius), float(par.grid.dtheta),
+                          cosines(par.grid), float(slide))
+    return ContactLoads(force=float(out[0, 0]), moment=float(out[1, 0]),
+                        friction=float(out[2, 0]), stiffness=out[:2, 1:].copy(),
+                        friction_q=out[2, 1:].copy(),
                         min_parameter=float(geo.h.min() / s.sigma))

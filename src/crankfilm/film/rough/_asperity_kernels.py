@@ -18,34 +18,38 @@ SPAN = 100.0
 
 
 @njit(cache=True, fastmath=False)
+def gt_point(h, x_g, w_g, span):
+    """F_{3/2}, F₂ and F_{5/2} of one film parameter ``h < H_ZERO`` (see
+    :func:`gt_integrals_flat`), for the kernels that evaluate them node by node."""
+    c = 2.0 / math.sqrt(2.0 * math.pi)
+    u2 = -h + math.sqrt(h * h + span) if h >= 0.0 else -h + math.sqrt(span)
+    half = 0.5 * math.sqrt(u2)
+    s3 = 0.0
+    s4 = 0.0
+    s5 = 0.0
+    for k in range(x_g.shape[0]):
+        u = half * (1.0 + x_g[k])
+        uu = u * u
+        a = uu + h
+        g = w_g[k] * math.exp(-0.5 * a * a) * u * uu * uu  # u^(2n+1), n = 2
+        s3 += g / u  # n = 3/2
+        s4 += g
+        s5 += g * u  # n = 5/2
+    return c * half * s3, c * half * s4, c * half * s5
+
+
+@njit(cache=True, fastmath=False)
 def gt_integrals_flat(H, x_g, w_g, h_zero, span):
     """F_{3/2}, F₂ and F_{5/2} of each film parameter ``H`` (1-D), shape (3, n).
 
     F_n(H) = (2π)^-½ ∫_0^∞ 2 u^{2n+1} exp(-(u² + H)²/2) du (t = u² in the definition),
     by Gauss–Legendre on [0, u_max] with u_max² = -H + √(H² + span) (H ≥ 0) or
-    -H + √span (H < 0).
+    -H + √span (H < 0); 0 from ``h_zero`` on.
     """
     n = H.shape[0]
     out = np.zeros((3, n))
-    c = 2.0 / math.sqrt(2.0 * math.pi)
     for i in range(n):
-        h = H[i]
-        if h >= h_zero:
+        if H[i] >= h_zero:
             continue
-        u2 = -h + math.sqrt(h * h + span) if h >= 0.0 else -h + math.sqrt(span)
-        half = 0.5 * math.sqrt(u2)
-        s3 = 0.0
-        s4 = 0.0
-        s5 = 0.0
-        for k in range(x_g.shape[0]):
-            u = half * (1.0 + x_g[k])
-            uu = u * u
-            a = uu + h
-            g = w_g[k] * math.exp(-0.5 * a * a) * u * uu * uu  # u^(2n+1), n = 2
-            s3 += g / u  # n = 3/2
-            s4 += g
-            s5 += g * u  # n = 5/2
-        out[0, i] = c * half * s3
-        out[1, i] = c * half * s4
-        out[2, i] = c * half * s5
+        out[0, i], out[1, i], out[2, i] = gt_point(H[i], x_g, w_g, span)
     return out

@@ -1,0 +1,257 @@
+"""Compiled kernels of the skirt film (numba): its rough-film coefficients, Reynolds
+problem and load integrals, each in one pass over the grid.
+
+The numpy twins are :func:`crankfilm.film.skirt_rough.rough_geometry_reference` (with
+``conductances`` and ``reynolds_sources``), :func:`crankfilm.film.skirt_geometry.
+field_integrals_reference`, :func:`crankfilm.film.skirt.film_loads_reference` and
+:func:`crankfilm.film.skirt_rough.contact_loads_reference`.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from crankfilm.film.rough._asperity_kernels import gt_point
+from crankfilm.film.rough._factor_kernels import (
+    mean_gap,
+    phi_f_far,
+    phi_fp,
+    phi_x,
+    shear_flow,
+    shear_table,
+)
+
+#: Rows of the node block of :func:`rough_film`.
+(N_GAP, N_DGAP, N_D2GAP, N_SHEAR, N_DSHEAR, N_DLEVER, N_PC, N_DPC, N_LEVER,
+ N_F) = range(10)
+#: Rows of its θ-face block (T) and axial-face block (A).
+T_PHI, T_DPHI, T_COND, T_DCOND, T_G = range(5)
+A_PHI, A_DPHI, A_COND, A_DCOND, A_GAP, A_DGAP, A_G = range(7)
+
+
+@njit(cache=True)
+def _shear_point(H, tab, step, fp_rows, series):
+    """(φ_f + φ_fs, its slope, φ_fp, its slope) at ``H ≥ 0``: the table below 40, the
+    exact factors above (Φ_fs = 0 beyond H = 7)."""
+    if H < 40.0:
+        return shear_table(H, tab, step)
+    f, df = phi_f_far(H, series)
+    fp, dfp = phi_fp(H, fp_rows)
+    return f, df, fp, dfp
+
+
+@njit(cache=True)
+def _faces(ha, sigma, rows, sf_rows, vr, scale, A, axial):
+    """θ-face (block T) or axial-face (block A) coefficients: φ, dφ/dh, φ h_T³, its
+    slope, the conductance and, on the axial faces, the Couette gap h_T + σ φ_s and its
+    slope (``scale``: 1/(R Δθ)² or 1/Δx′²)."""
+    nt, nf = ha.shape
+    for i in range(nt):
+        for j in range(nf):
+            H = ha[i, j] / sigma
+            phi, dphi = phi_x(H, rows)
+            g, dg, _ = mean_gap(H)
+            hT = sigma * g
+            A[0, i, j] = phi
+            A[1, i, j] = dphi / sigma
+            A[2, i, j] = phi * hT**3
+            A[3, i, j] = dphi / sigma * hT**3 + 3.0 * phi * hT**2 * dg
+            if axial:
+                gap, dgap = sigma * g, dg
+                if vr != 0.0:
+                    fs, dfs = shear_flow(H, sf_rows)
+                    gap, dgap = gap + sigma * vr * fs, dgap + vr * dfs
+                A[A_GAP, i, j] = gap
+                A[A_DGAP, i, j] = dgap
+                A[A_G, i, j] = A[2, i, j] * scale
+            else:
+                A[T_G, i, j] = A[2, i, j] * scale
+
+
+@njit(cache=True)
+def rough_film(h, h_tf, h_af, shape_n, sigma, px, py, sf, vr, fp_rows, tab, step, series,
+               contact, gl_x, gl_w, span, h_zero, width, dx, mu, v0, v1, v_p):
+    """The rough skirt film's coefficients and Reynolds problem of one geometry.
+
+    Returns the node block N (12, n_t, n_x + 1) (rows ``N_*``, the three source fields
+    from ``N_F``), the θ-face block T (5, n_t, n_x + 1), the axial-face block A
+    (7, n_t, n_x) and the edge nodes' φ_x and Couette gap E (2, n_t, 2).
+    """
+    nt, nn = h.shape
+    N = np.zeros((12, nt, nn))
+    T = np.empty((5, nt, nn))
+    A = np.empty((7, nt, nn - 1))
+    E = np.empty((2, nt, 2))
+    _faces(h_tf, sigma, py, sf, vr, 1.0 / width**2, T, False)
+    _faces(h_af, sigma, px, sf, vr, 1.0 / dx**2, A, True)
+    for i in range(nt):
+        for j in range(nn):
+            H = h[i, j] / sigma
+            gn, dgn, d2gn = mean_gap(H)
+            N[N_GAP, i, j] = sigma * gn
+            N[N_DGAP, i, j] = dgn
+            N[N_D2GAP, i, j] = d2gn / sigma
+            # (φ_f + φ_fs)/h keeps its value at H = SHEAR_MIN below it (finite at contact)
+            hs = max(H, 0.05)
+            live = H > 0.05
+            c, dc, fp, dfp = _shear_point(hs, tab, step, fp_rows, series)
+            N[N_SHEAR, i, j] = c / (sigma * hs)
+            N[N_DSHEAR, i, j] = (dc / hs - c / hs**2) / sigma**2 if live else 0.0
+            N[N_DLEVER, i, j] = (dfp if live else 0.0) * gn + fp * dgn
+            N[N_LEVER, i, j] = fp * sigma * gn
+            if H < h_zero:
+                f0, _, f2 = gt_point(H, gl_x, gl_w, span)
+                N[N_PC, i, j] = contact * f2
+                N[N_DPC, i, j] = -2.5 * contact / sigma * f0
+            u0 = 12.0 * mu * dgn * shape_n[0, i, j]
+            u1 = 12.0 * mu * dgn * shape_n[1, i, j]
+            N[N_F + 1, i, j] = u0
+            N[N_F + 2, i, j] = u1
+            wedge = 0.0
+            if 0 < j < nn - 1:
+                wedge = (A[A_GAP, i, j] - A[A_GAP, i, j - 1]) / dx
+            N[N_F, i, j] = 6.0 * mu * v_p * wedge + v0 * u0 + v1 * u1
+        for e in range(2):
+            jj = 0 if e == 0 else nn - 1
+            H = h[i, jj] / sigma
+            E[0, i, e] = phi_x(H, px)[0]
+            gap = N[N_GAP, i, jj]
+            if vr != 0.0:
+                gap = gap + sigma * vr * shear_flow(H, sf)[0]
+            E[1, i, e] = gap
+    return N, T, A, E
+
+
+@njit(cache=True)
+def field_integrals(fields, lever, x, dx, a_g, R, dth, cos_n):
+    """Lateral force, moment (pressure + its Poiseuille shear) and axial shear force of
+    each pressure field (trapezoid in x′, ∂p/∂x′ as numpy.gradient), shape (3, fields)."""
+    nf, nt, nn = fields.shape
+    out = np.zeros((3, nf))
+    for k in range(nf):
+        force = 0.0
+        moment = 0.0
+        fric = 0.0
+        m_f = 0.0
+        for i in range(nt):
+            sw = 0.0
+            swm = 0.0
+            tw = 0.0
+            for j in range(nn):
+                w = 0.5 * dx if j == 0 or j == nn - 1 else dx
+                p = fields[k, i, j]
+                if j == 0:
+                    grad = (fields[k, i, 1] - p) / dx
+                elif j == nn - 1:
+                    grad = (p - fields[k, i, j - 1]) / dx
+                else:
+                    grad = (fields[k, i, j + 1] - fields[k, i, j - 1]) / (2.0 * dx)
+                sw += p * w
+                swm += p * (w * (x[j] - a_g))
+                tw += -0.5 * lever[i, j] * grad * w
+            force += sw * cos_n[i]
+            moment += swm * cos_n[i]
+            fric += tw
+            m_f += tw * cos_n[i]
+        out[0, k] = -R * dth * force
+        out[1, k] = -R * dth * moment - R**2 * dth * m_f
+        out[2, k] = -R * dth * fric
+    return out
+
+
+@njit(cache=True)
+def film_loads(fields, lever, couette, h, x, dx, a_g, R, dth, cos_n, edge_gap, edge_cond,
+               mu, v_p):
+    """:func:`field_integrals` of the fields, the Couette shear's friction and moment,
+    the edge flows (when ``edge_gap`` has rows), the peak pressure and the axial node of
+    the thinnest film: (integrals (3, fields), [F_c, M_c, q_top, q_bottom, p_max, j_min])."""
+    out = field_integrals(fields, lever, x, dx, a_g, R, dth, cos_n)
+    nt, nn = h.shape
+    fr = 0.0
+    mc = 0.0
+    for i in range(nt):
+        s = 0.0
+        for j in range(nn):
+            s += couette[i, j] * (0.5 * dx if j == 0 or j == nn - 1 else dx)
+        fr += s
+        mc += s * cos_n[i]
+    q = np.zeros(2)
+    width = R * dth
+    for i in range(edge_gap.shape[0]):
+        g0 = (fields[0, i, 1] - fields[0, i, 0]) / dx
+        g1 = (fields[0, i, nn - 1] - fields[0, i, nn - 2]) / dx
+        q[0] += v_p * edge_gap[i, 0] / 2.0 - edge_cond[i, 0] / (12.0 * mu) * g0
+        q[1] += v_p * edge_gap[i, 1] / 2.0 - edge_cond[i, 1] / (12.0 * mu) * g1
+    p_max = fields[0, 0, 0]
+    j_min, h_min = 0, h[0, 0]
+    for i in range(nt):
+        for j in range(nn):
+            p_max = max(p_max, fields[0, i, j])
+            if h[i, j] < h_min or (h[i, j] == h_min and j < j_min):
+                h_min, j_min = h[i, j], j
+    extra = np.array([-R * dth * fr, -R**2 * dth * mc, width * q[0], width * q[1], p_max,
+                      float(j_min)])
+    return out, extra
+
+
+@njit(cache=True)
+def contact_sums(p_c, dp_c, shape_n, x, dx, a_g, R, dth, cos_n, slide):
+    """The asperities' (lateral force, moment, boundary friction) of p_c and of its
+    derivatives per unit (e_t, e_b), shape (3, 3): columns the value, ∂/∂e_t, ∂/∂e_b."""
+    nt, nn = p_c.shape
+    out = np.zeros((3, 3))
+    for i in range(nt):
+        sw = np.zeros(3)
+        swm = np.zeros(3)
+        for j in range(nn):
+            w = 0.5 * dx if j == 0 or j == nn - 1 else dx
+            wm = w * (x[j] - a_g)
+            for k in range(3):
+                f = p_c[i, j] if k == 0 else dp_c[i, j] * shape_n[k - 1, i, j]
+                sw[k] += f * w
+                swm[k] += f * wm
+        for k in range(3):
+            out[0, k] += sw[k] * cos_n[i]
+            out[1, k] += swm[k] * cos_n[i]
+            out[2, k] += sw[k]
+    for k in range(3):
+        lateral, tilt, total = out[0, k], out[1, k], out[2, k]
+        out[0, k] = -R * dth * lateral
+        out[1, k] = -R * dth * tilt - R**2 * dth * slide * lateral
+        out[2, k] = -R * dth * slide * total
+    return out
+
+
+@njit(cache=True)
+def gap_shear(p, theta, h, dshear, dlever, rough, shape_n, dx, R, dth, cos_n, mu, v_p):
+    """Friction and its moment through h itself per unit (e_t, e_b), shape (2, 2): rows
+    (F_f,X, M_f), the Couette shear μ V_p θ/h (rough: θ μ V_p (φ_f + φ_fs)/h) and the
+    Poiseuille lever h/2 (rough: φ_fp h/2) at fixed p."""
+    nt, nn = p.shape
+    out = np.zeros((2, 2))
+    for i in range(nt):
+        s0 = 0.0
+        s1 = 0.0
+        for j in range(nn):
+            w = 0.5 * dx if j == 0 or j == nn - 1 else dx
+            if j == 0:
+                grad = (p[i, 1] - p[i, 0]) / dx
+            elif j == nn - 1:
+                grad = (p[i, j] - p[i, j - 1]) / dx
+            else:
+                grad = (p[i, j + 1] - p[i, j - 1]) / (2.0 * dx)
+            if rough:
+                dtau = mu * v_p * theta[i, j] * dshear[i, j] - 0.5 * grad * dlever[i, j]
+            else:
+                dtau = -mu * v_p * theta[i, j] / h[i, j] ** 2 - 0.5 * grad
+            s0 += dtau * shape_n[0, i, j] * w
+            s1 += dtau * shape_n[1, i, j] * w
+        out[0, 0] += s0
+        out[0, 1] += s1
+        out[1, 0] += s0 * cos_n[i]
+        out[1, 1] += s1 * cos_n[i]
+    for k in range(2):
+        out[0, k] *= -R * dth
+        out[1, k] *= -R**2 * dth
+    return out
