@@ -4,8 +4,8 @@ Run: ``python benchmarks/bench_skirt_film.py [--states FILE] [--repeat 200]``. T
 records, from the baseline's periodic run, the call of :func:`crankfilm.film.skirt.skirt_film`
 with the fastest piston (mid-stroke) on each grid (the coarse level and the case's grid) and
 pickles it to ``FILE``; later runs (e.g. on another commit) time the same calls, so that
-before/after numbers share their states. Prints the median of ``--repeat`` calls each, of
-:func:`skirt_film` and of :func:`with_stiffness` on its film.
+before/after numbers share their states. Prints the CPU time per call (median of ``--repeat``
+batches of ten) of :func:`skirt_film` and of :func:`with_stiffness` on its film.
 """
 
 from __future__ import annotations
@@ -44,7 +44,7 @@ def record(path: str) -> None:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--states", default="skirt_film_states.pkl")
-    ap.add_argument("--repeat", type=int, default=200)
+    ap.add_argument("--repeat", type=int, default=30)
     args = ap.parse_args()
     if not os.path.exists(args.states):
         record(args.states)
@@ -56,17 +56,19 @@ def main() -> None:
         film = skirt_film(par, q, v, v_p, l_p, p_top, warm, where, **kw)
         with_stiffness(par, film, v_p)
         times, stiff = [], []
-        for _ in range(args.repeat):
-            t = time.perf_counter()
-            film = skirt_film(par, q, v, v_p, l_p, p_top, warm, where, **kw)
-            times.append(time.perf_counter() - t)
-            t = time.perf_counter()
-            with_stiffness(par, film, v_p)
-            stiff.append(time.perf_counter() - t)
+        for _ in range(args.repeat):  # CPU time of batches of 10: the machine is shared
+            t = time.process_time()
+            for _ in range(10):
+                film = skirt_film(par, q, v, v_p, l_p, p_top, warm, where, **kw)
+            times.append((time.process_time() - t) / 10)
+            t = time.process_time()
+            for _ in range(10):
+                with_stiffness(par, film, v_p)
+            stiff.append((time.process_time() - t) / 10)
         print(f"grid {key[0]}x{key[1]} ({par.cavitation}, V_p = {v_p:.2f} m/s): skirt_film "
               f"{statistics.median(times) * 1e6:.0f} us, with_stiffness "
-              f"{statistics.median(stiff) * 1e6:.0f} us (median of {args.repeat}); "
-              f"force {film.force:.9e} N")
+              f"{statistics.median(stiff) * 1e6:.0f} us (CPU time, median of {args.repeat} "
+              f"batches of 10); force {film.force:.9e} N")
 
 
 if __name__ == "__main__":

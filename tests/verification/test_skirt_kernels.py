@@ -23,6 +23,7 @@ from crankfilm.film.skirt_geometry import (
     _field_integrals,
     _geometry,
     field_integrals_reference,
+    geometry_reference,
     shear_through_gap,
     shear_through_gap_reference,
 )
@@ -84,7 +85,9 @@ def test_rough_coefficients_and_problem_equal_the_numpy_twin(piston, surface, pr
         _close(fk, fr)
         # The edge nodes' φ_x and Couette gap, as the edge flows take them.
         H = geo.h[:, [0, -1]] / surface.sigma
-        _close(gk.rough.edge_phi, pressure_flow_factors(H, surface.pattern_ratio)[0])
+        phi = pressure_flow_factors(H, surface.pattern_ratio)[0]
+        _close(gk.rough.edge_phi, phi)
+        _close(gk.rough.edge_cond, phi * gr.rough.gap_n[:, [0, -1]] ** 3)
         gap = gr.rough.gap_n[:, [0, -1]] + surface.sigma * surface.variance_ratio * edge_fs
         _close(gk.rough.edge_gap, gap)
         seen.append(geo.h / surface.sigma)
@@ -147,3 +150,18 @@ def test_shear_through_the_gap_equals_the_numpy_twin(piston, rough):
     for th in (1.0, theta):
         _close(shear_through_gap(piston, geo, p, th, -2.7),
                shear_through_gap_reference(piston, geo, p, th, -2.7))
+
+
+@pytest.mark.parametrize("profiled", [False, True])
+def test_film_gaps_are_the_numpy_twins_bit_for_bit(piston, profiled):
+    par = piston
+    if profiled:
+        profile = SkirtProfile(crown_height=2e-6, crown_position=0.01, taper=1e-6,
+                               ovality=0.5e-6, skirt_length=par.skirt_length)
+        par = dataclasses.replace(par, profile=profile)
+    for q in _positions(par):
+        k, r = _geometry(par, q, 0.7 * par.skirt_length), geometry_reference(par, q,
+                                                                            0.7 * par.skirt_length)
+        for name in ("h", "h_tf", "h_af", "lever"):
+            assert np.array_equal(getattr(k, name), getattr(r, name))
+        assert (k.slope is None) == (not profiled)

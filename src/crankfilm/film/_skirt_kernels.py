@@ -1,10 +1,11 @@
-"""Compiled kernels of the skirt film (numba): its rough-film coefficients, Reynolds
-problem and load integrals, each in one pass over the grid.
+"""Compiled kernels of the skirt film (numba): its gaps, rough-film coefficients and
+Reynolds problem, load integrals, edge flows, contact loads and the shear through the gap,
+each in one pass over the grid.
 
-The numpy twins are :func:`crankfilm.film.skirt_rough.rough_geometry_reference` (with
-``conductances`` and ``reynolds_sources``), :func:`crankfilm.film.skirt_geometry.
-field_integrals_reference`, :func:`crankfilm.film.skirt.film_loads_reference` and
-:func:`crankfilm.film.skirt_rough.contact_loads_reference`.
+The numpy twins, kept as the reference of the tests, are in
+:mod:`crankfilm.film._skirt_twin` (``rough_film_reference``, ``skirt_loads_reference``,
+``contact_loads_reference``) and :mod:`crankfilm.film.skirt_geometry`
+(``geometry_reference``, ``field_integrals_reference``, ``shear_through_gap_reference``).
 """
 
 from __future__ import annotations
@@ -76,13 +77,13 @@ def rough_film(h, h_tf, h_af, shape_n, sigma, px, py, sf, vr, fp_rows, tab, step
 
     Returns the node block N (12, n_t, n_x + 1) (rows ``N_*``, the three source fields
     from ``N_F``), the θ-face block T (5, n_t, n_x + 1), the axial-face block A
-    (7, n_t, n_x) and the edge nodes' φ_x and Couette gap E (2, n_t, 2).
+    (7, n_t, n_x) and the edge nodes' φ_x, Couette gap and φ_x h_T³ E (3, n_t, 2).
     """
     nt, nn = h.shape
     N = np.zeros((12, nt, nn))
     T = np.empty((5, nt, nn))
     A = np.empty((7, nt, nn - 1))
-    E = np.empty((2, nt, 2))
+    E = np.empty((3, nt, 2))
     _faces(h_tf, sigma, py, sf, vr, 1.0 / width**2, T, False)
     _faces(h_af, sigma, px, sf, vr, 1.0 / dx**2, A, True)
     for i in range(nt):
@@ -120,6 +121,7 @@ def rough_film(h, h_tf, h_af, shape_n, sigma, px, py, sf, vr, fp_rows, tab, step
             if vr != 0.0:
                 gap = gap + sigma * vr * shear_flow(H, sf)[0]
             E[1, i, e] = gap
+            E[2, i, e] = E[0, i, e] * N[N_GAP, i, jj] ** 3
     return N, T, A, E
 
 
@@ -161,11 +163,14 @@ def field_integrals(fields, lever, x, dx, a_g, R, dth, cos_n):
 
 
 @njit(cache=True)
-def film_loads(fields, lever, couette, h, x, dx, a_g, R, dth, cos_n, edge_gap, edge_cond,
-               mu, v_p):
+def film_loads(fields, lever, couette, h, x, dx, a_g, R, dth, cos_n, edges, edge_gap,
+               edge_cond, mu, v_p):
     """:func:`field_integrals` of the fields, the Couette shear's friction and moment,
-    the edge flows (when ``edge_gap`` has rows), the peak pressure and the axial node of
-    the thinnest film: (integrals (3, fields), [F_c, M_c, q_top, q_bottom, p_max, j_min])."""
+    the edge flows, the peak pressure and the axial node of the thinnest film:
+    (integrals (3, fields), [F_c, M_c, q_top, q_bottom, p_max, j_min]).
+
+    ``edges``: 0 no edge flows (jfo: the balance's own), 1 the smooth film's (gap h,
+    conductance h³), 2 the given ``edge_gap``, ``edge_cond`` (n_t, 2) (rough)."""
     out = field_integrals(fields, lever, x, dx, a_g, R, dth, cos_n)
     nt, nn = h.shape
     fr = 0.0
@@ -178,11 +183,16 @@ def film_loads(fields, lever, couette, h, x, dx, a_g, R, dth, cos_n, edge_gap, e
         mc += s * cos_n[i]
     q = np.zeros(2)
     width = R * dth
-    for i in range(edge_gap.shape[0]):
+    for i in range(nt if edges else 0):
         g0 = (fields[0, i, 1] - fields[0, i, 0]) / dx
         g1 = (fields[0, i, nn - 1] - fields[0, i, nn - 2]) / dx
-        q[0] += v_p * edge_gap[i, 0] / 2.0 - edge_cond[i, 0] / (12.0 * mu) * g0
-        q[1] += v_p * edge_gap[i, 1] / 2.0 - edge_cond[i, 1] / (12.0 * mu) * g1
+        if edges == 1:
+            a, b = h[i, 0], h[i, nn - 1]
+            q[0] += v_p * a / 2.0 - a**3 / (12.0 * mu) * g0
+            q[1] += v_p * b / 2.0 - b**3 / (12.0 * mu) * g1
+        else:
+            q[0] += v_p * edge_gap[i, 0] / 2.0 - edge_cond[i, 0] / (12.0 * mu) * g0
+            q[1] += v_p * edge_gap[i, 1] / 2.0 - edge_cond[i, 1] / (12.0 * mu) * g1
     p_max = fields[0, 0, 0]
     j_min, h_min = 0, h[0, 0]
     for i in range(nt):
@@ -255,3 +265,25 @@ def gap_shear(p, theta, h, dshear, dlever, rough, shape_n, dx, R, dth, cos_n, mu
         out[0, k] *= -R * dth
         out[1, k] *= -R**2 * dth
     return out
+
+
+@njit(cache=True)
+def _gap(C, q0, q1, s, d, out):
+    for i in range(out.shape[0]):
+        for j in range(out.shape[1]):
+            v = C + q0 * s[0, i, j] + q1 * s[1, i, j]
+            out[i, j] = v + d[i, j] if d.shape[0] else v
+
+
+@njit(cache=True)
+def film_gaps(C, q0, q1, s_n, s_tf, s_af, d_n, d_tf, d_af):
+    """h = C + e_t ∂h/∂e_t + e_b ∂h/∂e_b (+ the profile δ) at the nodes, θ-faces and
+    axial faces, in numpy's order of operations (the same bits); ``d_*`` with no rows:
+    a straight skirt."""
+    h = np.empty(s_n.shape[1:])
+    h_tf = np.empty(s_tf.shape[1:])
+    h_af = np.empty(s_af.shape[1:])
+    _gap(C, q0, q1, s_n, d_n, h)
+    _gap(C, q0, q1, s_tf, d_tf, h_tf)
+    _gap(C, q0, q1, s_af, d_af, h_af)
+    return h, h_tf, h_af

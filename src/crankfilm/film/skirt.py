@@ -355,20 +355,19 @@ def _skirt_loads(par: PistonParams, sol: FilmSolution, geo: _Geometry, fields: n
     dth = par.grid.dtheta
     h, rg = geo.h, geo.rough
     couette = mu * v_p / h if rg is None else mu * v_p * rg.shear
+    gap = cond = _NO_EDGES
     if terms is None:
-        if rg is None:
-            gap = h[:, [0, -1]]
-            cond = gap**3
-        else:
-            gap, cond = rg.edge_gap, rg.edge_phi * rg.gap_n[:, [0, -1]] ** 3
+        edges = 1 if rg is None else 2
+        if rg is not None:
+            gap, cond = rg.edge_gap, rg.edge_cond
         share = sol.cavitated.sum() / (sol.cavitated.shape[0] * par.grid.n_axial)
     else:
         couette = couette * sol.theta
-        gap = cond = _NO_EDGES
+        edges = 0
         share = skirt_jfo.cavitated_share(sol, par.grid.n_axial)
     ints, out = _k.film_loads(np.ascontiguousarray(fields), np.ascontiguousarray(geo.lever),
                               couette, h, geo.x, float(geo.dx), float(par.com), float(R),
-                              float(dth), cosines(par.grid), gap, cond, float(mu),
+                              float(dth), cosines(par.grid), edges, gap, cond, float(mu),
                               float(v_p))
     q_top, q_bottom = out[2], out[3]
     if terms is not None:
@@ -380,8 +379,8 @@ def _skirt_loads(par: PistonParams, sol: FilmSolution, geo: _Geometry, fields: n
         friction = friction + contact.friction
     return PistonFilm(
         solution=sol, force=float(ints[0, 0]), moment=float(ints[1, 0] + out[1]),
-        jacobian=ints[:2, 1:3].copy(), friction=friction,
-        friction_v=ints[2, 1:3].copy(), q_top=float(q_top), q_bottom=float(q_bottom),
+        jacobian=ints[:2, 1:3], friction=friction, friction_v=ints[2, 1:3],
+        q_top=float(q_top), q_bottom=float(q_bottom),
         min_film=h_min, min_film_at=float(geo.x[int(out[5])]), max_pressure=float(out[4]),
         cavitated_share=float(share), geometry=geo, terms=terms, contact=contact, **extra,
     )

@@ -79,8 +79,29 @@ def _offsets(profile: SkirtProfile, grid: Grid, l_p: float) -> tuple[np.ndarray,
     return out
 
 
+_STRAIGHT = np.zeros((0, 0))
+_STRAIGHT.flags.writeable = False
+
+
 def _geometry(par, q: np.ndarray, l_p: float) -> _Geometry:
-    """The film of position ``q`` over the engaged length ``l_p`` (``par``: PistonParams)."""
+    """The film of position ``q`` over the engaged length ``l_p`` (``par``: PistonParams).
+
+    Compiled (:func:`crankfilm.film._skirt_kernels.film_gaps`, the same bits as its numpy
+    twin :func:`geometry_reference`).
+    """
+    x, s_n, s_tf, s_af = _shapes(par.grid, par.skirt_length, float(l_p))
+    d_n = d_tf = d_af = _STRAIGHT
+    slope = None
+    if par.profile is not None and not par.profile.straight:
+        d_n, d_tf, d_af, slope = _offsets(par.profile, par.grid, float(l_p))
+    h, h_tf, h_af = _k.film_gaps(float(par.clearance), float(q[0]), float(q[1]), s_n, s_tf,
+                                 s_af, d_n, d_tf, d_af)
+    return _Geometry(x=x, dx=l_p / par.grid.n_axial, h=h, h_tf=h_tf, h_af=h_af,
+                     shape_n=s_n, shape_tf=s_tf, shape_af=s_af, slope=slope, lever=h)
+
+
+def geometry_reference(par, q: np.ndarray, l_p: float) -> _Geometry:
+    """Numpy twin of :func:`_geometry`."""
     x, s_n, s_tf, s_af = _shapes(par.grid, par.skirt_length, float(l_p))
     C = par.clearance
     h = C + q[0] * s_n[0] + q[1] * s_n[1]

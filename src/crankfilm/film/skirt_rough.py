@@ -21,6 +21,7 @@ Greenwood–Tripp integrals only where H < 12); the numpy twins are in
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from functools import lru_cache
 
@@ -59,9 +60,9 @@ class RoughGeometry:
         ∂(φ_fp h)/∂h at the nodes [-] (the lever itself is the geometry's ``lever``).
     p_c, dp_c : ndarray
         Asperity pressure [Pa] and ∂p_c/∂h [Pa/m] at the nodes.
-    edge_phi, edge_gap : ndarray, shape (n_t, 2) or None
-        φ_x and the Couette gap h_T + σ φ_s at the top and bottom edge nodes [-, m] (for
-        the edge flows; None from the numpy twin).
+    edge_phi, edge_gap, edge_cond : ndarray, shape (n_t, 2) or None
+        φ_x, the Couette gap h_T + σ φ_s and φ_x h_T³ at the top and bottom edge nodes
+        [-, m, m³] (for the edge flows; None from the numpy twin).
     """
 
     surface: Roughness
@@ -85,6 +86,7 @@ class RoughGeometry:
     dp_c: np.ndarray
     edge_phi: np.ndarray | None = None
     edge_gap: np.ndarray | None = None
+    edge_cond: np.ndarray | None = None
 
 
 @lru_cache(maxsize=16)
@@ -120,7 +122,7 @@ def rough_film(surface: Roughness, geo: _Geometry, width: float, mu: float, v: n
         cond_a=A[_k.A_COND], dcond_a=A[_k.A_DCOND], gap_a=A[_k.A_GAP], dgap_a=A[_k.A_DGAP],
         gap_n=N[_k.N_GAP], dgap_n=N[_k.N_DGAP], d2gap_n=N[_k.N_D2GAP], shear=N[_k.N_SHEAR],
         dshear=N[_k.N_DSHEAR], dlever=N[_k.N_DLEVER], p_c=N[_k.N_PC], dp_c=N[_k.N_DPC],
-        edge_phi=E[0], edge_gap=E[1])
+        edge_phi=E[0], edge_gap=E[1], edge_cond=E[2])
     out = _Geometry(x=geo.x, dx=geo.dx, h=geo.h, h_tf=geo.h_tf, h_af=geo.h_af,
                     shape_n=geo.shape_n, shape_tf=geo.shape_tf, shape_af=geo.shape_af,
                     slope=geo.slope, lever=N[_k.N_LEVER], rough=rg)
@@ -240,11 +242,11 @@ def contact_loads(par, geo: _Geometry, v_p: float) -> ContactLoads:
     :func:`crankfilm.film._skirt_twin.contact_loads_reference`.
     """
     rg, s = geo.rough, geo.rough.surface
-    slide = s.boundary_friction * np.tanh(v_p / s.slip_speed)  # τ_b = slide p_c along +x′
+    slide = s.boundary_friction * math.tanh(v_p / s.slip_speed)  # τ_b = slide p_c along +x′
     out = _k.contact_sums(rg.p_c, rg.dp_c, geo.shape_n, geo.x, float(geo.dx),
                           float(par.com), float(par.radius), float(par.grid.dtheta),
                           cosines(par.grid), float(slide))
     return ContactLoads(force=float(out[0, 0]), moment=float(out[1, 0]),
-                        friction=float(out[2, 0]), stiffness=out[:2, 1:].copy(),
-                        friction_q=out[2, 1:].copy(),
+                        friction=float(out[2, 0]), stiffness=out[:2, 1:],
+                        friction_q=out[2, 1:],
                         min_parameter=float(geo.h.min() / s.sigma))

@@ -57,9 +57,14 @@ def phi_x(H, rows):
     """φ_x and dφ_x/dH at ``H`` from :func:`pressure_rows` (φ_y: the rows of 1/γ)."""
     hc = max(H, 1.0)
     live = H > 1.0
+    w = rows[6]
+    # At a tabulated γ one row has no weight: skipped (the blend is that row exactly).
+    if w == 0.0:
+        return _phi_x_row(rows[0], rows[1], rows[2], hc, live)
+    if w == 1.0:
+        return _phi_x_row(rows[3], rows[4], rows[5], hc, live)
     a, da = _phi_x_row(rows[0], rows[1], rows[2], hc, live)
     b, db = _phi_x_row(rows[3], rows[4], rows[5], hc, live)
-    w = rows[6]
     return (1.0 - w) * a + w * b, (1.0 - w) * da + w * db
 
 
@@ -78,9 +83,13 @@ def shear_flow(H, rows):
     """Φ_s and dΦ_s/dH at ``H`` from :func:`shear_flow_rows`."""
     hc = max(H, 1.0)
     live = H > 1.0
+    w = rows[10]
+    if w == 0.0:
+        return _shear_flow_row(rows, 0, hc, live)
+    if w == 1.0:
+        return _shear_flow_row(rows, 5, hc, live)
     a, da = _shear_flow_row(rows, 0, hc, live)
     b, db = _shear_flow_row(rows, 5, hc, live)
-    w = rows[10]
     return (1.0 - w) * a + w * b, (1.0 - w) * da + w * db
 
 
