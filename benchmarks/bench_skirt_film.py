@@ -5,7 +5,8 @@ records, from the baseline's periodic run, the call of :func:`crankfilm.film.ski
 with the fastest piston (mid-stroke) on each grid (the coarse level and the case's grid) and
 pickles it to ``FILE``; later runs (e.g. on another commit) time the same calls, so that
 before/after numbers share their states. Prints the CPU time per call (median of ``--repeat``
-batches of ten) of :func:`skirt_film` and of :func:`with_stiffness` on its film.
+batches of ten) of :func:`skirt_film`, of :func:`with_stiffness` on its film and of the
+film's Reynolds solve alone (the floor the rest of the call adds to).
 """
 
 from __future__ import annotations
@@ -48,6 +49,7 @@ def main() -> None:
     args = ap.parse_args()
     if not os.path.exists(args.states):
         record(args.states)
+    from crankfilm.film import reynolds
     from crankfilm.film.skirt import skirt_film, with_stiffness
 
     with open(args.states, "rb") as f:
@@ -55,7 +57,7 @@ def main() -> None:
     for key, (par, q, v, v_p, l_p, p_top, warm, where, kw) in sorted(best.items()):
         film = skirt_film(par, q, v, v_p, l_p, p_top, warm, where, **kw)
         with_stiffness(par, film, v_p)
-        times, stiff = [], []
+        times, stiff, solve = [], [], []
         for _ in range(args.repeat):  # CPU time of batches of 10: the machine is shared
             t = time.process_time()
             for _ in range(10):
@@ -65,10 +67,16 @@ def main() -> None:
             for _ in range(10):
                 with_stiffness(par, film, v_p)
             stiff.append((time.process_time() - t) / 10)
+            if par.cavitation != "jfo":  # the film's Reynolds solve alone, the floor
+                t = time.process_time()
+                for _ in range(10):
+                    reynolds.solve(film.problem, par.cavitation, warm=warm, where=where)
+                solve.append((time.process_time() - t) / 10)
         print(f"grid {key[0]}x{key[1]} ({par.cavitation}, V_p = {v_p:.2f} m/s): skirt_film "
               f"{statistics.median(times) * 1e6:.0f} us, with_stiffness "
-              f"{statistics.median(stiff) * 1e6:.0f} us (CPU time, median of {args.repeat} "
-              f"batches of 10); force {film.force:.9e} N")
+              f"{statistics.median(stiff) * 1e6:.0f} us, its Reynolds solve alone "
+              f"{statistics.median(solve or [float('nan')]) * 1e6:.0f} us (CPU time, median "
+              f"of {args.repeat} batches of 10); force {film.force:.9e} N")
 
 
 if __name__ == "__main__":

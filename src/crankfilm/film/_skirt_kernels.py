@@ -212,19 +212,17 @@ def contact_sums(p_c, dp_c, shape_n, x, dx, a_g, R, dth, cos_n, slide):
     nt, nn = p_c.shape
     out = np.zeros((3, 3))
     for i in range(nt):
-        sw = np.zeros(3)
-        swm = np.zeros(3)
-        for j in range(nn):
-            w = 0.5 * dx if j == 0 or j == nn - 1 else dx
-            wm = w * (x[j] - a_g)
-            for k in range(3):
-                f = p_c[i, j] if k == 0 else dp_c[i, j] * shape_n[k - 1, i, j]
-                sw[k] += f * w
-                swm[k] += f * wm
         for k in range(3):
-            out[0, k] += sw[k] * cos_n[i]
-            out[1, k] += swm[k] * cos_n[i]
-            out[2, k] += sw[k]
+            sw = 0.0
+            swm = 0.0
+            for j in range(nn):
+                w = 0.5 * dx if j == 0 or j == nn - 1 else dx
+                f = p_c[i, j] if k == 0 else dp_c[i, j] * shape_n[k - 1, i, j]
+                sw += f * w
+                swm += f * (w * (x[j] - a_g))
+            out[0, k] += sw * cos_n[i]
+            out[1, k] += swm * cos_n[i]
+            out[2, k] += sw
     for k in range(3):
         lateral, tilt, total = out[0, k], out[1, k], out[2, k]
         out[0, k] = -R * dth * lateral
