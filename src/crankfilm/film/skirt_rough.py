@@ -94,14 +94,13 @@ def _constants(surface: Roughness) -> tuple:
     """What the rough-film kernel needs of the surface, once per surface: the table rows
     around its γ (and 1/γ for φ_y) with their weights in ln γ, the shear-stress table."""
     g, vr = float(surface.pattern_ratio), float(surface.variance_ratio)
-    out = (_fk.pressure_rows(g), _fk.pressure_rows(1.0 / g), _fk.shear_flow_rows(g), vr,
-           _fk.shear_pressure_rows(g), _shear_table(g, vr), float(_TABLE_H[1]), _fk.SERIES,
-           float(surface.contact_scale), _ak.GL_X, _ak.GL_W, float(_ak.SPAN),
-           float(_ak.H_ZERO))
-    for a in out:
-        if isinstance(a, np.ndarray):
-            a.flags.writeable = False
-    return out
+    rows = (_fk.pressure_rows(g), _fk.pressure_rows(1.0 / g), _fk.shear_flow_rows(g))
+    fp = _fk.shear_pressure_rows(g)
+    for a in (*rows, fp):  # shared by every call on this surface
+        a.flags.writeable = False
+    return (*rows, vr, fp, _shear_table(g, vr), float(_TABLE_H[1]), _fk.SERIES,
+            float(surface.contact_scale), _ak.GL_X, _ak.GL_W, float(_ak.SPAN),
+            float(_ak.H_ZERO))
 
 
 def rough_film(surface: Roughness, geo: _Geometry, width: float, mu: float, v: np.ndarray,

@@ -40,7 +40,7 @@ def shear_pressure_rows(gamma: float) -> np.ndarray:
 
 
 #: Coefficients of the series of φ_f in 1/z² beyond z = 2 (:func:`phi_f_far`).
-SERIES = np.ascontiguousarray(_ff._C)
+SERIES = _ff._C.copy()
 
 
 @njit(cache=True)
