@@ -14,6 +14,7 @@ from functools import lru_cache
 
 import numpy as np
 
+from crankfilm.film import _skirt_kernels as _k
 from crankfilm.film.journal import Grid
 from crankfilm.film.rough.profile import SkirtProfile
 
@@ -78,8 +79,29 @@ def _offsets(profile: SkirtProfile, grid: Grid, l_p: float) -> tuple[np.ndarray,
     return out
 
 
+_STRAIGHT = np.zeros((0, 0))
+_STRAIGHT.flags.writeable = False
+
+
 def _geometry(par, q: np.ndarray, l_p: float) -> _Geometry:
-    """The film of position ``q`` over the engaged length ``l_p`` (``par``: PistonParams)."""
+    """The film of position ``q`` over the engaged length ``l_p`` (``par``: PistonParams).
+
+    Compiled (:func:`crankfilm.film._skirt_kernels.film_gaps`, the same bits as its numpy
+    twin :func:`geometry_reference`).
+    """
+    x, s_n, s_tf, s_af = _shapes(par.grid, par.skirt_length, float(l_p))
+    d_n = d_tf = d_af = _STRAIGHT
+    slope = None
+    if par.profile is not None and not par.profile.straight:
+        d_n, d_tf, d_af, slope = _offsets(par.profile, par.grid, float(l_p))
+    h, h_tf, h_af = _k.film_gaps(float(par.clearance), float(q[0]), float(q[1]), s_n, s_tf,
+                                 s_af, d_n, d_tf, d_af)
+    return _Geometry(x=x, dx=l_p / par.grid.n_axial, h=h, h_tf=h_tf, h_af=h_af,
+                     shape_n=s_n, shape_tf=s_tf, shape_af=s_af, slope=slope, lever=h)
+
+
+def geometry_reference(par, q: np.ndarray, l_p: float) -> _Geometry:
+    """Numpy twin of :func:`_geometry`."""
     x, s_n, s_tf, s_af = _shapes(par.grid, par.skirt_length, float(l_p))
     C = par.clearance
     h = C + q[0] * s_n[0] + q[1] * s_n[1]
@@ -100,13 +122,30 @@ def _weights(geo: _Geometry) -> np.ndarray:
     return w
 
 
+@lru_cache(maxsize=64)
+def cosines(grid: Grid) -> np.ndarray:
+    """cos θ of the circumferential nodes [-] (read-only; once per grid)."""
+    out = np.cos(grid.theta)
+    out.flags.writeable = False
+    return out
+
+
 def _field_integrals(par, geo: _Geometry, fields: np.ndarray):
     """Lateral force, moment (pressure + its shear) and axial shear force of pressure fields.
 
     Linear in the fields, so the same integrals give the loads of the actual pressure and
     their derivatives from the unit and position fields. Returns arrays over the fields
-    [N, N m, N].
+    [N, N m, N] (compiled: :func:`crankfilm.film._skirt_kernels.field_integrals`; the
+    numpy twin :func:`field_integrals_reference`).
     """
+    out = _k.field_integrals(np.ascontiguousarray(fields), np.ascontiguousarray(geo.lever),
+                             geo.x, float(geo.dx), float(par.com), float(par.radius),
+                             float(par.grid.dtheta), cosines(par.grid))
+    return out[0], out[1], out[2]
+
+
+def field_integrals_reference(par, geo: _Geometry, fields: np.ndarray):
+    """Numpy twin of :func:`_field_integrals`."""
     R, a_g = par.radius, par.com
     dth = par.grid.dtheta
     cos_n = np.cos(par.grid.theta)
@@ -122,6 +161,25 @@ def _field_integrals(par, geo: _Geometry, fields: np.ndarray):
 
 def shear_through_gap(par, geo: _Geometry, p: np.ndarray, theta, v_p: float) -> np.ndarray:
     """Friction and its moment through h itself, per unit (e_t, e_b), shape (2, 2).
+
+    Rows (F_f,X, M_f) [N/m, N]: the Couette shear μ V_p θ/h (rough: times φ_f + φ_fs)
+    and the Poiseuille lever h/2 (rough: φ_fp h/2) change with the gap at fixed p.
+    ``theta``: the film fraction (n_t, n_x + 1) or 1 [-]. Compiled
+    (:func:`crankfilm.film._skirt_kernels.gap_shear`; the numpy twin
+    :func:`shear_through_gap_reference`).
+    """
+    theta = np.broadcast_to(np.asarray(theta, dtype=float), geo.h.shape)
+    rg = geo.rough
+    dshear, dlever = (geo.h, geo.h) if rg is None else (rg.dshear, rg.dlever)
+    return _k.gap_shear(np.ascontiguousarray(p), np.ascontiguousarray(theta), geo.h, dshear,
+                        dlever, rg is not None, geo.shape_n, float(geo.dx), float(par.radius),
+                        float(par.grid.dtheta), cosines(par.grid), float(par.viscosity),
+                        float(v_p))
+
+
+def shear_through_gap_reference(par, geo: _Geometry, p: np.ndarray, theta, v_p: float
+                                ) -> np.ndarray:
+    """Numpy twin of :func:`shear_through_gap`.
 
     Rows (F_f,X, M_f) [N/m, N]: the Couette shear μ V_p θ/h (rough: times φ_f + φ_fs)
     and the Poiseuille lever h/2 (rough: φ_fp h/2) change with the gap at fixed p.
