@@ -22,7 +22,6 @@ from __future__ import annotations
 from functools import lru_cache
 
 import numpy as np
-from scipy.special import erf
 
 __all__ = ["FIT_MIN", "GAMMAS", "SHEAR_MIN", "along_flow_factor", "mean_gap",
            "pressure_flow_factors", "shear_flow_factor", "shear_stress_factors"]
@@ -235,6 +234,8 @@ _GAP_EXACT = 8.3
 
 
 def _mean_gap(H: np.ndarray):
+    from scipy.special import erf  # here: scipy.special costs 0.2 s to import
+
     cdf = 0.5 * (1.0 + erf(H / np.sqrt(2.0)))
     pdf = np.exp(-0.5 * H * H) / np.sqrt(2.0 * np.pi)
     return H * cdf + pdf, cdf, pdf
