@@ -130,9 +130,12 @@ def _contact_outputs(res) -> dict:
 
 
 def _flows(body: FilmBody, state: BodyState, res) -> np.ndarray:
-    """(feed flow, side flow) of every support's film at the accepted state [m³/s]."""
+    """(feed flow, side flow) of every support's film [m³/s]: where the step's last Newton
+    iterate solved it, from that build (a film that kept none: at the accepted state)."""
     opt = body.options
-    return np.array([film_flows(s.bearing, opt.grid, local_state(s, state.q, state.v),
+    return np.array([film_flows(s.bearing, opt.grid,
+                                b.state if b.state is not None
+                                else local_state(s, state.q, state.v),
                                 body.omega, opt.viscosity, b, opt.model, fd)
                      for s, b, fd in zip(body.supports, res.films, res.feeds, strict=True)],
                     dtype=float).reshape(-1, 2)  # (0, 2) for a free rotor

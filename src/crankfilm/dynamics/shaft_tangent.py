@@ -28,10 +28,13 @@ def local_state(sup, q, v) -> JournalState:
 def film_stiffness(body, sup, film, q, v, feed=None) -> np.ndarray:
     """Stiffness of one support's film in body coordinates, ``Tᵀ K_f T`` [N/m ...].
 
-    ``feed``: the feed the film was solved with (default: the support's).
+    ``feed``: the feed the film was solved with (default: the support's). A film that
+    kept its solve's build (a step's last Newton iterate) is differentiated where it was
+    solved, from its own factorisation; ``q``, ``v`` then only stand in for a film
+    without one.
     """
     opt = body.options
-    st = local_state(sup, q, v)
+    st = film.state if getattr(film, "factor", None) is not None else local_state(sup, q, v)
     kf = position_jacobian(sup.bearing, opt.grid, st, body.omega, opt.viscosity, film,
                            opt.model, opt.cavitation, feed or sup.feed_of(opt))
     return sup.kinematics.T @ kf @ sup.kinematics

@@ -210,13 +210,18 @@ def _solve_and_update(gt, ga, f, p_lo, p_hi, held, cav, a, pos, count, band, out
     Free nodes with p < 0 cavitate; cavitated nodes whose multiplier is negative (they
     would draw oil in) re-fill.
     """
-    n_f, n_t, n_nodes = f.shape
-    n_j = n_nodes - 2
     x = _rhs(gt, ga, f, p_lo, p_hi, pos, count, np.zeros(1, dtype=np.int64))
     _solve_band(a, band, x)
     _scatter(x, pos, out, 0, 0)
     if not complementarity:
         return False
+    return update_set(gt, ga, f, p_lo, p_hi, held, cav, out)
+
+
+@njit(cache=True)
+def update_set(gt, ga, f, p_lo, p_hi, held, cav, out):
+    """The primal-dual update of ``cav`` from field 0 of ``out``; True if it changed."""
+    n_t, n_j = cav.shape
     changed = False
     pscale = np.abs(out[0]).max()
     tol = 1e-13 * pscale

@@ -2,14 +2,21 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
 from crankfilm.constants import BEARING_MODELS, BearingModel
 from crankfilm.errors import InputError
 from crankfilm.film import reynolds
-from crankfilm.film.journal import Grid, JournalBearing, JournalState, journal_problem
+from crankfilm.film.feed import Feed, as_feed
+from crankfilm.film.journal import (
+    Grid,
+    JournalBearing,
+    JournalState,
+    journal_build,
+    journal_problem,
+)
 from crankfilm.film.journal_jfo import ContentHistory
 from crankfilm.film.loads import BearingLoads, bearing_loads
 from crankfilm.film.reynolds import FilmSolution
@@ -22,12 +29,28 @@ class BearingFilm:
 
     ``history`` is the content history a JFO step was solved with (None: steady form, or
     not JFO); the position derivative of the film needs it.
+
+    A finite film solved directly (Reynolds or Gümbel) also keeps what its solve built:
+    the journal ``state`` and ``feed`` it was solved at, its ``problem``, the Patir–Cheng
+    face ``factors`` (rough surfaces) and the final ``factor`` of the film matrix. The
+    position derivative (:func:`position_jacobian`) and the flows (:func:`film_flows`) of
+    that same state then reuse them: no second build, no second factorisation.
     """
 
     solution: FilmSolution
     h: np.ndarray
     loads: BearingLoads
     history: ContentHistory | None = None
+    state: JournalState | None = field(default=None, repr=False, compare=False)
+    feed: Feed | None = field(default=None, repr=False, compare=False)
+    problem: reynolds.FilmProblem | None = field(default=None, repr=False, compare=False)
+    factors: object = field(default=None, repr=False, compare=False)
+    factor: reynolds.FilmFactor | None = field(default=None, repr=False, compare=False)
+
+    def built_at(self, state: JournalState, feed) -> bool:
+        """Whether this film kept the build and factor of ``state`` under ``feed``."""
+        return (self.factor is not None and self.state == state
+                and self.feed == as_feed(feed))
 
 
 def solve_bearing(
@@ -85,7 +108,6 @@ def solve_bearing(
     if cavitation == "jfo":
         if model != "finite" or method != "direct":
             raise InputError("cavitation", cavitation, "needs the finite model, direct method")
-        from crankfilm.film.feed import as_feed
         from crankfilm.film.jfo import solve_jfo
 
         if history is None and as_feed(feed).kind == "none":
@@ -98,6 +120,11 @@ def solve_bearing(
             warm = reynolds.solve(replace(problem, f=problem.f[:1]), "reynolds", where=where)
         terms = _jfo_terms(bearing, grid, state, omega, viscosity, problem.p_held, history)
         sol = solve_jfo(problem, terms, warm, where=where)
+    elif model == "finite" and method == "direct":
+        problem, h, ff = journal_build(bearing, grid, state, omega, viscosity, feed)
+        sol, fac = reynolds.solve_factored(problem, cavitation, warm, where=where)
+        loads = bearing_loads(sol, h, bearing, grid, state, omega, viscosity)
+        return BearingFilm(sol, h, loads, None, state, as_feed(feed), problem, ff, fac)
     elif model == "finite":
         problem, h = journal_problem(bearing, grid, state, omega, viscosity, feed)
         sol = reynolds.solve(problem, cavitation, method, warm, where=where, sor_tol=sor_tol)
@@ -161,6 +188,11 @@ def position_jacobian(bearing: JournalBearing, grid: Grid, state: JournalState, 
         ds = (steady_squeeze_position_fields(bearing, grid, state, viscosity)
               if film.history is None else None)
         dp = jfo.position_derivative(problem, terms, film.solution, dgt, dga, dc, ds)
+    elif model == "finite" and film.built_at(state, feed) and film.factor.cavitation == cavitation:
+        # The solve's own build and factor: one back-substitution per coordinate.
+        dgt, dga, df = journal_position_fields(bearing, grid, state, omega, viscosity,
+                                               factors=film.factors)
+        dp = reynolds.factor_derivative(film.factor, dgt, dga, df)
     elif model == "finite":
         problem, _ = journal_problem(bearing, grid, state, omega, viscosity, feed)
         dgt, dga, df = journal_position_fields(bearing, grid, state, omega, viscosity)
@@ -203,7 +235,10 @@ def film_flows(bearing: JournalBearing, grid: Grid, state: JournalState, omega: 
     """
     if model != "finite":
         return float(film.loads.leakage), float(film.loads.leakage)
-    problem, _ = journal_problem(bearing, grid, state, omega, viscosity, feed)
+    if film.problem is not None and film.built_at(state, feed):
+        problem = film.problem
+    else:
+        problem, _ = journal_problem(bearing, grid, state, omega, viscosity, feed)
     p = film.solution.p
     area = bearing.radius * grid.dtheta * bearing.length / grid.n_axial
     gt, ga = problem.gt, problem.ga

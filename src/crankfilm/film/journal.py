@@ -243,6 +243,23 @@ def journal_problem(bearing: JournalBearing, grid: Grid, state: JournalState, om
     h : ndarray, shape (n_theta, n_axial + 1)
         Film thickness at the nodes [m].
     """
+    problem, h, _ = journal_build(bearing, grid, state, omega, viscosity, feed)
+    return problem, h
+
+
+def journal_build(bearing: JournalBearing, grid: Grid, state: JournalState, omega: float,
+                  viscosity: float, feed="none"):
+    """:func:`journal_problem` and, on a rough surface, the Patir–Cheng factors it was
+    built with (:class:`~crankfilm.film.journal_rough.FaceFactors`; None when smooth), so
+    that :func:`journal_position_fields` of the same state need not evaluate them again.
+
+    Returns
+    -------
+    problem : FilmProblem
+    h : ndarray, shape (n_theta, n_axial + 1)
+        Film thickness at the nodes [m].
+    factors : FaceFactors or None
+    """
     from crankfilm.film.feed import as_feed
 
     fd = as_feed(feed)
@@ -264,7 +281,7 @@ def journal_problem(bearing: JournalBearing, grid: Grid, state: JournalState, om
         ff = face_factors(bearing.surface, h_tf, h_af, h)
         f = rough_sources(ff, fr.unit, state.velocities(), omega, viscosity, dth)
         return FilmProblem(gt=ff.gt / (R * dth) ** 2, ga=ff.ga / dz**2, f=f, p_lo=fr.zero,
-                           p_hi=fr.zero, held=held, p_held=fd.pressure), h
+                           p_hi=fr.zero, held=held, p_held=fd.pressure), h, ff
     # Conductances of the equation scaled by the cell area (Δθ Δζ cancels against R).
     gt = h_tf**3 / (R * dth) ** 2
     ga = h_af**3 / dz**2
@@ -275,7 +292,7 @@ def journal_problem(bearing: JournalBearing, grid: Grid, state: JournalState, om
     dh_dtheta = (h_tf - np.roll(h_tf, 1, axis=0)) / dth
     f[0] = 6.0 * viscosity * omega * dh_dtheta + np.tensordot(v, f[1:], axes=1)
     return FilmProblem(gt=gt, ga=ga, f=f, p_lo=fr.zero, p_hi=fr.zero, held=held,
-                       p_held=fd.pressure), h
+                       p_held=fd.pressure), h, None
 
 
 #: Names of the journal position coordinates, in the order of the position derivatives.
@@ -283,8 +300,8 @@ POSITIONS = ("x", "y", "alpha", "beta")
 
 
 def journal_position_fields(bearing: JournalBearing, grid: Grid, state: JournalState,
-                            omega: float, viscosity: float,
-                            coordinates: int = 4) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+                            omega: float, viscosity: float, coordinates: int = 4,
+                            factors=None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Derivatives of :func:`journal_problem`'s conductances and source per unit position.
 
     ∂h/∂q for q in :data:`POSITIONS` is the same field as ∂h/∂t per unit velocity
@@ -294,6 +311,8 @@ def journal_position_fields(bearing: JournalBearing, grid: Grid, state: JournalS
     (:mod:`crankfilm.film.journal_rough`).
 
     ``coordinates`` = n keeps the first n of them (2: the translations, 1: x alone).
+    ``factors``: the rough film's face factors at this state, if already evaluated
+    (:func:`journal_build`).
 
     Returns
     -------
@@ -314,8 +333,10 @@ def journal_position_fields(bearing: JournalBearing, grid: Grid, state: JournalS
     if is_rough(bearing.surface):
         from crankfilm.film.journal_rough import face_factors, rough_position_fields
 
-        h = _h(bearing, state, fr.c_n, fr.s_n, fr.z)
-        ff = face_factors(bearing.surface, h_tf, h_af, h)
+        ff = factors
+        if ff is None:
+            ff = face_factors(bearing.surface, h_tf, h_af, _h(bearing, state, fr.c_n, fr.s_n,
+                                                              fr.z))
         return rough_position_fields(ff, u_tf, u_af, fr.unit[:coordinates],
                                      state.velocities(), fr.unit, omega, viscosity,
                                      1.0 / (R * dth) ** 2, 1.0 / dz**2, dth)

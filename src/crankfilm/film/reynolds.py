@@ -20,12 +20,95 @@ cavitation at 0.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from crankfilm.constants import CAVITATION_MODELS
 from crankfilm.errors import InputError, SolverError
 from crankfilm.film import _kernels
 from crankfilm.film.problem import METHODS, Cavitation, FilmProblem, FilmSolution, Method
+
+
+@dataclass(frozen=True, eq=False)
+class FilmFactor:
+    """The final factorisation of a direct solve, kept for more right-hand sides.
+
+    Attributes
+    ----------
+    a : ndarray, shape (n_free, band + 1)
+        Banded Cholesky factor of the film matrix on the solution's free nodes
+        (:mod:`crankfilm.film._band` storage).
+    pos : ndarray of int, shape (n_t, n_a - 1)
+        Number of each interior node in the factor (-1: held or cavitated).
+    band : int
+        Half-bandwidth of ``a``.
+    p_lin : ndarray, shape (n_t, n_a + 1)
+        The linear solution on that set [Pa] (Reynolds: the solution; Gümbel: the
+        unclipped one the derivatives need).
+    cavitation : {"reynolds", "gumbel"}
+    border : tuple or None
+        The final set's border against ``a`` when the active set ran on one
+        factorisation (:mod:`crankfilm.film._border_kernels`); None: ``a`` is the set's.
+    """
+
+    a: np.ndarray
+    pos: np.ndarray
+    band: int
+    p_lin: np.ndarray
+    cavitation: str
+    border: tuple | None = None
+
+
+def solve_factored(problem: FilmProblem, cavitation: Cavitation = "reynolds",
+                   warm: FilmSolution | None = None, *, max_iter: int = 60,
+                   where: str = "film") -> tuple[FilmSolution, FilmFactor]:
+    """:func:`solve` (``direct``), and the factorisation its last active-set iteration made.
+
+    The solution of :func:`solve` to rounding; the :class:`FilmFactor` then gives the
+    position derivative (:func:`factor_derivative`) for one back-substitution per
+    parameter instead of a factorisation of its own. Under Reynolds cavitation the active
+    set runs on its first set's factorisation, each later set by a bordered solve
+    (:mod:`crankfilm.film._border_kernels`): one factorisation per film where
+    :func:`solve` makes one per active-set iteration. Arguments as for :func:`solve`.
+    """
+    check_options(cavitation)
+    out, it, cav = _direct(problem, cavitation, warm, max_iter, where, factor="border")
+    a, pos, band, *border = it[1]
+    p_lin = out[0].copy()
+    sol = _finish(problem, cavitation, out, it[0], cav)
+    return sol, FilmFactor(a, pos, int(band), sol.p if cavitation == "reynolds" else p_lin,
+                           cavitation, tuple(border) if border else None)
+
+
+def factor_derivative(factor: FilmFactor, dgt: np.ndarray, dga: np.ndarray,
+                      df: np.ndarray) -> np.ndarray:
+    """:func:`position_derivative` of a solution from its kept factorisation.
+
+    Parameters
+    ----------
+    factor
+        From :func:`solve_factored` of the problem the fields below differentiate.
+    dgt, dga, df
+        As for :func:`position_derivative`.
+
+    Returns
+    -------
+    ndarray, shape (n_q, n_t, n_a + 1)
+        ∂p/∂q_k [Pa per unit of q_k].
+    """
+    from crankfilm.film._border_kernels import border_derivative
+    from crankfilm.film._deriv_kernels import derivative_from_factor
+
+    fields = (np.ascontiguousarray(dgt), np.ascontiguousarray(dga), np.ascontiguousarray(df),
+              factor.p_lin)
+    if factor.border is not None:
+        dp = border_derivative(factor.a, factor.band, factor.pos, *factor.border, *fields)
+    else:
+        dp = derivative_from_factor(factor.a, factor.pos, factor.band, *fields)
+    if factor.cavitation == "gumbel":
+        dp *= gumbel_weight(factor.p_lin)
+    return dp
 
 
 def solve_with_position_derivative(
@@ -43,18 +126,8 @@ def solve_with_position_derivative(
     solution : FilmSolution
     dp : ndarray, shape (n_q, n_t, n_a + 1)
     """
-    from crankfilm.film._deriv_kernels import derivative_from_factor
-
-    out, it, cav = _direct(problem, cavitation, warm, max_iter, where, factor=True)
-    a, pos, band = it[1]
-    p_lin = out[0].copy()
-    sol = _finish(problem, cavitation, out, it[0], cav)
-    dp = derivative_from_factor(a, pos, band, np.ascontiguousarray(dgt),
-                                np.ascontiguousarray(dga), np.ascontiguousarray(df),
-                                sol.p if cavitation == "reynolds" else p_lin)
-    if cavitation == "gumbel":
-        dp *= gumbel_weight(p_lin)
-    return sol, dp
+    sol, factor = solve_factored(problem, cavitation, warm, max_iter=max_iter, where=where)
+    return sol, factor_derivative(factor, dgt, dga, df)
 
 
 def check_options(cavitation: str, method: str = "direct") -> None:
@@ -130,8 +203,14 @@ def _fold_held(problem: FilmProblem) -> FilmProblem:
     return replace(problem, f=f, p_held=0.0)
 
 
+#: Border nodes past which the bordered active set factorises the set afresh (each costs
+#: a back-substitution; a factorisation of the default grid costs about ten).
+_BORDER_RANK = 8
+
+
 def _direct(problem, cavitation, warm, max_iter, where, factor=False):
-    """Active set (Reynolds) or one linear solve (Gümbel, unclipped); optionally the factor."""
+    """Active set (Reynolds) or one linear solve (Gümbel, unclipped); optionally the factor
+    (``factor="border"``: the bordered active set's, under Reynolds cavitation)."""
     if problem.p_held != 0.0:
         out, it, cav = _direct(_fold_held(problem), cavitation, warm, max_iter, where, factor)
         out[0, :, 1:-1][problem.held] = problem.p_held
@@ -151,8 +230,15 @@ def _direct(problem, cavitation, warm, max_iter, where, factor=False):
             if cav is None:
                 cav = problem.f[0, :, 1:-1] > 0.0
         cav &= ~problem.held
-        res = _kernels.solve_set(problem.gt, problem.ga, problem.f, problem.p_lo,
-                                 problem.p_hi, problem.held, cav, True, max_iter)
+        if factor == "border" and cav.shape[1] < _kernels.WIDE_BAND:
+            from crankfilm.film._border_kernels import active_set_border
+
+            res = active_set_border(problem.gt, problem.ga, problem.f, problem.p_lo,
+                                    problem.p_hi, problem.held, cav, max_iter,
+                                    _BORDER_RANK)[:-1]
+        else:
+            res = _kernels.solve_set(problem.gt, problem.ga, problem.f, problem.p_lo,
+                                     problem.p_hi, problem.held, cav, True, max_iter)
     else:
         cav = np.zeros(shape_int, dtype=bool)
         res = _kernels.solve_set(problem.gt, problem.ga, problem.f, problem.p_lo,
