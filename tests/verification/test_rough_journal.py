@@ -137,3 +137,19 @@ def test_stribeck_curve_falls_to_a_minimum_and_tends_to_the_boundary_coefficient
     assert np.all(np.diff(f[:k + 1]) < 0.0) and np.all(np.diff(f[k:]) > 0.0)
     assert f[0] == pytest.approx(SURFACE.boundary_friction, rel=0.05)
     assert f[k] < 0.05 * f[0]
+
+
+def test_compiled_couette_stress_factor_equals_its_numpy_twin():
+    from crankfilm.film import journal_contact as jc
+    from crankfilm.film._journal_rough_kernels import couette_stress_factor
+    from crankfilm.film.rough import flow_factors as ff
+
+    # Every branch: the closed forms (z <= 1, 1 < z < 2), the series, the far series,
+    # and both sides of each switch (H = 3, 6, 30).
+    edges = [3.0, 6.0, 30.0]
+    H = np.concatenate([np.linspace(0.05, 100.0, 3999),
+                        [e * (1.0 + d) for e in edges for d in (-1e-9, 0.0, 1e-9)]])
+    H = np.ascontiguousarray(H[:4008].reshape(-1, 12))  # a 2-D field, as the films'
+    assert {3.0, 6.0, 30.0} <= set(H.ravel())
+    got = couette_stress_factor(H, ff._C, ff._EPS, jc._FAR, jc._FAR_TERMS)
+    np.testing.assert_allclose(got, jc.couette_stress_factor_reference(H), rtol=1e-12, atol=0)

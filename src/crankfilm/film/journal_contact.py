@@ -107,20 +107,13 @@ def rough_friction(bearing, grid, p: np.ndarray, h: np.ndarray, fill: np.ndarray
 def _stress_factors(H: np.ndarray, gamma: float) -> tuple[np.ndarray, np.ndarray]:
     """φ_f and φ_fp of :func:`~crankfilm.film.rough.shear_stress_factors`, the exact φ_f
     where H ≤ 30 and its series' first terms 1 + 1/H² ... beyond, where the two agree to
-    rounding (this runs at every film solve: the exact form is the costly part)."""
+    rounding (this runs at every film solve: φ_f is compiled,
+    :func:`crankfilm.film._journal_rough_kernels.couette_stress_factor`)."""
+    from crankfilm.film._journal_rough_kernels import couette_stress_factor
     from crankfilm.film.rough import flow_factors as ff
 
-    phi_f = np.empty_like(H)
-    near = H <= _FAR
-    if near.any():
-        phi_f[near] = ff._phi_f(H[near])[0]
-    far = ~near
-    if far.any():  # (35/32) Σ c_j z^-2j, z = H/3 ≥ 10: seven terms reach rounding
-        w = (3.0 / H[far]) ** 2
-        acc = np.full_like(w, ff._C[6])
-        for c in ff._C[5::-1]:
-            acc = c + w * acc
-        phi_f[far] = 35.0 / 32.0 * acc
+    phi_f = couette_stress_factor(np.ascontiguousarray(H, dtype=float), ff._C, ff._EPS, _FAR,
+                                  _FAR_TERMS)
     i, j, wt = ff._bracket(gamma)
     Hc = np.maximum(H, ff.FIT_MIN)
 
@@ -132,5 +125,26 @@ def _stress_factors(H: np.ndarray, gamma: float) -> tuple[np.ndarray, np.ndarray
     return phi_f, phi_fp
 
 
-#: Film parameter beyond which φ_f is taken from its series' leading terms.
+def couette_stress_factor_reference(H: np.ndarray) -> np.ndarray:
+    """φ_f [-] as :func:`_stress_factors` takes it, in numpy: the twin of the compiled
+    :func:`crankfilm.film._journal_rough_kernels.couette_stress_factor`."""
+    from crankfilm.film.rough import flow_factors as ff
+
+    H = np.asarray(H, dtype=float)
+    phi_f = np.empty_like(H)
+    near = H <= _FAR
+    if near.any():
+        phi_f[near] = ff._phi_f(H[near])[0]
+    far = ~near
+    if far.any():  # (35/32) Σ c_j z^-2j, z = H/3 ≥ 10: seven terms reach rounding
+        w = (3.0 / H[far]) ** 2
+        acc = np.full_like(w, ff._C[_FAR_TERMS - 1])
+        for c in ff._C[_FAR_TERMS - 2::-1]:
+            acc = c + w * acc
+        phi_f[far] = 35.0 / 32.0 * acc
+    return phi_f
+
+
+#: Film parameter beyond which φ_f is taken from its series' leading terms, and how many.
 _FAR = 30.0
+_FAR_TERMS = 7
