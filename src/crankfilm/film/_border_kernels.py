@@ -2,7 +2,7 @@
 
 The primal-dual active set of :mod:`crankfilm.film._kernels` factorises the film matrix
 anew whenever the cavitation set changes, typically by one to five nodes. Here the
-first set's factor (free nodes F) serves every later set F' = (F \\ S) ∪ R: the nodes S
+first set's factor (free nodes F) serves every later set F' (F less S, plus R): the nodes S
 that cavitated are held at zero by multipliers μ, the nodes R that re-filled enter as a
 border. With W = [B, E_S] (B: the film matrix's coupling of F to R, E_S: unit columns at
 S) and y = (p_R, μ),
@@ -11,7 +11,7 @@ S) and y = (p_R, μ),
 
 so that with Z = A⁻¹ W (one back-substitution per border node)
 ``(Wᵀ Z - D) y = Wᵀ A⁻¹ b_F - [b_R; 0]`` and ``p_F = A⁻¹ b_F - Z y``: exact to rounding,
-for |S| + |R| back-substitutions and a small dense solve instead of a factorisation.
+for one back-substitution per border node and a small dense solve instead of a factorisation.
 Past ``max_rank`` border nodes the set is factorised afresh. Every right-hand side of
 the final set (the unit-velocity fields, the position derivatives) is solved the same
 way. The numpy twin is the direct solve on the final set
@@ -39,7 +39,8 @@ from crankfilm.film._kernels import (
 @njit(cache=True)
 def _border_nodes(pos, held, cav):
     """Nodes (i, jj) of the border: R (re-filled: not in the factor, now free), then S
-    (cavitated since: in the factor, now fixed). Returns the nodes (m, 2) and |R|."""
+    (cavitated since: in the factor, now fixed). Returns the nodes (m, 2) and how many
+    are R nodes."""
     n_t, n_j = cav.shape
     n_r = 0
     n_s = 0
@@ -109,8 +110,8 @@ def _border_matrix(gt, ga, pos, count, nodes, n_r):
 
 @njit(cache=True)
 def border_factor(a, band, gt, ga, pos, count, nodes, n_r):
-    """The border ``nodes`` (|R| = ``n_r`` first) against the factor ``a`` on ``pos``: the
-    nodes, |R|, W, Z = A⁻¹ W and the capacitance matrix Wᵀ Z - D."""
+    """The border ``nodes`` (the ``n_r`` R nodes first) against the factor ``a`` on ``pos``:
+    the nodes, ``n_r``, W, Z = A⁻¹ W and the capacitance matrix Wᵀ Z - D."""
     w, d = _border_matrix(gt, ga, pos, count, nodes, n_r)
     z = w.copy()
     m = nodes.shape[0]
