@@ -80,6 +80,8 @@ def newton(par, state, k, inputs, dt, warm, v, newton_tol, max_newton, mode, whe
                     inputs.T0[k] + film.friction * inputs.dT[k], it)
         base, lam, v_prev = (merit, v, dv), 1.0, v
         v = v + dv
+    if back:  # still cut back at the wall: the step's solution lies beyond it
+        raise SolverError(_no_admissible(par, where))
     raise SolverError(f"{where}: Newton on the piston velocities did not converge "
                       f"(residual {np.abs(r).max():.3g} N)")
 

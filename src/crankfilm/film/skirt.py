@@ -30,7 +30,7 @@ from crankfilm.film import _skirt_kernels as _k
 from crankfilm.film import jfo, reynolds, skirt_jfo, skirt_rough
 from crankfilm.film.jfo import JFOTerms
 from crankfilm.film.journal import Grid
-from crankfilm.film.reynolds import FilmProblem, FilmSolution
+from crankfilm.film.reynolds import FilmFactor, FilmProblem, FilmSolution
 from crankfilm.film.rough.profile import SkirtProfile
 from crankfilm.film.rough.surface import Roughness, is_rough
 from crankfilm.film.skirt_geometry import (
@@ -159,6 +159,9 @@ class PistonFilm:
         ``friction`` is then the total (viscous + boundary), ``force`` and ``moment``
         stay the film's, and ``stiffness``/``friction_q`` (when asked for) include the
         contact's.
+    factor : FilmFactor or None
+        Under reynolds and gumbel, the solve's final factorisation, which gives
+        :func:`with_stiffness` its position derivative by back-substitution.
     """
 
     solution: FilmSolution
@@ -183,6 +186,7 @@ class PistonFilm:
     friction_q0: np.ndarray | None = None
     contact: ContactLoads | None = None
     velocity: np.ndarray | None = None
+    factor: FilmFactor | None = None
 
     @property
     def lateral(self) -> tuple[float, float]:
@@ -266,12 +270,14 @@ def skirt_film(par: PistonParams, q: np.ndarray, v: np.ndarray, v_p: float, l_p:
     if par.cavitation == "jfo":
         sol, terms, swept = skirt_jfo.skirt_step(prob, geo, R * g.dtheta, mu, v, v_p, l_p, L,
                                                  par.wall_film, warm, dt, start, where)
+        factor = None
     else:
-        sol, terms, swept = reynolds.solve(prob, par.cavitation, warm=warm, where=where), None, 0.
+        (sol, factor), terms, swept = reynolds.solve_factored(
+            prob, par.cavitation, warm=warm, where=where), None, 0.0
     fields = np.concatenate([sol.p[None], sol.dp])
     contact = None if geo.rough is None else skirt_rough.contact_loads(par, geo, v_p)
     return _skirt_loads(par, sol, geo, fields, v_p, h_min, terms, problem=prob, swept=swept,
-                        contact=contact, velocity=v)
+                        contact=contact, velocity=v, factor=factor)
 
 
 class Penetration(SolverError):
@@ -280,7 +286,8 @@ class Penetration(SolverError):
 
 def with_stiffness(par: PistonParams, film: PistonFilm, v_p: float,
                    where: str = "piston") -> PistonFilm:
-    """``film`` with its position derivatives (one more solve with its own matrix).
+    """``film`` with its position derivatives (back-substitutions on the solve's factor;
+    under jfo one more solve with its own matrix).
 
     Under jfo, on the solution's split (full and cavitated nodes held): the derivative at
     fixed start content, and (a time step) the part through the start position q_n,
@@ -316,8 +323,11 @@ def with_stiffness(par: PistonParams, film: PistonFilm, v_p: float,
             df = np.broadcast_to(np.stack([6.0 * mu * v_p / L * cos_n,
                                            -6.0 * mu * v_p / L * cos_n]),
                                  (2, g.n_theta, g.n_axial + 1))
-        dq = reynolds.position_derivative(prob, sol, dgt, dga, np.ascontiguousarray(df),
-                                          par.cavitation)
+        if film.factor is not None:  # back-substitutions on the solve's own factor
+            dq = reynolds.factor_derivative(film.factor, dgt, dga, df)
+        else:
+            dq = reynolds.position_derivative(prob, sol, dgt, dga, np.ascontiguousarray(df),
+                                              par.cavitation)
     else:
         terms, theta = film.terms, sol.theta
         dc = skirt_jfo.couette_derivative(geo, mu, v_p, terms)
