@@ -29,7 +29,13 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from crankfilm.constants import MIN_FILM_PARAMETER
-from crankfilm.dynamics.piston_newton import film_stiffness, newton, trust_newton
+from crankfilm.dynamics.piston_newton import (
+    film_stiffness,
+    newton,
+    step_tangent,
+    trust_newton,
+)
+from crankfilm.dynamics.piston_state import CycleInputs, PistonState, PistonStep
 from crankfilm.dynamics.recorder import Recorder
 from crankfilm.errors import SolverError
 from crankfilm.film.reynolds import FilmSolution
@@ -49,57 +55,6 @@ from crankfilm.mechanism.loads import Mechanism, mechanism_loads
 __all__ = ["CycleInputs", "PistonFilm", "PistonParams", "PistonRun", "PistonState",
            "PistonStep", "cycle_inputs", "eccentricity_at", "piston_cycle", "skirt_film",
            "step_piston", "step_tangent"]
-
-
-@dataclass(frozen=True)
-class CycleInputs:
-    """Everything the piston needs per time step that does not depend on its own motion.
-
-    Arrays over the steps of one cycle (crank angles ``phi``, at the end of each step).
-    ``T = T0 + F_f,X * dT`` because the mechanism loads are linear in the friction force.
-    """
-
-    phi: np.ndarray
-    v_p: np.ndarray
-    l_p: np.ndarray
-    p_top: np.ndarray
-    T0: np.ndarray
-    dT: np.ndarray
-    S0: np.ndarray
-    dS: np.ndarray
-
-
-@dataclass(frozen=True)
-class PistonState:
-    """Position (e_t, e_b) [m] and velocity [m/s] of the skirt axis.
-
-    ``dv`` is the velocity change of the last step, used only to predict the next one;
-    ``stiffness`` and ``friction_q`` are the film's ∂(F_h, M_h + M_f)/∂(e_t, e_b)
-    [N/m, N] and ∂F_f,X/∂(e_t, e_b) [N/m] at the end of the last step (asperities
-    excluded), used only in the next step's Newton matrix (None: not known, e.g. at the
-    start of a revolution).
-    """
-
-    q: np.ndarray
-    v: np.ndarray
-    dv: np.ndarray | None = None
-    stiffness: np.ndarray | None = None
-    friction_q: np.ndarray | None = None
-
-    @classmethod
-    def at_rest(cls) -> PistonState:
-        """Concentric and at rest (the start of the paper's procedure)."""
-        return cls(np.zeros(2), np.zeros(2))
-
-
-@dataclass(frozen=True)
-class PistonStep:
-    """Outputs of one time step (at its end)."""
-
-    film: PistonFilm
-    T: np.ndarray
-    S: np.ndarray
-    newton_iterations: int
 
 
 def step_piston(par: PistonParams, state: PistonState, k: int, inputs: CycleInputs, dt: float,
@@ -145,38 +100,6 @@ def step_piston(par: PistonParams, state: PistonState, k: int, inputs: CycleInpu
         raise SolverError(f"{where}: piston film collapse, h_min = {film.min_film * 1e6:.3f} um")
     S = inputs.S0[k] + film.friction * inputs.dS[k]
     return PistonState(q, v, v - state.v), PistonStep(film, T, S, it)
-
-
-def step_tangent(par: PistonParams, step: PistonStep, k: int, inputs: CycleInputs,
-                 dt: float, film: PistonFilm | None = None) -> np.ndarray:
-    """∂(q, v)_{n+1}/∂(q, v)_n of an accepted backward-Euler step, shape (4, 4).
-
-    Differentiating ``M (v' - v)/dt = G(q + dt v', v')`` (friction feedback included)
-    gives ``J dv' = G_q dq + (M/dt) dv`` with ``J = M/dt - G_v - dt G_q``, and
-    ``dq' = dq + dt dv'``. G_q and G_v are the exact film derivatives on the step's
-    cavitation set, at the step's accepted film ``step.film``.
-
-    Under jfo, G_{q_n} (the start content c_n = h(q_n) θ_n, θ_n held) joins G_q on the
-    right; :func:`~crankfilm.film.skirt_tangent.content_step_tangent` carries θ_n too.
-    """
-    M = par.mass_matrix
-    lever = par.pin - par.com
-    where = f"piston at crank angle {np.degrees(inputs.phi[k]) % 360:.1f} deg"
-    if film is None or film.stiffness is None:
-        film = with_stiffness(par, step.film, inputs.v_p[k], where)
-    arm = inputs.dT[k][1] * np.array([1.0, lever])  # ∂G/∂F_f through T_y
-    g_v = film.jacobian + np.outer(arm, film.friction_v)
-    g_q = film.stiffness + np.outer(arm, film.friction_q)
-    J = M / dt - g_v - dt * g_q
-    g_start = g_q
-    if film.start_stiffness is not None:
-        g_start = g_q + film.start_stiffness + np.outer(arm, film.friction_q0)
-    b = np.linalg.solve(J, np.hstack([g_start, M / dt]))  # dv' per (dq, dv)
-    a = np.zeros((4, 4))
-    a[2:] = b
-    a[:2] = dt * b
-    a[:2, :2] += np.eye(2)
-    return a
 
 
 def cycle_inputs(mech: Mechanism, pressure: CylinderPressure, skirt_length: float,

@@ -1,4 +1,5 @@
-"""Newton on the end velocity of one backward-Euler piston step (:func:`step_piston`).
+"""Newton on the end velocity of one backward-Euler piston step
+(:func:`crankfilm.dynamics.piston.step_piston`), and its tangent.
 
 :func:`newton` is the plain iteration of the Reynolds and Gumbel films, and under jfo
 with a line search; :func:`trust_newton` the trust-region (dogleg) fallback on the
@@ -12,12 +13,20 @@ import dataclasses
 import numpy as np
 
 from crankfilm.constants import MIN_FILM_PARAMETER
+from crankfilm.dynamics.piston_state import CycleInputs, PistonStep
 from crankfilm.errors import SolverError
 from crankfilm.film.rough.surface import is_rough
-from crankfilm.film.skirt import Penetration, eccentricity_at, skirt_film
+from crankfilm.film.skirt import (
+    Penetration,
+    PistonFilm,
+    PistonParams,
+    eccentricity_at,
+    skirt_film,
+    with_stiffness,
+)
 from crankfilm.film.skirt_tangent import step_derivatives
 
-__all__ = ["film_stiffness", "newton", "trust_newton"]
+__all__ = ["film_stiffness", "newton", "step_tangent", "trust_newton"]
 
 #: A plain step accepts ``v + dv`` unsolved once its residual is within this many times
 #: ``newton_tol`` (Newton's next residual, C |r|² with C ≤ 10 measured on the baseline,
@@ -220,3 +229,35 @@ def _film_or_none(par, q, v, inputs, k, warm, where, dt, start):
         return None
     return skirt_film(par, q, v, inputs.v_p[k], lp, inputs.p_top[k], warm, where, dt=dt,
                       start=start)
+
+
+def step_tangent(par: PistonParams, step: PistonStep, k: int, inputs: CycleInputs,
+                 dt: float, film: PistonFilm | None = None) -> np.ndarray:
+    """∂(q, v)_{n+1}/∂(q, v)_n of an accepted backward-Euler step, shape (4, 4).
+
+    Differentiating ``M (v' - v)/dt = G(q + dt v', v')`` (friction feedback included)
+    gives ``J dv' = G_q dq + (M/dt) dv`` with ``J = M/dt - G_v - dt G_q``, and
+    ``dq' = dq + dt dv'``. G_q and G_v are the exact film derivatives on the step's
+    cavitation set, at the step's accepted film ``step.film``.
+
+    Under jfo, G_{q_n} (the start content c_n = h(q_n) θ_n, θ_n held) joins G_q on the
+    right; :func:`~crankfilm.film.skirt_tangent.content_step_tangent` carries θ_n too.
+    """
+    M = par.mass_matrix
+    lever = par.pin - par.com
+    where = f"piston at crank angle {np.degrees(inputs.phi[k]) % 360:.1f} deg"
+    if film is None or film.stiffness is None:
+        film = with_stiffness(par, step.film, inputs.v_p[k], where)
+    arm = inputs.dT[k][1] * np.array([1.0, lever])  # ∂G/∂F_f through T_y
+    g_v = film.jacobian + np.outer(arm, film.friction_v)
+    g_q = film.stiffness + np.outer(arm, film.friction_q)
+    J = M / dt - g_v - dt * g_q
+    g_start = g_q
+    if film.start_stiffness is not None:
+        g_start = g_q + film.start_stiffness + np.outer(arm, film.friction_q0)
+    b = np.linalg.solve(J, np.hstack([g_start, M / dt]))  # dv' per (dq, dv)
+    a = np.zeros((4, 4))
+    a[2:] = b
+    a[:2] = dt * b
+    a[:2, :2] += np.eye(2)
+    return a
