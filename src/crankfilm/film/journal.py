@@ -208,8 +208,10 @@ def _frame(bearing: JournalBearing, grid: Grid) -> _Frame:
                 no_hold=np.zeros((grid.n_theta, grid.n_axial - 1), dtype=bool),
                 unit_tf=squeeze_unit_fields(grid.theta_face, z),
                 unit_af=squeeze_unit_fields(grid.theta, zf))
-    for a in (fr.z, fr.zf, fr.c_n, fr.s_n, fr.c_f, fr.s_f, fr.unit, fr.zero, fr.no_hold,
-              fr.unit_tf, fr.unit_af):
+    # Shared by every solve: read-only, except the edge pressures and the hold mask, which
+    # go into the compiled kernels as they are (a read-only array is another type to
+    # numba, and would compile every kernel they reach a second time; none writes them).
+    for a in (fr.z, fr.zf, fr.c_n, fr.s_n, fr.c_f, fr.s_f, fr.unit, fr.unit_tf, fr.unit_af):
         a.flags.writeable = False
     return fr
 
