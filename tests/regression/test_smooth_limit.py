@@ -4,8 +4,9 @@ mixed-lubrication model (``golden_smooth_run.json``, stored before rough films e
 Roughness 0 switches every rough term off (the smooth code path). The piston's step
 Newton has changed since the file was stored (it now accepts its last correction on the
 residual's size, within 100 x its tolerance), which moves the results by up to 1.2e-6
-relative (the piston leakage), far inside the orbit tolerance: compared at 1e-5. A roughness of 1 nm puts every film above h/σ = 1000, where the Patir–Cheng factors and
-the asperities change nothing beyond the solvers' tolerances (the shear factor's 1/H²
+relative (the piston leakage), far inside the orbit tolerance: compared at 1e-5. A
+roughness of 1 nm puts every film above h/σ = 1000, where the Patir–Cheng factors and the
+asperities change nothing beyond the solvers' tolerances (the shear factor's 1/H²
 excess is 1e-6 there; at H = 10 it is still a real 1 %: rough surfaces do shear more).
 """
 
