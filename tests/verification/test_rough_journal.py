@@ -153,3 +153,84 @@ def test_compiled_couette_stress_factor_equals_its_numpy_twin():
     assert {3.0, 6.0, 30.0} <= set(H.ravel())
     got = couette_stress_factor(H, ff._C, ff._EPS, jc._FAR, jc._FAR_TERMS)
     np.testing.assert_allclose(got, jc.couette_stress_factor_reference(H), rtol=1e-12, atol=0)
+
+
+@pytest.mark.parametrize("gamma", [1.0, 2.0, 6.0])  # tabulated, interpolated, power law
+@pytest.mark.parametrize("variance_ratio", [0.0, 0.6])
+def test_compiled_face_factors_equal_their_numpy_twin(gamma, variance_ratio):
+    from crankfilm.film import journal_rough as jr
+
+    surface = replace(SURFACE, pattern_ratio=gamma, variance_ratio=variance_ratio)
+    s = surface.sigma
+    # h/σ from -3 (the closest the rough film may close) to beyond 40, with both sides of
+    # each switch: the fits' clip (H = 1), Φ_s's branches (H = 5), the exact mean gap (8.3)
+    edges = [1.0, 5.0, 8.3]
+    H = np.concatenate([np.linspace(-3.0, 45.0, 72 * 24 - 9),
+                        [e * (1.0 + d) for e in edges for d in (-1e-9, 0.0, 1e-9)]])
+    rng = np.random.default_rng(7)
+    h_tf = s * H.reshape(72, 24)  # a journal film's fields, every H on each
+    h_af = s * rng.permutation(H)[:72 * 23].reshape(72, 23)
+    h = s * rng.permutation(H).reshape(72, 24)
+    got = jr.face_factors(surface, h_tf, h_af, h)
+    ref = jr.face_factors_reference(surface, h_tf, h_af, h)
+    for f in ("gt", "ga", "dgt", "dga", "couette", "dcouette", "slope", "curvature"):
+        np.testing.assert_allclose(getattr(got, f), getattr(ref, f), rtol=1e-12, atol=0,
+                                   err_msg=f)
+
+
+@pytest.mark.parametrize("gamma", [1.0, 2.0, 6.0])  # tabulated, interpolated, power law
+@pytest.mark.parametrize("variance_ratio", [0.0, 0.6])
+def test_compiled_rough_friction_equals_its_numpy_twin(gamma, variance_ratio):
+    from crankfilm.film import journal_contact as jc
+    from crankfilm.film.loads import _weights
+
+    bearing = _rough(variance_ratio=variance_ratio, pattern_ratio=gamma)
+    grid = Grid(72, 24)
+    s = bearing.surface.sigma
+    rng = np.random.default_rng(11)
+    # h/σ from -3 to beyond 40 (both sides of SHEAR_MIN, the fits' clip, H = 30 of φ_f)
+    h = s * rng.permutation(np.linspace(-3.0, 45.0, 72 * 25)).reshape(72, 25)
+    p = 1e6 * rng.random((72, 25))
+    p[:, [0, -1]] = 0.0  # the ambient edges
+    fill = np.where(rng.random((72, 25)) < 0.3, rng.random((72, 25)), 1.0)
+    wz = _weights(grid, bearing)[1]
+    args = (bearing, grid, p, h, fill, OMEGA, MU, wz)
+    got, ref = jc.rough_friction(*args), jc.rough_friction_reference(*args)
+    np.testing.assert_allclose(got, ref, rtol=1e-12, atol=0)
+
+
+def test_compiled_rough_sources_equal_their_numpy_twin():
+    from crankfilm.film import journal_rough as jr
+    from crankfilm.film.journal import node_unit_fields
+
+    bearing, grid = _rough(variance_ratio=0.6), Grid(72, 24)
+    s = bearing.surface
+    rng = np.random.default_rng(5)
+    h = s.sigma * rng.uniform(-3.0, 45.0, (3, 72, 25))
+    ff = jr.face_factors_reference(s, h[0], h[1][:, :24], h[2])
+    unit = node_unit_fields(bearing, grid)
+    v = np.array([0.02, -0.01, 0.5, -0.3]) * bearing.clearance * OMEGA
+    args = (ff, unit, v, OMEGA, MU, grid.dtheta)
+    np.testing.assert_allclose(jr.rough_sources(*args), jr.rough_sources_reference(*args),
+                               rtol=1e-12, atol=0)
+
+
+@pytest.mark.parametrize("moving", [True, False])
+def test_compiled_rough_position_fields_equal_their_numpy_twin(moving):
+    from crankfilm.film import journal_rough as jr
+    from crankfilm.film.journal import _frame
+
+    bearing, grid = _rough(variance_ratio=0.6), Grid(72, 24)
+    s = bearing.surface
+    rng = np.random.default_rng(3)
+    h = s.sigma * rng.uniform(-3.0, 45.0, (3, 72, 25))
+    ff = jr.face_factors_reference(s, h[0], h[1][:, :24], h[2])
+    fr = _frame(bearing, grid)
+    v = np.array([0.02, -0.01, 0.5, -0.3]) * bearing.clearance * OMEGA * moving
+    dz = bearing.length / grid.n_axial
+    for n in (4, 2):  # every coordinate, or the translations alone
+        args = (ff, fr.unit_tf[:n], fr.unit_af[:n], fr.unit[:n], v, fr.unit, OMEGA, MU,
+                1.0 / (bearing.radius * grid.dtheta) ** 2, 1.0 / dz**2, grid.dtheta)
+        for a, b in zip(jr.rough_position_fields(*args),
+                        jr.rough_position_fields_reference(*args), strict=True):
+            np.testing.assert_allclose(a, b, rtol=1e-12, atol=0)

@@ -15,6 +15,7 @@ H = h/σ < 12 (above, every F_n is below 1e-30 of its value at contact: exactly 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -26,7 +27,7 @@ from crankfilm.film.rough.flow_factors import (
     shear_stress_factors,
 )
 
-__all__ = ["Contact", "contact", "rough_friction"]
+__all__ = ["Contact", "contact", "rough_friction", "rough_friction_reference"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -72,7 +73,50 @@ def contact(bearing, grid, h: np.ndarray, omega: float, unit: np.ndarray, result
 
 def rough_friction(bearing, grid, p: np.ndarray, h: np.ndarray, fill: np.ndarray,
                    omega: float, viscosity: float, wz: np.ndarray) -> tuple[float, float]:
-    """Viscous friction torque [N m] and side leakage [m³/s] of a rough film.
+    """Viscous friction torque [N m] and side leakage [m³/s] of a rough film: one compiled
+    pass (:func:`crankfilm.film._journal_rough_kernels.rough_friction`) of what
+    :func:`rough_friction_reference`, its numpy twin, evaluates."""
+    from crankfilm.film import _journal_rough_kernels as _k
+
+    s = bearing.surface
+    fs = _NO_ROWS
+    if s.variance_ratio != 0.0:  # Φ_fs: numpy (no compiled form; not the default surfaces)
+        Hs = np.maximum(h / s.sigma, SHEAR_MIN)
+        with np.errstate(over="ignore"):  # Φ_fs's fit, evaluated (and discarded) past H = 7
+            fs = s.variance_ratio * shear_stress_factors(Hs, s.pattern_ratio)[2]
+    c = np.ascontiguousarray
+    torque, leak = _k.rough_friction(
+        c(p, dtype=float), c(h, dtype=float), c(fill, dtype=float), c(wz, dtype=float),
+        c(fs, dtype=float), *_friction_constants(s), float(bearing.radius),
+        float(grid.dtheta), float(bearing.length / grid.n_axial), float(omega),
+        float(viscosity))
+    return float(torque), float(leak)
+
+
+#: ``fs`` of :func:`rough_friction`'s kernel on equal roughness (no shear-flow rows).
+_NO_ROWS = np.zeros((0, 0))
+
+
+@lru_cache(maxsize=16)
+def _friction_constants(surface) -> tuple:
+    """What the friction kernel needs of the surface, once per surface: σ, the φ_f series,
+    its cut-off and far terms, the packed rows of φ_fp(γ) and φ_x(1/γ), SHEAR_MIN."""
+    from crankfilm.film.rough import _factor_kernels as _fk
+    from crankfilm.film.rough import flow_factors as ff
+
+    g = float(surface.pattern_ratio)
+    rows = (_fk.shear_pressure_rows(g), _fk.pressure_rows(1.0 / g))
+    for a in rows:  # shared by every call on this surface
+        a.flags.writeable = False
+    return (float(surface.sigma), ff._C, float(ff._EPS), _FAR, _FAR_TERMS, *rows,
+            float(SHEAR_MIN))
+
+
+def rough_friction_reference(bearing, grid, p: np.ndarray, h: np.ndarray, fill: np.ndarray,
+                             omega: float, viscosity: float,
+                             wz: np.ndarray) -> tuple[float, float]:
+    """Viscous friction torque [N m] and side leakage [m³/s] of a rough film, in numpy
+    (the twin of :func:`rough_friction`'s kernel).
 
     ``τ = μωR θ (φ_f + φ_fs)/h + φ_fp (h/2R) ∂p/∂θ`` (the smooth film's sign convention,
     :mod:`crankfilm.film.loads`; φ_fs = variance_ratio Φ_fs), and the side leakage with the

@@ -22,14 +22,18 @@ and the squeeze ``12 μ (dh_T/dh) ∂h/∂t(v)`` moves with d²h_T/dh² = ϕ(H)/
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
+from crankfilm.film import _journal_face_kernels as _k
+from crankfilm.film.rough import _factor_kernels as _fk
 from crankfilm.film.rough.flow_factors import along_flow_factor, mean_gap, shear_flow_factor
 from crankfilm.film.rough.surface import Roughness
 
-__all__ = ["FaceFactors", "face_factors", "gap_factors", "rough_couette",
-           "rough_sources"]
+__all__ = ["FaceFactors", "face_factors", "face_factors_reference", "gap_factors",
+           "rough_couette", "rough_position_fields", "rough_position_fields_reference",
+           "rough_sources", "rough_sources_reference"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -61,10 +65,37 @@ class FaceFactors:
     curvature: np.ndarray
 
 
+@lru_cache(maxsize=16)
+def _constants(surface: Roughness) -> tuple:
+    """What :func:`face_factors`'s kernel needs of the surface, once per surface: σ, the
+    table rows around γ and 1/γ (φ_x, φ_y) and of Φ_s with their weights in ln γ, and
+    the variance ratio."""
+    g = float(surface.pattern_ratio)
+    rows = (_fk.pressure_rows(g), _fk.pressure_rows(1.0 / g), _fk.shear_flow_rows(g))
+    for a in rows:  # shared by every call on this surface
+        a.flags.writeable = False
+    return (float(surface.sigma), *rows, float(surface.variance_ratio))
+
+
 def face_factors(surface: Roughness, h_tf: np.ndarray, h_af: np.ndarray,
                  h: np.ndarray) -> FaceFactors:
     """The :class:`FaceFactors` of the gaps on the θ faces ``h_tf``, the axial faces ``h_af``
-    and the nodes ``h`` [m]."""
+    and the nodes ``h`` [m].
+
+    One compiled pass (:func:`crankfilm.film._journal_face_kernels.face_factors`); the
+    numpy twin is :func:`face_factors_reference`.
+    """
+    T, A, N = _k.face_factors(np.ascontiguousarray(h_tf, dtype=float),
+                              np.ascontiguousarray(h_af, dtype=float),
+                              np.ascontiguousarray(h, dtype=float), *_constants(surface))
+    return FaceFactors(gt=T[_k.T_GT], ga=A[_k.A_GA], dgt=T[_k.T_DGT], dga=A[_k.A_DGA],
+                       couette=T[_k.T_COUETTE], dcouette=T[_k.T_DCOUETTE],
+                       slope=N[_k.N_SLOPE], curvature=N[_k.N_CURVATURE])
+
+
+def face_factors_reference(surface: Roughness, h_tf: np.ndarray, h_af: np.ndarray,
+                           h: np.ndarray) -> FaceFactors:
+    """:func:`face_factors` in numpy (the twin of its compiled kernel)."""
     s, g = surface.sigma, surface.pattern_ratio
     H_tf, H_af = h_tf / s, h_af / s
     px, dpx = along_flow_factor(H_tf, g)
@@ -96,7 +127,20 @@ def gap_factors(surface: Roughness, h: np.ndarray) -> tuple[np.ndarray, np.ndarr
 def rough_sources(ff: FaceFactors, unit: np.ndarray, velocities: np.ndarray, omega: float,
                   viscosity: float, dtheta: float) -> np.ndarray:
     """Source fields of the rough film, shape (5, n_θ, n_ζ): field 0 at the state, 1-4 per
-    unit of (dx, dy, dalpha, dbeta) (``unit`` the smooth ∂h/∂t fields, (4, n_θ, n_ζ))."""
+    unit of (dx, dy, dalpha, dbeta) (``unit`` the smooth ∂h/∂t fields, (4, n_θ, n_ζ)).
+
+    One compiled pass (:func:`crankfilm.film._journal_face_kernels.rough_sources`); the
+    numpy twin is :func:`rough_sources_reference`.
+    """
+    c = np.ascontiguousarray
+    return _k.rough_sources(c(ff.couette, dtype=float), c(ff.slope, dtype=float),
+                            c(unit, dtype=float), c(velocities, dtype=float),
+                            6.0 * viscosity * omega / dtheta, 12.0 * viscosity)
+
+
+def rough_sources_reference(ff: FaceFactors, unit: np.ndarray, velocities: np.ndarray,
+                            omega: float, viscosity: float, dtheta: float) -> np.ndarray:
+    """:func:`rough_sources` in numpy (the twin of its compiled kernel)."""
     f = np.empty((unit.shape[0] + 1,) + unit.shape[1:])
     np.multiply(12.0 * viscosity * ff.slope, unit, out=f[1:])
     f[0] = rough_couette(ff.couette, omega, viscosity, dtheta, difference=True)
@@ -120,7 +164,26 @@ def rough_position_fields(ff: FaceFactors, u_tf: np.ndarray, u_af: np.ndarray,
                           dtheta: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """∂(gt, ga, f_0)/∂q of the rough film for the position unit fields ``u_tf`` (θ faces),
     ``u_af`` (axial faces), ``u_n`` (nodes), each (n_q, ...); ``scale_t``, ``scale_a`` the
-    conductances' 1/(RΔθ)², 1/Δζ²; ``unit`` the four ∂h/∂t unit fields at the nodes."""
+    conductances' 1/(RΔθ)², 1/Δζ²; ``unit`` the four ∂h/∂t unit fields at the nodes.
+
+    One compiled pass (:func:`crankfilm.film._journal_face_kernels.position_fields`); the
+    numpy twin is :func:`rough_position_fields_reference`.
+    """
+    c = np.ascontiguousarray
+    return _k.position_fields(c(ff.dgt, dtype=float), c(ff.dga, dtype=float),
+                              c(ff.dcouette, dtype=float), c(ff.curvature, dtype=float),
+                              c(u_tf, dtype=float), c(u_af, dtype=float),
+                              c(u_n, dtype=float), c(velocities, dtype=float),
+                              c(unit, dtype=float), 6.0 * viscosity * omega, float(dtheta),
+                              12.0 * viscosity, float(scale_t), float(scale_a))
+
+
+def rough_position_fields_reference(ff: FaceFactors, u_tf: np.ndarray, u_af: np.ndarray,
+                                    u_n: np.ndarray, velocities: np.ndarray,
+                                    unit: np.ndarray, omega: float, viscosity: float,
+                                    scale_t: float, scale_a: float,
+                                    dtheta: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """:func:`rough_position_fields` in numpy (the twin of its compiled kernel)."""
     dgt = ff.dgt * u_tf * scale_t
     dga = ff.dga * u_af * scale_a
     dc = ff.dcouette * u_tf
