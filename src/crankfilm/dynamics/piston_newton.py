@@ -29,7 +29,7 @@ from crankfilm.film.skirt_tangent import step_derivatives
 __all__ = ["film_stiffness", "newton", "step_tangent", "trust_newton"]
 
 #: A plain step accepts ``v + dv`` unsolved once its residual is within this many times
-#: ``newton_tol`` (Newton's next residual, C |r|² with C ≤ 10 measured on the baseline,
+#: ``newton_tol`` (Newton's next residual, ``C |r|²`` with C ≤ 10 measured on the baseline,
 #: is then 1e-9 of the loads, 100 times inside the default tolerance 1e-7).
 ACCEPT = 100.0
 
