@@ -103,9 +103,13 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--skip-commands", action="store_true")
+    ap.add_argument("--commands-only", action="store_true",
+                    help="only the commands (e.g. of another checkout: PYTHONPATH=its/src)")
     args = ap.parse_args()
     if not args.skip_commands:
         commands(args.repeat)
+    if args.commands_only:
+        return
     parts("finite", [])
     parts("short", [])
     parts("finite", ["numerics.cavitation=jfo", "numerics.piston_cavitation=reynolds"])
