@@ -9,6 +9,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from crankfilm.film._resultant_kernels import resultant_sums
 from crankfilm.film._short_sums_kernels import exact_sums, harmonics, nodal_sums
 
 
@@ -195,26 +196,6 @@ def _cavitate(p):
 
 
 @njit(cache=True)
-def _nodal(fields, wt, cos, sin, z, wz):
-    """Nodal sums (n, 4) of ``fields`` (n, n_t, n_z) times ``wt`` (n_t, n_z), without
-    the factor R Δθ."""
-    out = np.zeros((fields.shape[0], 4))
-    for k in range(fields.shape[0]):
-        for i in range(cos.shape[0]):
-            col = 0.0
-            colz = 0.0
-            for j in range(z.shape[0]):
-                v = fields[k, i, j] * wt[i, j] * wz[j]
-                col += v
-                colz += v * z[j]
-            out[k, 0] -= col * cos[i]
-            out[k, 1] -= col * sin[i]
-            out[k, 2] += colz * sin[i]
-            out[k, 3] -= colz * cos[i]
-    return out
-
-
-@njit(cache=True)
 def short_film(C, L, R, st, omega, mu, cos, sin, z, wz, dth, gl_x, gl_w, fields, position):
     """One short-bearing film: pressure, resultants and position Jacobian.
 
@@ -275,14 +256,13 @@ def short_film(C, L, R, st, omega, mu, cos, sin, z, wz, dth, gl_x, gl_w, fields,
     if fields and aligned:
         res[:] = exact
     elif fields:  # nodal sums + the aligned film's quadrature correction
-        one = np.ones_like(p0)
-        res[0] = _nodal(p0.reshape(1, n_t, n_z), one, cos, sin, z, wz)[0] * (R * dth)
-        res[1:] = _nodal(dp, one, cos, sin, z, wz) * (R * dth)
+        res[0] = resultant_sums(p0.reshape(1, n_t, n_z), cos, sin, wz, z)[0] * (R * dth)
+        res[1:] = resultant_sums(dp, cos, sin, wz, z) * (R * dth)
         res += exact - nodal
     jac = np.zeros((4, 4))
     if position:
         wt_q = wt if not aligned else _full_film(p_q[0], 1e-10 * np.abs(p_q[0]).max())
-        jac[:] = _nodal(dpos, wt_q, cos, sin, z, wz).T * (R * dth)
+        jac[:] = resultant_sums(dpos * wt_q, cos, sin, wz, z).T * (R * dth)
         if aligned:
             jac[:, :2] = d_exact
         else:

@@ -24,6 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
+from crankfilm.film._resultant_kernels import resultant_sums
 from crankfilm.film.journal import (
     Grid,
     JournalBearing,
@@ -122,29 +123,9 @@ def pressure_resultants(p: np.ndarray, bearing: JournalBearing, grid: Grid) -> n
         return pressure_resultants_reference(p, bearing, grid)
     dth, wz = _weights(grid, bearing)
     flat = np.ascontiguousarray(p.reshape((-1,) + p.shape[-2:]), dtype=float)
-    out = _resultant_sums(flat, np.cos(grid.theta), np.sin(grid.theta), wz,
+    out = resultant_sums(flat, np.cos(grid.theta), np.sin(grid.theta), wz,
                           zeta_nodes(bearing, grid))
     return (bearing.radius * dth) * out.reshape(p.shape[:-2] + (4,))
-
-
-@njit(cache=True)
-def _resultant_sums(p, cos, sin, wz, z):
-    """Σ over the nodes of (-p cos θ, -p sin θ, ζ p sin θ, -ζ p cos θ) w_ζ, per field."""
-    n_f, n_t, n_z = p.shape
-    out = np.zeros((n_f, 4))
-    for k in range(n_f):
-        for i in range(n_t):
-            col = 0.0
-            colz = 0.0
-            for j in range(n_z):
-                v = p[k, i, j] * wz[j]
-                col += v
-                colz += v * z[j]
-            out[k, 0] -= col * cos[i]
-            out[k, 1] -= col * sin[i]
-            out[k, 2] += colz * sin[i]
-            out[k, 3] -= colz * cos[i]
-    return out
 
 
 def pressure_resultants_reference(p: np.ndarray, bearing: JournalBearing,
@@ -246,9 +227,9 @@ def _load_sums(p, dp, h, fill, cos, sin, wz, z, R, dth, dz, couette, mu, resulta
     n_f = dp.shape[0] + 1
     res = np.zeros((n_f, 4))
     if resultants:
-        res[0] = _resultant_sums(p.reshape(1, n_t, n_z), cos, sin, wz, z)[0]
+        res[0] = resultant_sums(p.reshape(1, n_t, n_z), cos, sin, wz, z)[0]
         if n_f > 1:
-            res[1:] = _resultant_sums(dp, cos, sin, wz, z)
+            res[1:] = resultant_sums(dp, cos, sin, wz, z)
     torque = 0.0
     leak = 0.0
     for i in range(n_t):
