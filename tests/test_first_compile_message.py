@@ -2,9 +2,19 @@
 
 from __future__ import annotations
 
+import pytest
 from numba import njit
 
-from crankfilm.cli.compiling import MESSAGE, announce_compiling
+from crankfilm.cli.compiling import MESSAGE, announce_compiling, stop_announcing
+
+
+@pytest.fixture()
+def fresh_process_listener():
+    # An earlier test in this process may have run a command that compiled a kernel (a
+    # fresh install compiles them all) and so already spent the listener's one message.
+    stop_announcing()
+    yield
+    stop_announcing()
 
 
 def _function_of(module: str):
@@ -15,7 +25,8 @@ def _function_of(module: str):
     return njit(namespace["twice"])
 
 
-def test_compiling_a_crankfilm_kernel_says_so_once_on_stderr_and_nothing_else_does(capsys):
+def test_compiling_a_crankfilm_kernel_says_so_once_on_stderr_and_nothing_else_does(
+        capsys, fresh_process_listener):
     announce_compiling()
     announce_compiling()  # a second call does not listen twice
     assert _function_of("not_crankfilm.probe")(1.0) == 2.0

@@ -14,13 +14,14 @@ from __future__ import annotations
 import sys
 from typing import Any
 
-__all__ = ["MESSAGE", "announce_compiling"]
+__all__ = ["MESSAGE", "announce_compiling", "stop_announcing"]
 
 #: The line printed, once per process, when a kernel is compiled rather than read back.
 MESSAGE = ("compiling crankfilm's numerical kernels once (about a minute); later runs "
            "reuse them")
 
-_listening = False
+#: The process's one listener, once :func:`announce_compiling` has installed it.
+_listener: Any = None
 
 
 def _is_ours(data: Any) -> bool:
@@ -35,10 +36,9 @@ def announce_compiling() -> None:
     so that ``--json`` output on stdout stays clean (a progress bar on the terminal shows
     it above the bar). Call it where a command starts its computation: it imports numba.
     """
-    global _listening
-    if _listening:
+    global _listener
+    if _listener is not None:
         return
-    _listening = True
     from numba.core import event
 
     class _FirstCompile(event.Listener):
@@ -52,4 +52,20 @@ def announce_compiling() -> None:
         def on_end(self, ev: event.Event) -> None:
             pass
 
-    event.register("numba:compile", _FirstCompile())
+    _listener = _FirstCompile()
+    event.register("numba:compile", _listener)
+
+
+def stop_announcing() -> None:
+    """Remove the listener :func:`announce_compiling` installed, if any.
+
+    The next :func:`announce_compiling` starts afresh and speaks again at the next compile
+    (a test's clean slate; a command never needs it).
+    """
+    global _listener
+    if _listener is None:
+        return
+    from numba.core import event
+
+    event.unregister("numba:compile", _listener)
+    _listener = None
