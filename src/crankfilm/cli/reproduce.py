@@ -18,6 +18,9 @@ def reproduce(
     quick: Annotated[bool, typer.Option(
         "--quick", help="Coarse grids and fewer points: the whole report in a few minutes.")
     ] = False,
+    full_check: Annotated[bool, typer.Option(
+        "--full-check", help="Every study point on the coarse grids of --quick: a check, in "
+        "minutes, that every point converges, not numbers to conclude from.")] = False,
     workers: Annotated[int, typer.Option(min=1, help="Worker processes.")] = max(
         1, len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else 2),
 ) -> None:
@@ -27,10 +30,14 @@ def reproduce(
     from crankfilm.results.files import prepare_out_dir
     from crankfilm.studies.reproduce import reproduce as run
 
+    if quick and full_check:
+        raise typer.BadParameter("--full-check runs every point: leave out --quick",
+                                 param_hint="--full-check")
     prepare_out_dir(out)
     t0 = time.perf_counter()
     with runs_progress(enabled=sys.stderr.isatty()) as progress:
-        res = run(out, quick=quick, workers=workers, progress=progress)
+        res = run(out, quick=quick, workers=workers, progress=progress,
+                  full_check=full_check)
     held = sum(f.holds for f in res["findings"])
     typer.echo(f"{len(res['figures'])} figures, table2.csv, findings.csv and report.html in {out} "
                f"({time.perf_counter() - t0:.0f} s)")
@@ -44,3 +51,16 @@ def reproduce(
         h, n = comp.held(m)
         parts.append(f"{m} {h} of {n}" if n else f"{m} not judged ({comp.missing[m]})")
     typer.echo(f"bearing findings that hold, by cavitation model: {'; '.join(parts)}")
+    _say_runs(res["runs"], full_check)
+
+
+def _say_runs(runs, full_check: bool) -> None:
+    """How the runs ended; under ``--full-check``, exit 1 unless every run attracts."""
+    bad = len(runs.failed) + len(runs.lost) + len(runs.loose)
+    typer.echo(f"runs: {runs.total}, on an attracting periodic orbit: {runs.total - bad}")
+    for word, names in (("failed", runs.failed), ("no periodic orbit", runs.lost),
+                        ("not shown to attract", runs.loose)):
+        for name in names:
+            typer.echo(f"  [{word}] {name}")
+    if full_check and bad:
+        raise typer.Exit(1)

@@ -5,6 +5,7 @@ power split and its stability."""
 from __future__ import annotations
 
 import html
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -14,14 +15,25 @@ from crankfilm.studies.cavitation import Comparison, comparison_html
 from crankfilm.studies.findings import Finding, stability_table
 from crankfilm.studies.mixed import mixed_html, power_split_table
 
-__all__ = ["write_report"]
+__all__ = ["SCOPES", "RunTally", "tally", "write_report"]
+
+
+#: What the report's first line says of each scope of the run.
+SCOPES = {
+    "quick": "<b>Quick run</b>: coarse grids and few points; not for conclusions.",
+    "full-check": "<b>Full check</b>: every study point, on the coarse grids of the quick "
+                  "run: it checks that every point reaches an attracting orbit; its numbers "
+                  "are not for conclusions.",
+    "full": "Full run at the default numerics.",
+}
 
 
 def write_report(out_dir: Path, figs: dict, table: pd.DataFrame, found: list[Finding],
-                 quick: bool, results: dict[str, Any],
+                 scope: str, results: dict[str, Any],
                  comp: Comparison | None = None) -> Path:
     """``report.html``: figures, Table 2 and the findings, side by side with the paper, and
-    (with ``comp``) the bearing findings under every cavitation model."""
+    (with ``comp``) the bearing findings under every cavitation model. ``scope``: a key
+    of :data:`SCOPES`."""
     n_conv = sum(int(r.table["converged"].eq(True).sum())
                  for r in results.values())
     n_all = sum(len(r.table) for r in results.values())
@@ -30,16 +42,9 @@ def write_report(out_dir: Path, figs: dict, table: pd.DataFrame, found: list[Fin
         f"<tr><td>{html.escape(f.text)}</td><td>{html.escape(f.ours)}</td>"
         f"<td class='{'ok' if f.holds else 'no'}'>{'holds' if f.holds else 'does not hold'}"
         "</td></tr>" for f in found)
-    lost = [f"{key} {r['case_id']} ({r['cycles']} revolutions)"
-            for key, res in results.items() for _, r in res.table.iterrows()
-            if r["status"] == "ok" and not bool(r["converged"])]
-    lost_html = ("<p>Runs that found no attracting periodic orbit within the revolution limit "
-                 "(their last revolution is used above): " + html.escape(", ".join(lost))
-                 + "</p>" if lost else
-                 "<p>Every run reached an attracting periodic orbit (all Floquet multipliers "
-                 "inside the unit circle, listed below).</p>")
     stab = stability_table(results)
     n_attract = int(((stab["piston |λ|max"] < 1) & (stab["shaft |λ|max"] < 1)).sum())
+    lost_html = _lost_runs(results)
     base = _baseline_cavitation()
     cav_html = ("" if comp is None else "<h2>The bearing findings under each cavitation "
                 "model</h2>\n" + comparison_html(comp, html.escape))
@@ -55,8 +60,7 @@ td, th {{ border: 1px solid #ccc; padding: 4px 8px; vertical-align: top; }}
 img {{ max-width: 100%; }}
 </style></head><body>
 <h1>Kim &amp; Han (2004) reproduced with crankfilm</h1>
-<p>{'<b>Quick run</b>: coarse grids and few points; not for conclusions.' if quick else
-    'Full run at the default numerics.'} {n_all} runs, {n_failed} failed, {n_conv} converged
+<p>{SCOPES[scope]} {n_all} runs, {n_failed} failed, {n_conv} converged
 to the periodic orbit within the revolution limit, {n_attract} on attracting orbits of both
 the piston and the shaft.</p>
 {lost_html}
@@ -84,6 +88,67 @@ oil's shear. h/σ is the smallest film parameter over the orbit (empty for smoot
     path = out_dir / "report.html"
     path.write_text(page, encoding="utf-8")
     return path
+
+
+def _attracts(row: pd.Series) -> bool:
+    """Both largest multipliers of a run's orbit are inside the unit circle."""
+    values = [row.get(f"stability.{b}_max_multiplier") for b in ("piston", "shaft")]
+    return all(v is not None and pd.notna(v) and float(v) < 1.0 for v in values)
+
+
+@dataclass(frozen=True)
+class RunTally:
+    """How the runs of a reproduction ended, each run named ``<study> <case_id>``.
+
+    ``failed``: runs that stopped with an error (with it); ``lost``: runs that found no
+    periodic orbit within the revolution limit (with the revolutions); ``loose``: runs on
+    a periodic orbit not shown to attract.
+    """
+
+    total: int
+    failed: tuple[str, ...]
+    lost: tuple[str, ...]
+    loose: tuple[str, ...]
+
+    @property
+    def all_attract(self) -> bool:
+        """Every run reached an attracting periodic orbit."""
+        return not (self.failed or self.lost or self.loose)
+
+
+def tally(results: dict[str, Any]) -> RunTally:
+    """The :class:`RunTally` of ``results`` (study key -> StudyResult)."""
+    rows = [(key, r) for key, res in results.items() for _, r in res.table.iterrows()]
+    ok = [(k, r) for k, r in rows if r["status"] == "ok"]
+    return RunTally(
+        total=len(rows),
+        failed=tuple(f"{k} {r['case_id']}: {r['error']}" for k, r in rows
+                     if r["status"] != "ok"),
+        lost=tuple(f"{k} {r['case_id']} ({r['cycles']} revolutions)" for k, r in ok
+                   if not bool(r["converged"])),
+        loose=tuple(f"{k} {r['case_id']}" for k, r in ok
+                    if bool(r["converged"]) and not _attracts(r)))
+
+
+def _lost_runs(results: dict[str, Any]) -> str:
+    """The paragraph on runs that failed, found no periodic orbit, or one that does not
+    attract; the sentence that every run attracts only when that is so."""
+    t = tally(results)
+    parts = []
+    if t.failed:
+        parts.append("<p>Runs that failed (left out of the figures, tables and findings):</p>"
+                     "<ul>" + "".join(f"<li>{html.escape(x)}</li>" for x in t.failed) + "</ul>")
+    if t.lost:
+        parts.append("<p>Runs that found no attracting periodic orbit within the revolution "
+                     "limit (their last revolution is used above): "
+                     + html.escape(", ".join(t.lost)) + "</p>")
+    if t.loose:
+        parts.append("<p>Runs whose periodic orbit is not shown to attract (a Floquet "
+                     "multiplier on or outside the unit circle, or none computed): "
+                     + html.escape(", ".join(t.loose)) + "</p>")
+    return "\n".join(parts) or ("<p>Every run reached an attracting periodic orbit (all "
+                                 "Floquet multipliers inside the unit circle, listed "
+                                 "below).</p>")
 
 
 def _baseline_cavitation() -> str:

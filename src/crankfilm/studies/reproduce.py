@@ -23,6 +23,7 @@ import pandas as pd
 import xarray as xr
 
 from crankfilm.constants import BEARING_MODELS
+from crankfilm.errors import InputError
 from crankfilm.results import plots
 from crankfilm.results.netcdf import open_dataset
 from crankfilm.studies.cavitation import (
@@ -34,7 +35,7 @@ from crankfilm.studies.cavitation import (
 from crankfilm.studies.findings import findings
 from crankfilm.studies.mixed import mixed_studies
 from crankfilm.studies.plan import Study
-from crankfilm.studies.report import write_report
+from crankfilm.studies.report import tally, write_report
 from crankfilm.studies.sweeps import SweepSpec, parse_sweep, run_sweep
 from crankfilm.units import KG_TO_G, M_TO_UM, PAS_TO_MPAS
 
@@ -97,12 +98,12 @@ def studies(quick: bool = False) -> list[Study]:
     ]
 
 
-def _spec(study: Study, quick: bool) -> SweepSpec:
+def _spec(study: Study, coarse: bool) -> SweepSpec:
     raw = {"base": "baseline", "bearing_models": list(study.bearing_models),
            "vary": study.vary}
     if study.vary_together:
         raw["vary_together"] = study.vary_together
-    fixed = dict(QUICK_NUMERICS) if quick else {}
+    fixed = dict(QUICK_NUMERICS) if coarse else {}
     if study.cavitation is not None:
         # The bearings' condition changes; the skirt keeps the baseline's (unless the study
         # says otherwise), so that every condition sees the same piston and pin-force history.
@@ -144,17 +145,20 @@ class StudyResult:
 
 
 def run_studies(out_dir: Path, quick: bool = False, workers: int = 2,
-                progress: Callable[[int, int], None] | None = None) -> dict[str, StudyResult]:
+                progress: Callable[[int, int], None] | None = None,
+                coarse: bool | None = None) -> dict[str, StudyResult]:
     """Run (or resume) every study and the cavitation comparison's
     (:func:`crankfilm.studies.cavitation.comparison_studies`); all share one pool of
-    ``workers`` processes."""
+    ``workers`` processes. ``quick``: fewer points; ``coarse`` (default: ``quick``): the
+    coarse :data:`QUICK_NUMERICS`."""
     from crankfilm.runs import run_case
     from crankfilm.studies.executors import local_pool
 
     plan = studies(quick)
     extra = [*comparison_studies(plan, quick, baseline().numerics.cavitation),
              *mixed_studies(quick)]
-    specs = {s.key: (s, _spec(s, quick)) for s in [*plan, *extra]}
+    coarse = quick if coarse is None else coarse
+    specs = {s.key: (s, _spec(s, coarse)) for s in [*plan, *extra]}
     total = sum(len(sp.cases) for _, sp in specs.values())
     lock = threading.Lock()
     counts = {"done": 0}
@@ -286,20 +290,28 @@ def table2(results: dict[str, StudyResult]) -> pd.DataFrame:
 
 
 def reproduce(out_dir: str | Path, quick: bool = False, workers: int = 2,
-              progress: Callable[[int, int], None] | None = None) -> dict:
+              progress: Callable[[int, int], None] | None = None,
+              full_check: bool = False) -> dict:
     """Run every study and write the figures, ``table2.csv``, ``report.html`` and
     ``findings.json`` / ``findings.csv``.
+
+    ``quick``: few points on coarse numerics (:data:`QUICK_NUMERICS`). ``full_check``:
+    every point of the full run, on those coarse numerics: a check, in minutes, that
+    every study point reaches an attracting orbit, not numbers to conclude from.
 
     Returns
     -------
     dict
         ``report`` (path), ``findings`` (judged on the studies under the baseline's
         cavitation model), ``cavitation`` (:class:`~crankfilm.studies.cavitation.Comparison`
-        of the bearing findings under every model), ``table2``, ``figures`` (paths).
+        of the bearing findings under every model), ``table2``, ``figures`` (paths),
+        ``runs`` (:class:`~crankfilm.studies.report.RunTally`: how every run ended).
     """
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    results = run_studies(out, quick, workers, progress)
+    if quick and full_check:
+        raise InputError("full_check", True, "is a full set of points: not with quick")
+    results = run_studies(out, quick, workers, progress, coarse=quick or full_check)
     main = {k: r for k, r in results.items()
             if r.study.cavitation is None and not r.study.mixed}
     base = baseline().numerics.cavitation
@@ -311,6 +323,7 @@ def reproduce(out_dir: str | Path, quick: bool = False, workers: int = 2,
     found = findings(main)
     comp = compare(results, quick, base)
     write_findings(out, found, comp)
-    report = write_report(out, figs, tab, found, quick, results, comp)
+    scope = "quick" if quick else "full-check" if full_check else "full"
+    report = write_report(out, figs, tab, found, scope, results, comp)
     return {"report": report, "findings": found, "cavitation": comp, "table2": tab,
-            "figures": [out / f"{k}.png" for k in sorted(figs)]}
+            "figures": [out / f"{k}.png" for k in sorted(figs)], "runs": tally(results)}
