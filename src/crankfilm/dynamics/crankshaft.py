@@ -34,6 +34,7 @@ from crankfilm.dynamics.journal import (
     FilmBody,
     FilmCollapseError,
     FilmOptions,
+    StepResult,
     Support,
     check_speed,
 )
@@ -232,13 +233,17 @@ def step_crankshaft(params: CrankshaftParams, state: BodyState, dt: float,
     """
     body = params.body
     phi = params.omega * (state.t + dt)
-    q_ext = params.pin_load(np.asarray(pin_force, dtype=float)) + params.unbalance_load(phi)
-    new, res, warm = _step(body, state, dt, q_ext, warm)
+    pin = params.pin_load(np.asarray(pin_force, dtype=float))
+    new, res, warm, _ = _advance(body, state, dt,
+                                 lambda t: pin + params.unbalance_load(params.omega * t), warm)
     return new, outputs(params, new, res, phi), warm
 
 
 #: Newton iterations of a retried shaft step, per iteration of a first try.
 RETRY_NEWTON = 4
+#: Substeps a shaft step is split into when its Newton stalls on the retry too, and how
+#: many times a substep may be split again (2, then 4 substeps of the step).
+SUBSTEPS, MAX_SPLITS = 2, 2
 
 
 def _step(body, state, dt, q_ext, warm):
@@ -252,6 +257,54 @@ def _step(body, state, dt, q_ext, warm):
         retry = dataclasses.replace(body, options=dataclasses.replace(
             opt, max_newton=RETRY_NEWTON * opt.max_newton))
         return step(retry, state, dt, q_ext, warm)
+
+
+@dataclass(frozen=True, eq=False)
+class _Part:
+    """One accepted step (or substep) of a time interval: what its tangent needs."""
+
+    before: BodyState
+    after: BodyState
+    result: StepResult
+    dt: float
+    carries: Warm
+
+
+def _advance(body, state, dt, load_at, warm, depth: int = 0):
+    """The body from ``state.t`` to ``state.t + dt``: one step (:func:`_step`), or where
+    its Newton stalls even on the retry, :data:`SUBSTEPS` substeps of the same interval
+    (each split again, down to ``SUBSTEPS**MAX_SPLITS``). A shorter step has a better
+    predictor and a film nearer to linear over the Newton iterates: a split that cycles
+    over a full step settles over a part of it. BDF2 takes the variable steps as they
+    come (its step ratio), the next full step included.
+
+    ``load_at(t)``: the generalised external load at time ``t``. Returns (state, the
+    last (sub)step's result, warm, the :class:`_Part` of every (sub)step in order).
+    """
+    try:
+        new, res, w = _step(body, state, dt, load_at(state.t + dt), warm)
+        return new, res, w, [_Part(state, new, res, dt, warm)]
+    except NewtonStall as stall:
+        if depth >= MAX_SPLITS:
+            raise NewtonStall(f"{stall}; also in {SUBSTEPS**MAX_SPLITS} substeps") from None
+    parts: list[_Part] = []
+    cur, w = state, warm
+    for _ in range(SUBSTEPS):
+        cur, res, w, more = _advance(body, cur, dt / SUBSTEPS, load_at, w, depth + 1)
+        parts += more
+    return cur, res, w, parts
+
+
+def _pin_load_at(params: CrankshaftParams, pins: np.ndarray, i: int, dt: float):
+    """The load at time t within step ``i`` of a revolution: the pin force linear between
+    the ends of the step (``pins[i - 1]`` at its start, periodic), the unbalance exact."""
+    start, end = params.pin_load(pins[i - 1]), params.pin_load(pins[i])
+
+    def load_at(t: float) -> np.ndarray:
+        w = t / dt - i
+        return (1.0 - w) * start + w * end + params.unbalance_load(params.omega * t)
+
+    return load_at
 
 
 def shaft_cycle(params: CrankshaftParams, pins: np.ndarray, carry: tuple, tangent: bool = False):
@@ -282,22 +335,23 @@ def shaft_cycle(params: CrankshaftParams, pins: np.ndarray, carry: tuple, tangen
     jfo = body.options.cavitation == "jfo"
     ct = None
     for i in range(n):
-        before, carries = state, warm
-        q_ext = params.pin_load(pins[i]) + params.unbalance_load(params.omega * (state.t + dt))
-        state, res, warm = _step(body, before, dt, q_ext, warm)
+        state, res, warm, parts = _advance(body, state, dt, _pin_load_at(params, pins, i, dt),
+                                           warm)
         out = outputs(params, state, res, params.omega * state.t)
         rec.record(i, {k: getattr(out, k) for k in CYCLE_FIELDS})
         if out.theta is not None:
             rec.record(i, {"theta": out.theta})
         if out.contact_pressure is not None:
             rec.record(i, {"contact_pressure": out.contact_pressure})
-        if tangent and jfo:
-            if ct is None:
-                ct = ContentTangent.zero(len(body.supports), mono.shape[1],
-                                         res.films[0].h.shape)
-            mono, ct = jfo_step_tangent(body, before, state, res, dt, mono, carries, ct)
-        elif tangent:
-            mono = step_tangent(body, before, state, res, dt) @ mono
+        for p in parts if tangent else ():  # the pin loads are given: no state in them
+            if jfo:
+                if ct is None:
+                    ct = ContentTangent.zero(len(body.supports), mono.shape[1],
+                                             res.films[0].h.shape)
+                mono, ct = jfo_step_tangent(body, p.before, p.after, p.result, p.dt, mono,
+                                            p.carries, ct)
+            else:
+                mono = step_tangent(body, p.before, p.after, p.result, p.dt) @ mono
     cyc = rec.arrays
     orbit = cyc["eccentricity"][:, :, 0, :].reshape(n, 2 * n_b)
     shaft = ShaftCycle(crank_angle=phi % (2 * np.pi), pin_force=pins,
