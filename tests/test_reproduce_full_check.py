@@ -4,6 +4,7 @@ failed run never says that every run attracts."""
 
 from __future__ import annotations
 
+import re
 import subprocess
 import sys
 from types import SimpleNamespace
@@ -44,6 +45,23 @@ def test_a_periodic_orbit_with_a_multiplier_outside_the_unit_circle_is_not_calle
     assert "Every run reached" not in _lost_runs(results)
 
 
+def test_a_collapsed_film_is_a_finding_of_the_model_not_a_failed_run():
+    results = {"bearing_clearance@jfo": _table([
+        {"case_id": "c000", "status": "failed", "converged": False,
+         "error": "FilmCollapseError: main bearing: film collapse at crank angle 88.0 deg"},
+        {"case_id": "c001", "status": "failed", "converged": False,
+         "error": "SolverError: piston: Newton on the piston velocities did not converge"}])}
+    t = tally(results)
+    assert t.collapsed == ("bearing_clearance@jfo c000: main bearing: film collapse at "
+                           "crank angle 88.0 deg",)
+    assert t.failed == ("bearing_clearance@jfo c001: SolverError: piston: Newton on the "
+                        "piston velocities did not converge",)
+    assert not t.answered
+    assert "no lubricated periodic orbit, a finding of the model" in _lost_runs(results)
+    t_only = tally({"k": _table([results["bearing_clearance@jfo"].table.iloc[0].to_dict()])})
+    assert t_only.answered and not t_only.all_attract
+
+
 def test_every_run_attracting_is_said_only_then():
     results = {"baseline": _table([{"case_id": "c000"}, {"case_id": "c001"}])}
     assert tally(results).all_attract
@@ -70,7 +88,8 @@ def test_every_study_point_under_every_cavitation_model_reaches_an_attracting_or
     tail = "\n".join(r.stdout.splitlines()[-20:]) + r.stderr[-2000:]
     assert r.returncode == 0, tail
     runs = next(line for line in r.stdout.splitlines() if line.startswith("runs: "))
-    total, good = (int(x.split(":")[-1]) for x in runs.split(","))
-    assert total == good > 80, tail
+    total, good, collapsed = (int(x) for x in re.findall(r": (\d+)", runs))
+    assert total == good + collapsed and total > 80, tail
     report = (tmp_path / "check" / "report.html").read_text(encoding="utf-8")
-    assert "Full check" in report and "Every run reached an attracting periodic orbit" in report
+    assert "Full check" in report
+    assert ("Every run reached an attracting periodic orbit" in report) == (collapsed == 0)

@@ -37,6 +37,14 @@ class SolverError(CrankfilmError, RuntimeError):
     """A numerical model failed (film collapse, no convergence) at a known place."""
 
 
+class FilmCollapse(SolverError):
+    """A film, or the asperities under it, cannot carry the load at a point of the cycle.
+
+    The design point has no lubricated periodic orbit: a finding of the model (the
+    clearance, oil or load is past what the film carries), not a failure of the solver.
+    """
+
+
 class ContactError(SolverError):
     """A journal position reached the bearing wall (h ≤ 0 somewhere): a solver state,
     not an input.

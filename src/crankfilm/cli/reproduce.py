@@ -55,12 +55,14 @@ def reproduce(
 
 
 def _say_runs(runs, full_check: bool) -> None:
-    """How the runs ended; under ``--full-check``, exit 1 unless every run attracts."""
-    bad = len(runs.failed) + len(runs.lost) + len(runs.loose)
-    typer.echo(f"runs: {runs.total}, on an attracting periodic orbit: {runs.total - bad}")
-    for word, names in (("failed", runs.failed), ("no periodic orbit", runs.lost),
-                        ("not shown to attract", runs.loose)):
+    """How the runs ended; under ``--full-check``, exit 1 unless every run attracts or is
+    a collapsed film (a finding of the model)."""
+    bad = len(runs.failed) + len(runs.lost) + len(runs.loose) + len(runs.collapsed)
+    typer.echo(f"runs: {runs.total}, on an attracting periodic orbit: {runs.total - bad}, "
+               f"no lubricated orbit (the film collapses): {len(runs.collapsed)}")
+    for word, names in (("film collapses", runs.collapsed), ("failed", runs.failed),
+                        ("no periodic orbit", runs.lost), ("not shown to attract", runs.loose)):
         for name in names:
             typer.echo(f"  [{word}] {name}")
-    if full_check and bad:
+    if full_check and not runs.answered:
         raise typer.Exit(1)

@@ -49,7 +49,7 @@ and :class:`FilmCollapseError` is raised. On rough surfaces the asperity contact
 (:mod:`crankfilm.film.journal_contact`) carries what the film cannot: the load on the
 journal is film + contact, the Newton matrix gains the contact's exact stiffness γΔt K_c,
 the threshold is h = 0 itself, and a step whose solution lies beyond it (the surfaces
-pressed through each other) is a :class:`~crankfilm.errors.SolverError` naming the
+pressed through each other) is a :class:`~crankfilm.errors.FilmCollapse` naming the
 bearing, the crank angle and h/σ.
 """
 
@@ -68,13 +68,13 @@ from crankfilm.constants import (
     SCHEMES,
     STIFFNESS_MODELS,
 )
-from crankfilm.errors import InputError, SolverError
+from crankfilm.errors import FilmCollapse, InputError
 from crankfilm.film.bearing import BearingFilm
 from crankfilm.film.feed import Feed, as_feed
 from crankfilm.film.journal import Grid, JournalBearing
 
 
-class FilmCollapseError(SolverError):
+class FilmCollapseError(FilmCollapse):
     """A film thinned to the collapse threshold (h_min ≤ collapse fraction × C).
 
     Attributes

@@ -37,7 +37,7 @@ from crankfilm.dynamics.piston_newton import (
 )
 from crankfilm.dynamics.piston_state import CycleInputs, PistonState, PistonStep
 from crankfilm.dynamics.recorder import Recorder
-from crankfilm.errors import SolverError
+from crankfilm.errors import FilmCollapse, SolverError
 from crankfilm.film.reynolds import FilmSolution
 from crankfilm.film.skirt import (
     PistonFilm,
@@ -93,11 +93,11 @@ def step_piston(par: PistonParams, state: PistonState, k: int, inputs: CycleInpu
                 raise exc from None
     if film.contact is not None:
         if film.contact.min_parameter <= MIN_FILM_PARAMETER:
-            raise SolverError(f"{where}: rough skirt pressed through the bore, h_min/sigma = "
+            raise FilmCollapse(f"{where}: rough skirt pressed through the bore, h_min/sigma = "
                               f"{film.contact.min_parameter:.3f} (limit "
                               f"{MIN_FILM_PARAMETER:g})")
     elif film.min_film <= par.collapse_fraction * par.clearance:
-        raise SolverError(f"{where}: piston film collapse, h_min = {film.min_film * 1e6:.3f} um")
+        raise FilmCollapse(f"{where}: piston film collapse, h_min = {film.min_film * 1e6:.3f} um")
     S = inputs.S0[k] + film.friction * inputs.dS[k]
     return PistonState(q, v, v - state.v), PistonStep(film, T, S, it)
 

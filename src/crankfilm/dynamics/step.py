@@ -26,7 +26,7 @@ from crankfilm.dynamics.journal import (
     bdf_coefficients,
     crank_angle_deg,
 )
-from crankfilm.errors import InputError, SolverError
+from crankfilm.errors import FilmCollapse, InputError, SolverError
 from crankfilm.film.bearing import BearingFilm, solve_bearing
 from crankfilm.film.journal import JournalState, min_film_thickness
 from crankfilm.film.reynolds import FilmSolution
@@ -94,7 +94,7 @@ class _CollapseGuard:
         k, h = hit
         s = self.sups[k]
         if self.rough[k]:
-            return SolverError(
+            return FilmCollapse(
                 f"{s.name}: the surfaces are pressed through each other at crank angle "
                 f"{self.deg:.1f} deg: h_min = {h * 1e6:.3g} um, h/σ = "
                 f"{h / s.bearing.surface.sigma:.3g} (limit {MIN_FILM_PARAMETER:g}: the "

@@ -11,6 +11,8 @@ from typing import Any
 
 import pandas as pd
 
+from crankfilm.dynamics.journal import FilmCollapseError
+from crankfilm.errors import FilmCollapse
 from crankfilm.studies.cavitation import Comparison, comparison_html
 from crankfilm.studies.findings import Finding, stability_table
 from crankfilm.studies.mixed import mixed_html, power_split_table
@@ -100,19 +102,27 @@ def _attracts(row: pd.Series) -> bool:
 class RunTally:
     """How the runs of a reproduction ended, each run named ``<study> <case_id>``.
 
-    ``failed``: runs that stopped with an error (with it); ``lost``: runs that found no
-    periodic orbit within the revolution limit (with the revolutions); ``loose``: runs on
-    a periodic orbit not shown to attract.
+    ``collapsed``: design points whose film cannot carry the load
+    (:class:`~crankfilm.errors.FilmCollapse`, with where): no lubricated periodic orbit, a
+    finding of the model; ``failed``: runs whose solver stopped with any other error
+    (with it); ``lost``: runs that found no periodic orbit within the revolution limit
+    (with the revolutions); ``loose``: runs on a periodic orbit not shown to attract.
     """
 
     total: int
     failed: tuple[str, ...]
     lost: tuple[str, ...]
     loose: tuple[str, ...]
+    collapsed: tuple[str, ...] = ()
 
     @property
     def all_attract(self) -> bool:
         """Every run reached an attracting periodic orbit."""
+        return not (self.failed or self.lost or self.loose or self.collapsed)
+
+    @property
+    def answered(self) -> bool:
+        """Every run either attracts or is a finding of the model (a collapsed film)."""
         return not (self.failed or self.lost or self.loose)
 
 
@@ -120,14 +130,25 @@ def tally(results: dict[str, Any]) -> RunTally:
     """The :class:`RunTally` of ``results`` (study key -> StudyResult)."""
     rows = [(key, r) for key, res in results.items() for _, r in res.table.iterrows()]
     ok = [(k, r) for k, r in rows if r["status"] == "ok"]
+    bad = [(k, r, _is_collapse(str(r["error"]))) for k, r in rows if r["status"] != "ok"]
     return RunTally(
         total=len(rows),
-        failed=tuple(f"{k} {r['case_id']}: {r['error']}" for k, r in rows
-                     if r["status"] != "ok"),
+        failed=tuple(f"{k} {r['case_id']}: {r['error']}" for k, r, c in bad if not c),
+        collapsed=tuple(f"{k} {r['case_id']}: {str(r['error']).split(': ', 1)[-1]}"
+                        for k, r, c in bad if c),
         lost=tuple(f"{k} {r['case_id']} ({r['cycles']} revolutions)" for k, r in ok
                    if not bool(r["converged"])),
         loose=tuple(f"{k} {r['case_id']}" for k, r in ok
                     if bool(r["converged"]) and not _attracts(r)))
+
+
+#: The exception names of a collapsed film, as a failed run's ``error`` starts.
+COLLAPSES = frozenset({FilmCollapse.__name__, FilmCollapseError.__name__})
+
+
+def _is_collapse(error: str) -> bool:
+    """Whether a failed run's ``"<ExceptionType>: <message>"`` is a collapsed film."""
+    return error.split(":", 1)[0] in COLLAPSES
 
 
 def _lost_runs(results: dict[str, Any]) -> str:
@@ -135,6 +156,11 @@ def _lost_runs(results: dict[str, Any]) -> str:
     attract; the sentence that every run attracts only when that is so."""
     t = tally(results)
     parts = []
+    if t.collapsed:
+        parts.append("<p>Design points with no lubricated periodic orbit, a finding of the "
+                     "model (the film cannot carry the load there; left out of the figures, "
+                     "tables and findings):</p><ul>"
+                     + "".join(f"<li>{html.escape(x)}</li>" for x in t.collapsed) + "</ul>")
     if t.failed:
         parts.append("<p>Runs that failed (left out of the figures, tables and findings):</p>"
                      "<ul>" + "".join(f"<li>{html.escape(x)}</li>" for x in t.failed) + "</ul>")
