@@ -277,6 +277,53 @@ def test_billion_steps_per_cycle_are_refused_before_allocating():
     assert "too large" in why and "of memory" in why
 
 
+def test_a_run_too_large_names_the_field_whose_cost_term_dominates():
+    """The field named is the one that makes the run too large (its cost term grew most
+    over the baseline run's), with its value as written: a long piston grid once read
+    ``numerics.bearing_grid = 72x24``."""
+    table = {("numerics.piston_grid=100000x4",): ("numerics.piston_grid", "100000x4"),
+             ("numerics.bearing_grid=400x100",): ("numerics.bearing_grid", "400x100"),
+             ("numerics.steps_per_cycle=200000",): ("numerics.steps_per_cycle", "200000"),
+             ("numerics.max_cycles=100000",): ("numerics.max_cycles", "100000"),
+             # combinations: the dominant term is blamed, not the first field
+             ("numerics.piston_grid=400x80", "numerics.steps_per_cycle=2000"):
+                 ("numerics.piston_grid", "400x80"),
+             ("numerics.bearing_grid=300x80", "numerics.max_cycles=200"):
+                 ("numerics.bearing_grid", "300x80"),
+             ("numerics.steps_per_cycle=20000", "numerics.max_cycles=300"):
+                 ("numerics.steps_per_cycle", "20000"),
+             ("numerics.steps_per_cycle=2000", "numerics.max_cycles=3000"):
+                 ("numerics.max_cycles", "3000"),
+             # memory (the history of steps x cycles): the factor that grew more
+             ("numerics.steps_per_cycle=1000000000",): ("numerics.steps_per_cycle",
+                                                        "1000000000"),
+             ("numerics.max_cycles=100000000",): ("numerics.max_cycles", "100000000")}
+    wrong = {}
+    for overrides, culprit in table.items():
+        with pytest.raises(CaseError) as info:
+            load_case(None, list(overrides))
+        found = [(p.field, str(p.value)) for p in info.value.problems if "too large" in p.why]
+        if found != [culprit]:
+            wrong[overrides] = found
+    assert not wrong, wrong
+
+
+def test_quantities_of_the_wrong_dimension_are_refused_by_every_path(tmp_path, table):
+    """Issue 21: pint takes radians for pure numbers, so ``35 g*rad`` was a mass."""
+    refused(["case", "show", "--set", "piston.mass=35 g*rad"],
+            "piston.mass = 35 g*rad: not a mass: g*rad is angle·mass")
+    case = tmp_path / "c.toml"
+    case.write_text(baseline_text().replace('length = "36.0 mm"', 'length = "36.0 mm/deg"', 1))
+    refused(["loads", str(case), "--out", str(tmp_path / "o")],
+            "rod.length = 36.0 mm/deg: not a length")
+    sweep = tmp_path / "s.toml"
+    sweep.write_text('[vary]\n"piston.clearance" = ["4 um", "4 um*rev"]\n')
+    refused(["sweep", str(sweep), "--out", str(tmp_path / "so")],
+            "vary.piston.clearance = 4 um*rev: not a length")
+    refused(["orbit", str(table), *SIZES[:6], "--viscosity", "5 mPa*s*deg", *SIZES[8:],
+             *FAST], "--viscosity = 5 mPa*s*deg: not a viscosity")
+
+
 def test_allow_large_lifts_the_time_limit_but_not_the_memory_limit():
     refused(["case", "show", "--set", "numerics.steps_per_cycle=200000"], "--allow-large")
     r = invoke(["case", "show", "--set", "numerics.steps_per_cycle=200000", "--allow-large"])

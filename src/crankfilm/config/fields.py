@@ -59,9 +59,9 @@ def fail(why: str, shown: Any = None) -> PydanticCustomError:
 # converters from the raw (TOML or --set) form
 
 
-def _to_si(value: Any, unit: str) -> float:
+def _to_si(value: Any, unit: str, show: str = "") -> float:
     try:
-        return parse_quantity(value, unit or "dimensionless", "")
+        return parse_quantity(value, unit or "dimensionless", "", show)
     except InputError as exc:
         raise fail(exc.why, exc.value) from None
 
@@ -130,7 +130,7 @@ def _quantity_type(unit: str, show: str, rng: tuple[float, float], positive: boo
     # type checks gt=0 (so a negative size reads "must be positive"), then the range.
     # Bounds converted to SI may be off in the last bit: compare with a relative margin.
     return Annotated[float, Field(allow_inf_nan=False, **({"gt": 0.0} if positive else {})),
-                     BeforeValidator(partial(_to_si, unit=unit)),
+                     BeforeValidator(partial(_to_si, unit=unit, show=show)),
                      Field(ge=lo - 1e-12 * abs(lo), le=hi + 1e-12 * abs(hi))]
 
 

@@ -17,10 +17,11 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from crankfilm.constants import BEARING_GRID, PISTON_GRID, STEPS_PER_CYCLE
 from crankfilm.errors import InputError
 
 __all__ = ["MAX_SECONDS", "MAX_SWEEP_CASES", "Estimate", "allow_large", "available_memory",
-           "bearing_estimate", "film_memory", "run_estimate", "set_allow_large",
+           "bearing_estimate", "film_memory", "run_culprit", "run_estimate", "set_allow_large",
            "size_problem", "sweep_size_problem"]
 
 #: Longest estimated run accepted without ``--allow-large`` [s] (one day).
@@ -32,6 +33,9 @@ MAX_SWEEP_CASES = 5000
 HARD_SWEEP_CASES = 100_000
 #: Fraction of the free memory one run may plan to use.
 MEMORY_FRACTION = 0.5
+#: Most cycles of the baseline case: with its grids and steps, the run the culprit of an
+#: estimate is measured against (:func:`run_culprit`).
+BASELINE_CYCLES = 30
 
 _ALLOW_LARGE = [False]
 
@@ -100,6 +104,49 @@ def run_estimate(piston_grid: tuple[int, int], bearing_grid: tuple[int, int] | N
         memory += 2.0 * film_memory(bearing_grid)
         per_step += 2 * 3 * _solve_seconds(bearing_grid)  # two films, ~3 Newton solves each
     return Estimate(memory, per_step * float(steps) * float(cycles))
+
+
+def _over_memory(est: Estimate) -> bool:
+    # The memory tests of size_problem, in its order (memory is refused before time).
+    free = available_memory()
+    return not math.isfinite(est.memory) or est.memory > free or (
+        not allow_large() and est.memory > MEMORY_FRACTION * free)
+
+
+def run_culprit(piston_grid: tuple[int, int], bearing_grid: tuple[int, int] | None,
+                steps: int, cycles: int) -> str:
+    """The numerics field whose cost term dominates :func:`run_estimate`: the one to name
+    when the run is too large.
+
+    The time is (piston step + bearing solves) x steps x cycles: each factor is measured
+    against the baseline run's (:data:`~crankfilm.constants.PISTON_GRID`,
+    :data:`~crankfilm.constants.BEARING_GRID`, :data:`~crankfilm.constants.STEPS_PER_CYCLE`,
+    :data:`BASELINE_CYCLES`), and the factor that grew most is blamed; a step's factor is
+    the grid whose term is the larger. Where the memory is what is over, the largest of
+    the memory terms is blamed (a grid's films, or the history of steps x cycles).
+
+    Returns
+    -------
+    str
+        ``"piston_grid"``, ``"bearing_grid"``, ``"steps_per_cycle"`` or ``"max_cycles"``.
+    """
+    est = run_estimate(piston_grid, bearing_grid, steps, cycles)
+    base = run_estimate(PISTON_GRID, BEARING_GRID, STEPS_PER_CYCLE, BASELINE_CYCLES)
+    piston = (film_memory(piston_grid), _piston_step_seconds(piston_grid))
+    bearing = (0.0, 0.0) if bearing_grid is None else (
+        2.0 * film_memory(bearing_grid), 2 * 3 * _solve_seconds(bearing_grid))
+    # steps x cycles: the factor that grew more over the baseline's is the culprit.
+    history = "steps_per_cycle" if steps / STEPS_PER_CYCLE >= cycles / BASELINE_CYCLES \
+        else "max_cycles"
+    if _over_memory(est):
+        terms = {"piston_grid": piston[0], "bearing_grid": bearing[0],
+                 history: est.memory - piston[0] - bearing[0]}
+        return max(terms, key=terms.__getitem__)
+    grid = "piston_grid" if piston[1] >= bearing[1] else "bearing_grid"
+    per_step = base.seconds / (STEPS_PER_CYCLE * BASELINE_CYCLES)
+    growth = {grid: (piston[1] + bearing[1]) / per_step,
+              "steps_per_cycle": steps / STEPS_PER_CYCLE, "max_cycles": cycles / BASELINE_CYCLES}
+    return max(growth, key=growth.__getitem__)
 
 
 def bearing_estimate(grid: tuple[int, int], solves: float) -> Estimate:

@@ -18,7 +18,13 @@ Rules kept the same everywhere:
 - an angular quantity (target unit contains ``rad``) must name an angular unit
   (rpm, rev, rad, deg, turn, cycle, °). pint counts radians as dimensionless, so it
   would read ``60 Hz`` as 60 rad/s, not 60 rev/s, and a bare ``180`` as 180 rad: both are
-  refused as ambiguous.
+  refused as ambiguous;
+- the dimension is checked twice: pint's dimensionality (length, mass, time, ...), and
+  the power of angle, which pint cannot see (to pint, ``rpm*deg`` is a speed, ``deg^2``
+  an angle and ``rad*m`` a length). The angle power of a unit is the sum of the powers
+  of its angular units (``/`` and ``^-1`` negating): the power of ``radian`` in pint's
+  root units, where pint keeps radians apart (``rpm*deg`` -> rad²/s). It must equal the
+  target's: +1 for a speed (rad/s) or an angle (rad), 0 for every other field.
 """
 
 from __future__ import annotations
@@ -30,11 +36,13 @@ from typing import Any
 
 from crankfilm.errors import InputError
 
-__all__ = ["ANGULAR_UNITS", "MAX_LENGTH", "parse_quantity", "quantity_range"]
+__all__ = ["ANGULAR_UNITS", "MAX_LENGTH", "dimension_words", "parse_quantity",
+           "quantity_range"]
 
 #: Longest quantity text accepted [characters].
 MAX_LENGTH = 64
-#: Unit names that carry an angle (what makes a speed or an angle unambiguous).
+#: The usual names of units that carry an angle (what makes a speed or an angle
+#: unambiguous). The check counts every unit pint roots in radians (mrad, gon, sr too).
 ANGULAR_UNITS = frozenset({"rpm", "rps", "rev", "revolution", "revolutions", "rad", "radian",
                            "radians", "deg", "degree", "degrees", "turn", "turns", "cycle",
                            "cycles", "arcdeg", "arcmin", "arcsec"})
@@ -46,6 +54,8 @@ _FACTOR = _NAME + _POWER
 _UNIT = rf"{_FACTOR}(?:(?:\s*[*/]\s*|\s+){_FACTOR})*"
 _GRAMMAR = re.compile(rf"^({_NUMBER})\s*({_UNIT})?$")
 _NAMES = re.compile(_NAME)
+# Each factor of a unit with the separator before it ("" for the first).
+_FACTORS = re.compile(rf"(^|\s*[*/]\s*|\s+)({_FACTOR})")
 # Spellings normalised before the grammar: micro signs, the middle dot, degree signs.
 _SPELLINGS = (("µ", "u"), ("μ", "u"), ("·", "*"), ("°C", "degC"), ("°F", "degF"), ("°", "deg"))
 
@@ -93,6 +103,86 @@ def _need(unit: str) -> str:
     return f"needs a unit convertible to {target:~P}" if not target.dimensionless else ""
 
 
+@lru_cache(maxsize=512)
+def _angle_power(unit: str) -> int:
+    """The power of angle in the unit ``unit`` (text pint parses): that of ``radian`` in
+    pint's root units, the sum of the powers of its angular units (``rpm*deg`` -> 2,
+    ``deg/s`` -> 1, ``rpm/deg`` -> 0, ``m`` -> 0); cached like :func:`_parse_units`."""
+    from crankfilm.units import registry
+
+    ureg = registry()
+    _, root = ureg.get_root_units(_parse_units(unit.replace("^", "**")))
+    return round(dict(ureg.Quantity(1.0, root).unit_items()).get("radian", 0))
+
+
+#: Words of pint's base dimensions, in the order they are written.
+_DIMENSIONS = {"[mass]": "mass", "[length]": "length", "[time]": "time",
+               "[temperature]": "temperature", "[current]": "current",
+               "[substance]": "amount of substance", "[luminosity]": "luminosity"}
+_SUPERSCRIPTS = str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹")
+#: What a quantity of a dimension is called, by the dimension's words.
+_KINDS = {"angle/time": "a speed", "angle": "an angle", "length": "a length", "mass": "a mass",
+          "mass·length": "a mass × radius", "mass·length²": "a moment of inertia",
+          "mass/(length·time²)": "a pressure", "mass/(length·time)": "a viscosity",
+          "temperature": "a temperature", "mass·length/time²": "a force",
+          "a pure number": "a pure number"}
+#: The unit of the example in a message, by the SI unit (the SI unit where not listed).
+_EXAMPLE_UNITS = {"rad/s": "rpm", "rad": "deg", "m": "mm", "Pa*s": "mPa*s", "Pa": "MPa",
+                  "K": "degC", "dimensionless": ""}
+
+
+def _power(name: str, n: int) -> str:
+    return name if n == 1 else f"{name}{str(n).translate(_SUPERSCRIPTS)}"
+
+
+@lru_cache(maxsize=512)
+def dimension_words(unit: str) -> str:
+    """The dimension of the unit ``unit`` in words, angle included: ``"angle²/time"`` for
+    ``rpm*deg``, ``"mass/(length·time)"`` for ``Pa*s``, ``"a pure number"`` for ``%``."""
+    dims = dict(_parse_units(unit.replace("^", "**")).dimensionality.items())
+    powers = [("angle", _angle_power(unit))]
+    powers += [(w, round(dims.pop(d, 0))) for d, w in _DIMENSIONS.items()]
+    powers += [(d.strip("[]"), round(n)) for d, n in sorted(dims.items())]
+    up = "·".join(_power(w, n) for w, n in powers if n > 0)
+    down = [_power(w, -n) for w, n in powers if n < 0]
+    if not down:
+        return up or "a pure number"
+    below = down[0] if len(down) == 1 else f"({'·'.join(down)})"
+    return f"{up or '1'}/{below}"
+
+
+def _kind(unit: str) -> str:
+    words = dimension_words(unit)
+    return _KINDS.get(words, f"a quantity of dimension {words}")
+
+
+def _example_unit(unit_text: str, unit: str, show: str) -> str:
+    """The unit of the example that corrects ``unit_text``: the user's own unit without its
+    angles where that is of the target's dimension (``um*deg`` -> ``um``), else ``show``
+    or a usual unit of the target's."""
+    if not _angle_power(unit):
+        kept = "".join(m.group(1) + m.group(2) for m in _FACTORS.finditer(unit_text)
+                       if not _angle_power(_NAMES.match(m.group(2)).group())).lstrip(" *")
+        if kept and kept[0].isalpha() and _parse_units(kept.replace("^", "**")
+                                                       ).dimensionality == \
+                _parse_units(unit).dimensionality:
+            return kept
+    return show or _EXAMPLE_UNITS.get(unit, unit)
+
+
+def _angle_problem(number: float, unit_text: str, unit: str, show: str) -> str | None:
+    """Why ``unit_text`` has the wrong power of angle for the target ``unit``, or None."""
+    want, have = _angle_power(unit), _angle_power(unit_text)
+    if have == want:
+        return None
+    if want and not any(_angle_power(name) for name in _NAMES.findall(unit_text)):
+        return ("needs an angular unit, e.g. rpm, rev/s or rad/s (Hz, 1/s and bare numbers "
+                "are ambiguous)")
+    example = f"{number:.10g} {_example_unit(unit_text, unit, show)}".strip()
+    return (f"not {_kind(unit)}: {unit_text} is {dimension_words(unit_text)}; "
+            f'write e.g. "{example}"')
+
+
 def _unit(unit_text: str, text: str, field: str):
     from crankfilm.units import pint_module
 
@@ -110,7 +200,7 @@ def _unit(unit_text: str, text: str, field: str):
                          ) from None
 
 
-def parse_quantity(text: Any, unit: str, field: str) -> float:
+def parse_quantity(text: Any, unit: str, field: str, show: str = "") -> float:
     """Convert ``text`` to a float in the SI unit ``unit``, by the strict grammar.
 
     Parameters
@@ -123,6 +213,9 @@ def parse_quantity(text: Any, unit: str, field: str) -> float:
         ``"dimensionless"`` for a pure number.
     field
         Name reported in the error message (``piston.clearance``, ``--speed``).
+    show
+        The unit of the example a message of the wrong dimension gives (the field's unit
+        in case files, e.g. ``"um"``); by default a usual unit of the dimension.
 
     Returns
     -------
@@ -141,7 +234,7 @@ def parse_quantity(text: Any, unit: str, field: str) -> float:
 
     ureg = registry()
     target = _parse_units(unit or "dimensionless")
-    angular = "rad" in unit
+    angular = _angle_power(unit or "dimensionless") != 0
     need = _need(unit or "dimensionless")
     if isinstance(text, bool) or not isinstance(text, str | int | float):
         raise InputError(field, _shown(str(text)), "needs a number or a quantity with unit "
@@ -175,9 +268,9 @@ def parse_quantity(text: Any, unit: str, field: str) -> float:
     except pint.errors.OffsetUnitCalculusError:
         raise InputError(field, _shown(text), "an offset unit (degC, degF) must stand alone"
                          ) from None
-    if angular and not ANGULAR_UNITS.intersection(_NAMES.findall(unit_text)):
-        raise InputError(field, _shown(text), "needs an angular unit, e.g. rpm, rev/s or "
-                         "rad/s (Hz, 1/s and bare numbers are ambiguous)")
+    # pint converted the angles away (radians are dimensionless to it): count them.
+    if (why := _angle_problem(number, unit_text, unit or "dimensionless", show)) is not None:
+        raise InputError(field, _shown(text), why)
     if not math.isfinite(value):
         raise InputError(field, _shown(text), "not a finite number in SI units (out of range)")
     return value

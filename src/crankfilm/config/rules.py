@@ -197,15 +197,12 @@ def sizes(c: Checker) -> None:
         if (p := limits.size_problem(where, c.show(where, grid), est)) is not None:
             c.problems.append(p)
             return
-    # Blame the grids if the baseline's 360 steps x 30 cycles would already be too long.
-    at_baseline = limits.run_estimate(pg, bg, 360, 30)
-    if limits.size_problem("", "", at_baseline) is not None:
-        where = "numerics.bearing_grid"
-        p = limits.size_problem(where, c.show(where, bg), at_baseline)
-    else:
-        p = limits.size_problem("numerics.steps_per_cycle", f"{steps} (x {cycles} cycles)",
-                                limits.run_estimate(pg, bg, steps, cycles))
-    if p is not None:
+    # Blame the field whose cost term dominates the estimate.
+    name = limits.run_culprit(pg, bg, steps, cycles)
+    value = v[("piston_grid", "bearing_grid", "steps_per_cycle", "max_cycles").index(name)]
+    where = f"numerics.{name}"
+    shown = c.show(where, f"{value[0]}x{value[1]}" if isinstance(value, tuple) else value)
+    if (p := limits.size_problem(where, shown, limits.run_estimate(*v))) is not None:
         c.problems.append(p)
 
 
