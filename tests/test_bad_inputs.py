@@ -10,6 +10,8 @@ from __future__ import annotations
 import os
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from crankfilm.cli.harness import invoke
 from crankfilm.config import baseline_text, load_case
@@ -306,6 +308,20 @@ def test_a_run_too_large_names_the_field_whose_cost_term_dominates():
         if found != [culprit]:
             wrong[overrides] = found
     assert not wrong, wrong
+
+
+@settings(derandomize=True, database=None, deadline=None, max_examples=60)
+@given(st.one_of(
+    st.tuples(st.just("piston_grid"), st.integers(5000, 50000).map(lambda n: f"{2 * n}x8")),
+    st.tuples(st.just("bearing_grid"), st.integers(150, 1000).map(lambda n: f"{2 * n}x120")),
+    st.tuples(st.just("steps_per_cycle"), st.integers(200_000, 10**10).map(str)),
+    st.tuples(st.just("max_cycles"), st.integers(100_000, 10**9).map(str))))
+def test_a_run_made_too_large_by_one_field_names_that_field(grown):
+    name, value = grown
+    with pytest.raises(CaseError) as info:
+        load_case(None, [f"numerics.{name}={value}"])
+    assert [(p.field, p.value) for p in info.value.problems] == [(f"numerics.{name}", value)]
+    assert "too large" in info.value.problems[0].why
 
 
 def test_quantities_of_the_wrong_dimension_are_refused_by_every_path(tmp_path, table):

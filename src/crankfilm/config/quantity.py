@@ -138,7 +138,7 @@ def _power(name: str, n: int) -> str:
 @lru_cache(maxsize=512)
 def dimension_words(unit: str) -> str:
     """The dimension of the unit ``unit`` in words, angle included: ``"angle²/time"`` for
-    ``rpm*deg``, ``"mass/(length·time)"`` for ``Pa*s``, ``"a pure number"`` for ``%``."""
+    ``rpm*deg``, ``"mass/(length·time)"`` for ``Pa*s``, ``"a pure number"`` for ``percent``."""
     dims = dict(_parse_units(unit.replace("^", "**")).dimensionality.items())
     powers = [("angle", _angle_power(unit))]
     powers += [(w, round(dims.pop(d, 0))) for d, w in _DIMENSIONS.items()]
@@ -163,9 +163,10 @@ def _example_unit(unit_text: str, unit: str, show: str) -> str:
     if not _angle_power(unit):
         kept = "".join(m.group(1) + m.group(2) for m in _FACTORS.finditer(unit_text)
                        if not _angle_power(_NAMES.match(m.group(2)).group())).lstrip(" *")
-        if kept and kept[0].isalpha() and _parse_units(kept.replace("^", "**")
-                                                       ).dimensionality == \
-                _parse_units(unit).dimensionality:
+        # "/s" (all that is left of "rad/s") is no unit: the grammar starts with a name
+        same = kept[:1].isalpha() and (_parse_units(kept.replace("^", "**")).dimensionality
+                                       == _parse_units(unit).dimensionality)
+        if same:
             return kept
     return show or _EXAMPLE_UNITS.get(unit, unit)
 
@@ -176,8 +177,8 @@ def _angle_problem(number: float, unit_text: str, unit: str, show: str) -> str |
     if have == want:
         return None
     if want and not any(_angle_power(name) for name in _NAMES.findall(unit_text)):
-        return ("needs an angular unit, e.g. rpm, rev/s or rad/s (Hz, 1/s and bare numbers "
-                "are ambiguous)")
+        units = "rpm, rev/s or rad/s" if _parse_units(unit).dimensionality else "deg or rad"
+        return f"needs an angular unit, e.g. {units} (Hz, 1/s and bare numbers are ambiguous)"
     example = f"{number:.10g} {_example_unit(unit_text, unit, show)}".strip()
     return (f"not {_kind(unit)}: {unit_text} is {dimension_words(unit_text)}; "
             f'write e.g. "{example}"')
