@@ -127,6 +127,20 @@ def test_bad_input_gives_one_line_naming_the_option(args, option):
     assert option in lines[0]
 
 
+def test_a_speed_range_of_the_wrong_dimension_is_refused_before_the_equilibrium(monkeypatch):
+    from crankfilm.film import steady
+
+    def no_work(*args, **kwargs):
+        raise AssertionError("the equilibrium was solved before the options were checked")
+
+    monkeypatch.setattr(steady, "equilibrium", no_work)
+    r = run_cli("bearing", "--radius", "8mm", "--length", "19.5mm", "--clearance", "11um",
+                "--viscosity", "5 mPa*s", "--speed", "3570rpm", "--load", "800N", "--table",
+                "x.csv", "--speed-range", "1000rpm*deg:6000rpm:3")
+    assert r.returncode == 2 and "Traceback" not in r.stderr
+    assert r.stderr.strip().startswith("error: --speed-range = 1000rpm*deg: not a speed"), r.stderr
+
+
 def test_jfo_in_dimensional_mode_reports_a_positive_supply_and_the_same_keys():
     args = ["bearing", "--radius", "8mm", "--length", "19.5mm", "--clearance", "11um",
             "--viscosity", "5 mPa*s", "--speed", "3570rpm", "--load", "800N", "--json"]

@@ -195,6 +195,7 @@ def _dimensional_mode(si, model, cavitation, fd, g, speed_range, table, as_json,
     from crankfilm.units import to_cm3_per_h, to_mpa, to_um
 
     jb = JournalBearing(si["radius"], si["length"], si["clearance"], surface)
+    speeds = _speed_range(speed_range) if table is not None else None  # before any work
     announce_compiling()
     eq = steady.equilibrium(jb, si["speed"], si["viscosity"], si["load"], model, cavitation,
                             fd, g)
@@ -222,9 +223,8 @@ def _dimensional_mode(si, model, cavitation, fd, g, speed_range, table, as_json,
         out["boundary_power_W"] = ld.boundary_power
         out["min_film_parameter"] = ld.min_film_parameter
     if table is not None:
-        write_ross_table(table, speed_table(jb, si["viscosity"], si["load"],
-                                            _speed_range(speed_range), model, cavitation, fd,
-                                            g))
+        write_ross_table(table, speed_table(jb, si["viscosity"], si["load"], speeds, model,
+                                            cavitation, fd, g))
     if as_json:
         typer.echo(json.dumps(out))
         return
