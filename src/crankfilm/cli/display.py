@@ -1,4 +1,5 @@
-"""What the commands print besides their results' lines: one table layout, progress bars.
+"""What the commands print besides their results' lines: one table layout, the rows and the
+error line on an orbit search, progress bars.
 
 Every table of numbers goes through :func:`print_table` (rich, on stdout); the progress
 bars (rich, on stderr) show only on a terminal.
@@ -19,6 +20,38 @@ def summary_rows(values: Mapping[str, Any], spec: Iterable[RowSpec]) -> list[tup
     that is None (not defined for this run, e.g. h/σ of smooth surfaces) has no row."""
     return [(label, format(values[key], fmt), unit) for label, key, fmt, unit in spec
             if values.get(key) is not None]
+
+
+def stability_rows(part: str, stability: Mapping[str, Any],
+                   search: Mapping[str, Any]) -> list[tuple[str, str, str]]:
+    """The rows on ``part``'s orbit (``"piston"``, ``"shaft"``) from a summary's
+    ``stability`` and ``orbit_search`` sections: its largest Floquet multiplier, or, for a
+    search that gave up, ``no attracting orbit within N revolutions``, the largest
+    multiplier of its last Newton matrix (if it had one) and its smallest residual."""
+    lam = stability.get(f"{part}_max_multiplier")
+    if search.get(f"{part}_converged") is None:  # not computed (only the piston ran)
+        return []
+    if search[f"{part}_converged"]:
+        return [(f"{part}: largest Floquet multiplier |λ|", f"{lam:.4f}", "< 1: attracts")]
+    rows = [(f"{part}: attracting orbit", "none", search[f"{part}_verdict"])]
+    if lam is not None:
+        rows.append((f"{part}: largest |λ| of the last Newton matrix", f"{lam:.4f}",
+                     "not an orbit's"))
+    res = search.get(f"{part}_residual")
+    if res is not None:
+        rows.append((f"{part}: smallest cycle-map residual", f"{res:.3g}", "scaled"))
+    return rows
+
+
+def no_orbit_error(search: Mapping[str, Any], note: str):
+    """The :class:`~crankfilm.errors.SolverError` a command ends with when a part found no
+    attracting orbit: ``piston: no attracting orbit within N revolutions (how the search
+    went); NOTE`` (the CLI's one error line, exit status 2)."""
+    from crankfilm.errors import SolverError
+
+    parts = [f"{p}: {search[f'{p}_verdict']} ({search[f'{p}_search']})"
+             for p in ("piston", "shaft") if search.get(f"{p}_converged") is False]
+    return SolverError(f"{'; '.join(parts)}; {note}")
 
 
 def print_table(title: str, rows: Sequence[Sequence[str]],

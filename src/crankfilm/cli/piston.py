@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 import sys
 import time
 from pathlib import Path
@@ -11,7 +10,13 @@ from typing import Annotated
 import typer
 
 from crankfilm.cli.compiling import announce_compiling
-from crankfilm.cli.display import cycle_progress, print_table, summary_rows
+from crankfilm.cli.display import (
+    cycle_progress,
+    no_orbit_error,
+    print_table,
+    stability_rows,
+    summary_rows,
+)
 from crankfilm.cli.options import CaseArg, JsonOpt, SetOpt, load_cli_case
 
 #: The summary's table: (label, key, format, unit).
@@ -24,8 +29,6 @@ ROWS = (
     ("largest asperity contact force", "max_contact_force_N", ".4g", "N"),
     ("share of the cycle in asperity contact", "contact_fraction", ".3f", ""),
     ("smallest film parameter h/σ", "min_film_parameter", ".3f", ""),
-    ("largest Floquet multiplier |λ| (< 1: the orbit attracts)", "piston_max_multiplier",
-     ".4f", ""),
 )
 
 
@@ -39,11 +42,14 @@ def piston(
     """Piston secondary motion on its oil film (the crankshaft held fixed), on its attracting orbit.
 
     Prints the cycle-mean friction power and oil leakage (positive from the cylinder
-    towards the crankcase), the largest eccentricity ratio and the smallest film.
+    towards the crankcase), the largest eccentricity ratio and the smallest film. A search
+    that finds no attracting orbit within numerics.max_cycles revolutions prints its last
+    revolution's numbers marked converged: false, then one error line (exit status 2).
     """
     from crankfilm.results.diagnose import check_summary, explained
     from crankfilm.results.files import prepare_out_dir, write_atomic
-    from crankfilm.results.summaries import piston_cli_summary
+    from crankfilm.results.finite import json_text
+    from crankfilm.results.summaries import piston_cli_summary, search_summary
     from crankfilm.runs import run_piston
 
     c = load_cli_case(case, sets)
@@ -68,14 +74,16 @@ def piston(
         fig = piston_orbits(ds, title=f"piston orbits, {c.name} (C_p = "
                                       f"{run.params.clearance * 1e6:g} µm), {run.cycles} cycles")
         write_atomic(out / "piston_orbits.png", lambda p: fig.savefig(p, dpi=120))
-    if not run.converged:
-        print(f"warning: piston: no attracting periodic orbit after {run.cycles} revolutions "
-              f"({run.message}; residual {run.change:.3g} C_p); the numbers are from the last "
-              "revolution", file=sys.stderr)
+    search = search_summary(run, None)
     if as_json:
-        typer.echo(json.dumps(summary))
-        return
-    print_table(f"piston on {c.name}: {'converged' if run.converged else 'NOT converged'} "
-                f"after {run.cycles} cycles ({wall:.1f} s)", summary_rows(summary, ROWS))
-    if out is not None:
-        typer.echo(f"wrote {out / 'piston.nc'} and {out / 'piston_orbits.png'}")
+        typer.echo(json_text(summary))
+    else:
+        stab = {"piston_max_multiplier": summary["piston_max_multiplier"]}
+        print_table(f"piston on {c.name}: {'converged' if run.converged else 'NOT converged'} "
+                    f"after {run.cycles} cycles ({wall:.1f} s)",
+                    [*summary_rows(summary, ROWS), *stability_rows("piston", stab, search)])
+        if out is not None:
+            typer.echo(f"wrote {out / 'piston.nc'} and {out / 'piston_orbits.png'}")
+    if not run.converged:
+        raise no_orbit_error(search, "the numbers are from the last revolution, marked "
+                             "converged: false")

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 import sys
 from pathlib import Path
 from typing import Annotated
@@ -10,7 +9,7 @@ from typing import Annotated
 import typer
 
 from crankfilm.cli.compiling import announce_compiling
-from crankfilm.cli.display import cycle_progress, print_table
+from crankfilm.cli.display import cycle_progress, no_orbit_error, print_table, stability_rows
 from crankfilm.cli.options import BearingModel, CaseArg, SetOpt, load_cli_case
 
 
@@ -26,10 +25,13 @@ def run(
 
     Writes OUT/summary.json, OUT/result.nc (every state, load, pressure, power and flow
     over the converged cycle) and the figures piston_orbits.png, bearing_orbits.png and
-    loads.png.
+    loads.png. A search that finds no attracting orbit within numerics.max_cycles
+    revolutions still writes them, from its last revolution and marked converged: false,
+    then ends with one error line (exit status 2).
     """
     from crankfilm.results.diagnose import check_summary, explained
     from crankfilm.results.files import prepare_out_dir, write_atomic
+    from crankfilm.results.finite import write_json
     from crankfilm.results.netcdf import save_dataset
     from crankfilm.results.plots import bearing_orbits, piston_orbits, run_loads
     from crankfilm.runs import simulate
@@ -44,8 +46,7 @@ def run(
         sim = simulate(c, model, progress=on_cycle)
     s = sim.summary
     check_summary(s)
-    write_atomic(out / "summary.json",
-                 lambda p: p.write_text(json.dumps(s, indent=2) + "\n", encoding="utf-8"))
+    write_json(out / "summary.json", s)
     save_dataset(sim.dataset, out / "result.nc")
     label = f"{c.name}, {model} bearings"
     for name, fig in (
@@ -55,12 +56,6 @@ def run(
         ("loads.png", run_loads(sim.dataset, title=label)),
     ):
         write_atomic(out / name, lambda p, fig=fig: fig.savefig(p, dpi=120))
-    if not s["converged"]:
-        for part, r in (("piston", sim.piston), ("shaft", sim.shaft.result)):
-            if not r.converged:
-                msg = r.message
-                print(f"warning: {part}: no attracting periodic orbit ({msg}); the numbers are "
-                      "from the last revolution", file=sys.stderr)
     labels = {"power_W": ("friction power", "W"), "leakage_cm3_per_h": ("oil leakage", "cm³/h"),
               "max_eccentricity_ratio": ("largest eccentricity ratio", ""),
               "min_film_um": ("smallest film", "µm"), "max_pressure_MPa": ("peak pressure", "MPa"),
@@ -75,11 +70,13 @@ def run(
     rows = [(f"{sec.replace('_', ' ')}: {labels[k][0]}", f"{v:.4g}", labels[k][1])
             for sec in ("piston", "main_bearing", "sub_bearing") for k, v in s[sec].items()
             if v is not None]
-    rows += [(f"{part}: largest Floquet multiplier |λ|", f"{s['stability'][key]:.4f}",
-              "< 1: attracts") for part, key in (("piston", "piston_max_multiplier"),
-                                                 ("shaft", "shaft_max_multiplier"))]
+    for part in ("piston", "shaft"):
+        rows += stability_rows(part, s["stability"], s["orbit_search"])
     state = "converged" if s["converged"] else "NOT converged"
     print_table(f"{c.name}, {model} bearings: {state} after {s['cycles']} revolutions "
                 f"({s['wall_time_s']:.1f} s)", rows)
     typer.echo(f"wrote {out}/summary.json, result.nc, piston_orbits.png, bearing_orbits.png, "
                "loads.png")
+    if not s["converged"]:
+        raise no_orbit_error(s["orbit_search"], "the files hold the last revolution, "
+                             "marked converged: false")

@@ -179,12 +179,20 @@ def content_periodic(cycle, result: ShootingResult, tol: float, budget: int, on_
 
 def piston_run(par: PistonParams, inputs: CycleInputs, result: ShootingResult,
                revs: list) -> PistonRun:
-    """:class:`PistonRun` of a shooting result (the orbit, or the last revolution)."""
+    """:class:`PistonRun` of a shooting result (the orbit, or the last revolution).
+
+    Its multipliers and monodromy matrix are the attracting orbit's; of a search that
+    gave up, those of its last Newton matrix (NaN if it had none), and ``converged`` says
+    which.
+    """
     orb = result.orbit
     ev = orb.cycle if orb is not None else revs[-1]
     hist = np.concatenate([r.orbit for r in revs], axis=0)
-    mult = orb.multipliers if orb is not None else np.full(4, np.nan)
-    mono = ev.monodromy if ev.monodromy is not None else np.full((4, 4), np.nan)
+    lam = result.multipliers
+    mult = lam if lam is not None else np.full(4, np.nan)
+    mono = (orb.cycle.monodromy if result.converged and orb is not None
+            else result.last_monodromy)
+    mono = mono if mono is not None else np.full((4, 4), np.nan)
     return PistonRun(inputs.phi, ev.extra, hist, len(revs), result.converged, result.residual,
                      par, tuple(range(1, len(revs))), mult, mono,
                      tuple(o.max_multiplier for o in result.repelling), result.message)

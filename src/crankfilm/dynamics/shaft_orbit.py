@@ -249,13 +249,14 @@ class CrankshaftRun:
 
     @property
     def multipliers(self) -> np.ndarray:
-        """Floquet multipliers of the orbit, largest magnitude first (NaN if none)."""
-        orb = self.result.orbit
-        return orb.multipliers if orb is not None else np.full(16, np.nan)
+        """Floquet multipliers of the orbit, largest magnitude first; of a search that gave
+        up, those of its last Newton matrix (NaN if it had none)."""
+        lam = self.result.multipliers
+        return lam if lam is not None else np.full(16, np.nan)
 
     @property
     def max_multiplier(self) -> float:
-        """Largest multiplier magnitude (below 1: the orbit attracts)."""
+        """Largest multiplier magnitude (below 1: the orbit attracts; NaN without one)."""
         return float(np.abs(self.multipliers[0]))
 
     @property
@@ -280,9 +281,12 @@ class CrankshaftRun:
 
     @property
     def monodromy(self) -> np.ndarray:
-        """Monodromy matrix of the orbit (NaN if none)."""
-        orb = self.result.orbit
-        return orb.cycle.monodromy if orb is not None else np.full((16, 16), np.nan)
+        """Monodromy matrix of the orbit; of a search that gave up, its last Newton
+        matrix's (NaN if it had none)."""
+        r = self.result
+        mono = (r.orbit.cycle.monodromy if r.converged and r.orbit is not None
+                else r.last_monodromy)
+        return mono if mono is not None else np.full((16, 16), np.nan)
 
 
 def run_crankshaft(params: cs.CrankshaftParams,

@@ -20,6 +20,7 @@ circle is the answer.
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
@@ -115,9 +116,13 @@ class ShootingResult:
     converged : bool
         An attracting orbit was found within the budget.
     residual : float
-        ``max |P(x) - x|`` of the last revolution (scaled units).
+        ``max |P(x) - x|`` of the orbit's revolution; of a search that gave up, the
+        smallest of all its revolutions (scaled units).
     message : str
         What happened, for the report.
+    last_monodromy : ndarray or None
+        The monodromy matrix of the last revolution integrated with tangent: Newton's
+        (shooting) matrix is ``last_monodromy - I``. None if no revolution had one.
     """
 
     orbit: Orbit | None
@@ -126,6 +131,21 @@ class ShootingResult:
     converged: bool = False
     residual: float = float("inf")
     message: str = ""
+    last_monodromy: np.ndarray | None = None
+
+    @property
+    def multipliers(self) -> np.ndarray | None:
+        """The multipliers to report, largest magnitude first: the attracting orbit's when
+        the search converged, else those of its last Newton matrix (None without one)."""
+        if self.converged and self.orbit is not None:
+            return self.orbit.multipliers
+        return None if self.last_monodromy is None else floquet(self.last_monodromy)
+
+    @property
+    def max_multiplier(self) -> float | None:
+        """Largest magnitude of :attr:`multipliers` (None without them)."""
+        lam = self.multipliers
+        return None if lam is None else float(np.abs(lam[0]))
 
 
 #: Newton tolerance of a coarse level [scaled units]: its orbit is only the start of
@@ -295,21 +315,29 @@ def attracting_orbit(cycle: Callable[[np.ndarray, bool], CycleEval], x0: np.ndar
         ev = cycle(x, tangent)
         if last[0] is None or ev.residual < last[0].residual:
             last[0] = ev
+        if ev.monodromy is not None:
+            newton[0] = ev.monodromy
         if on_cycle is not None:
             on_cycle(count[0], ev.residual)
         return ev
 
     last: list[CycleEval | None] = [None]
+    newton: list[np.ndarray | None] = [None]
     found: list[Orbit] = []
     try:
-        return _search(tracked, x0, tol, max_iter, max_orbits, leave, max_step, leave_cycles,
-                       found, count)
+        result = _search(tracked, x0, tol, max_iter, max_orbits, leave, max_step,
+                         leave_cycles, found, count)
     except _Budget:
-        residual = last[0].residual if last[0] is not None else float("inf")
-        return ShootingResult(None, tuple(found), count[0], False, residual,
-                              f"no attracting periodic orbit within {max_total} revolutions "
-                              f"(smallest residual {residual:.3g}; {len(found)} repelling "
-                              "orbit(s) found)")
+        result = ShootingResult(None, tuple(found), count[0], False, message=(
+            f"its revolution budget ran out; {len(found)} repelling "
+            "orbit(s) found"))
+    if result.converged:
+        return dataclasses.replace(result, last_monodromy=newton[0])
+    # A search that gave up reports its smallest residual over every revolution, and the
+    # multipliers of its last Newton matrix (not an orbit's).
+    residual = last[0].residual if last[0] is not None else float("inf")
+    return dataclasses.replace(result, residual=residual, last_monodromy=newton[0],
+                               message=f"{result.message}; smallest residual {residual:.3g}")
 
 
 def _search(tracked, x0, tol, max_iter, max_orbits, leave, max_step, leave_cycles, found,
@@ -363,7 +391,7 @@ def _search(tracked, x0, tol, max_iter, max_orbits, leave, max_step, leave_cycle
     if found:
         msg = f"{len(found)} periodic orbit(s) found, all repelling"
     else:
-        msg = f"Newton on the cycle map did not converge (residual {residual:.3g})"
+        msg = "Newton on the cycle map did not converge"
     return ShootingResult(None, tuple(found), count[0], False, residual, msg)
 
 

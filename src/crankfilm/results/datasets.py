@@ -29,6 +29,8 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from crankfilm.results.finite import finite_or_none, missing
+from crankfilm.results.summaries import multiplier_of, orbit_verdict
 from crankfilm.units import to_cm3_per_h
 
 if TYPE_CHECKING:  # xarray (and pandas under it) is imported where a dataset is made
@@ -127,16 +129,31 @@ def piston_variables(run: PistonRun) -> dict[str, tuple]:
     if run.params.surface is not None and run.params.surface.sigma > 0.0:
         data["piston_min_film_parameter"] = (
             "crank_angle", o["min_film_parameter"],
-            {"units": "1", "long_name": "smallest film parameter h/sigma over the engaged "
-             "skirt"})
-    data.update(stability_variables("piston", run.multipliers, run.monodromy))
+            _declared(o["min_film_parameter"], {
+                "units": "1", "long_name": "smallest film parameter h/sigma over the engaged "
+                "skirt"}, SMOOTH))
+    data.update(stability_variables("piston", run.multipliers, run.monodromy,
+                                    run.converged))
     return data
 
 
+def _declared(values: Any, attrs: dict[str, Any], reason: str) -> dict[str, Any]:
+    """``attrs``, declaring the NaN of ``values`` missing for ``reason`` if it has any."""
+    return missing(attrs, reason) if np.isnan(np.asarray(values)).any() else attrs
+
+
+#: Why h/σ is missing: a smooth film has no roughness.
+SMOOTH = "smooth surfaces: no roughness, so the film parameter h/sigma is not defined"
+
+
 def _piston_attrs(run: PistonRun) -> dict[str, Any]:
-    return {"converged": int(run.converged), "cycles": run.cycles,
-            "newton_starts_after_cycles": ",".join(str(k) for k in run.restarts),
-            "piston_orbit": run.message}
+    lam = finite_or_none(run.max_multiplier)
+    attrs = {"converged": int(run.converged), "cycles": run.cycles,
+             "newton_starts_after_cycles": ",".join(str(k) for k in run.restarts),
+             "piston_orbit": run.message,
+             "piston_verdict": orbit_verdict(run.converged, run.cycles),
+             "piston_max_multiplier_of": multiplier_of(run.converged, lam)}
+    return attrs
 
 
 def _coords(run: PistonRun, shaft: bool) -> dict[str, tuple]:
@@ -159,10 +176,13 @@ def _coords(run: PistonRun, shaft: bool) -> dict[str, tuple]:
 def piston_dataset(run: PistonRun, case: Case) -> xr.Dataset:
     """``piston.nc``: the piston's periodic orbit, its stability and the revolutions that
     found it."""
+    # Non-finite numbers are no attributes (a search with no Newton matrix has no
+    # multiplier): left out, with the verdict and what the multiplier is of beside them.
+    numbers = {"orbit_change": finite_or_none(run.change), "power_W": run.power,
+               "piston_max_multiplier": finite_or_none(run.max_multiplier)}
     attrs = {
         **case_attributes(case), **_piston_attrs(run),
-        "orbit_change": run.change, "power_W": run.power,
-        "piston_max_multiplier": run.max_multiplier,
+        **{k: v for k, v in numbers.items() if v is not None},
         "leakage_cm3_per_h": to_cm3_per_h(run.leakage),
         "leakage_sign": "positive from the cylinder towards the crankcase (minus the flow "
                         "into the cylinder)",
@@ -216,8 +236,9 @@ def bearing_variables(shaft: CrankshaftRun) -> dict[str, tuple]:
             data[f"bearing_{key}"] = (per, arr, {"units": unit, "long_name": text})
     h_par = getattr(cyc, "min_film_parameter", None)
     if h_par is not None and not np.all(np.isnan(h_par)):
-        data["bearing_min_film_parameter"] = (per, h_par, {
-            "units": "1", "long_name": "smallest film parameter h/sigma (NaN: smooth bearing)"})
+        data["bearing_min_film_parameter"] = (per, h_par, _declared(h_par, {
+            "units": "1", "long_name": "smallest film parameter h/sigma (missing: a smooth "
+            "bearing)"}, SMOOTH))
     pc = getattr(cyc, "contact_pressure", None)
     if pc is not None and np.any(pc):
         data["bearing_contact_pressure"] = (
@@ -283,7 +304,8 @@ def run_dataset(case: Case, model: str, piston: PistonRun, shaft: CrankshaftRun,
     import xarray as xr
 
     data = {**piston_variables(piston), **bearing_variables(shaft),
-            **stability_variables("shaft", shaft.multipliers, shaft.monodromy)}
+            **stability_variables("shaft", shaft.multipliers, shaft.monodromy,
+                                  shaft.converged)}
     coords = _coords(piston, shaft=True)
     field = next((k for k in ("bearing_film_fraction", "bearing_contact_pressure")
                   if k in data), None)
@@ -300,15 +322,26 @@ def run_dataset(case: Case, model: str, piston: PistonRun, shaft: CrankshaftRun,
              "converged": int(summary["converged"]), "cycles": summary["cycles"],
              "shaft_orbit": shaft.result.message}
     for sec, values in summary.items():
-        if isinstance(values, dict):  # None (not defined, e.g. h/σ of smooth films) is left out
-            attrs.update({f"summary.{sec}.{k}": float(v) for k, v in values.items()
-                          if v is not None})
+        if isinstance(values, dict):
+            attrs.update({f"summary.{sec}.{k}": _attribute(v) for k, v in values.items()
+                          if _attribute(v) is not None})
     ds = xr.Dataset(data, coords=coords, attrs=attrs)
     for name in ("bearing_film_fraction", "piston_film_fraction", "piston_contact_pressure",
                  "bearing_contact_pressure"):
         if name in ds:  # mostly 1 (full film) or 0 (no contact): compresses well
             ds[name].encoding.update({"zlib": True, "complevel": 4})
     return ds
+
+
+def _attribute(value: Any) -> float | int | str | None:
+    """A summary value as a netCDF attribute: a flag as 0/1, a number as a float, a text
+    as is; None (not defined, e.g. h/σ of a smooth film, whose reason is in a text beside
+    it) is left out."""
+    if isinstance(value, bool):
+        return int(value)
+    if isinstance(value, int | float):
+        return finite_or_none(value)
+    return value if isinstance(value, str) else None
 
 
 def _feed_text(feed: Any) -> str:
@@ -329,21 +362,26 @@ _STATES = {"piston": "(e_t, e_b)/C_p, (de_t/dt, de_b/dt)/(omega C_p)",
            "shaft": "(q, v, q_prev, v_prev): bearing-edge clearances, velocities / omega"}
 
 
-def stability_variables(name: str, multipliers: np.ndarray,
-                        monodromy: np.ndarray) -> dict[str, tuple]:
+def stability_variables(name: str, multipliers: np.ndarray, monodromy: np.ndarray,
+                        converged: bool = True) -> dict[str, tuple]:
     """Floquet multipliers and the monodromy matrix of the ``name`` orbit (``"piston"`` or
     ``"shaft"``) as dataset variables.
 
-    Multipliers are stored as magnitude and argument (netCDF has no complex type).
+    Multipliers are stored as magnitude and argument (netCDF has no complex type). Of a
+    search that gave up (``converged`` false) they are its last Newton matrix's, and say
+    so; with no Newton matrix at all they are missing values, with the reason.
     """
     dim = f"{name}_mode"
+    of = (f"the {name} orbit" if converged else f"the last Newton (shooting) matrix of a "
+          f"search that found no attracting {name} orbit, not an orbit's")
+    why = "the search gave up before a revolution with tangent: no Newton matrix"
     return {
-        f"{name}_multiplier_abs": (dim, np.abs(multipliers), {
-            "units": "1", "long_name": f"Floquet multiplier magnitudes of the {name} orbit "
-                                       "(largest first; all below 1: it attracts)"}),
-        f"{name}_multiplier_arg": (dim, np.angle(multipliers), {
-            "units": "rad", "long_name": f"Floquet multiplier arguments of the {name} orbit"}),
-        f"{name}_monodromy": ((f"{name}_state", f"{name}_state_in"), monodromy, {
-            "units": "1",
-            "long_name": f"monodromy matrix of the {name} orbit over {_STATES[name]}"}),
+        f"{name}_multiplier_abs": (dim, np.abs(multipliers), _declared(multipliers, {
+            "units": "1", "long_name": f"Floquet multiplier magnitudes of {of} (largest "
+                                       "first; all below 1: it attracts)"}, why)),
+        f"{name}_multiplier_arg": (dim, np.angle(multipliers), _declared(multipliers, {
+            "units": "rad", "long_name": f"Floquet multiplier arguments of {of}"}, why)),
+        f"{name}_monodromy": ((f"{name}_state", f"{name}_state_in"), monodromy, _declared(
+            monodromy, {"units": "1",
+                        "long_name": f"monodromy matrix of {of} over {_STATES[name]}"}, why)),
     }

@@ -1,19 +1,24 @@
 """Summaries: the few numbers of a run, built once for every command that reports them.
 
 :func:`run_summary` is ``summary.json`` of ``crankfilm run``, a sweep case's summary and
-a study point's (with the bearing sections NaN when only the piston ran, as in the sweeps'
+a study point's (with the bearing sections None when only the piston ran, as in the sweeps'
 piston job); :func:`piston_cli_summary` is what ``crankfilm piston --json`` prints. Units
 follow the key names (:mod:`crankfilm.units`): films in µm, pressures in MPa, flows in
 cm³/h, powers in W.
+
+Summaries are strict JSON: a number that is not defined (h/σ of a smooth film, the
+multiplier of a search that found no orbit and has no Newton matrix) is None, with what
+it is (or why it is missing) in a text beside it, never NaN. A search that gave up says
+``no attracting orbit within N revolutions`` (``orbit_search``).
 """
 
 from __future__ import annotations
 
-import math
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from crankfilm.results.finite import finite_or_none
 from crankfilm.units import to_cm3_per_h, to_mpa, to_um
 
 if TYPE_CHECKING:
@@ -22,7 +27,8 @@ if TYPE_CHECKING:
     from crankfilm.dynamics.shaft_orbit import CrankshaftRun
 
 __all__ = ["BEARINGS", "BEARING_KEYS", "CONTACT_KEYS", "PISTON_KEYS", "bearing_summary",
-           "piston_cli_summary", "piston_summary", "run_summary"]
+           "multiplier_of", "orbit_verdict", "piston_cli_summary", "piston_summary",
+           "run_summary", "search_summary", "stability_summary"]
 
 #: Bearing sections of a summary, in the order of the crankshaft's bearings.
 BEARINGS: tuple[str, ...] = ("main_bearing", "sub_bearing")
@@ -56,11 +62,11 @@ def piston_summary(run: PistonRun) -> dict[str, float | None]:
 
 def _optional(value: float | None) -> float | None:
     """A number that smooth surfaces do not define: None (``null`` in JSON), never NaN."""
-    return None if value is None or not math.isfinite(value) else float(value)
+    return finite_or_none(value)
 
 
-def bearing_summary(shaft: CrankshaftRun | None, i: int) -> dict[str, float]:
-    """Bearing ``i``'s section (all NaN without a shaft run): cycle-mean power [W] and
+def bearing_summary(shaft: CrankshaftRun | None, i: int) -> dict[str, float | None]:
+    """Bearing ``i``'s section (all None, ``null``, without a shaft run): cycle-mean power [W] and
     leakage [cm³/h], the largest centre eccentricity ratio, the smallest film [µm], the
     peak pressure [MPa], the cycle-mean flow in through the feed [cm³/h] (the short model:
     its leakage), the cycle-mean side flow as the finite volumes conserve it [cm³/h]
@@ -69,7 +75,7 @@ def bearing_summary(shaft: CrankshaftRun | None, i: int) -> dict[str, float]:
     the cycle-mean cavitated share of the film area [-] and the mixed-lubrication numbers
     (:data:`CONTACT_KEYS`)."""
     if shaft is None:
-        return dict.fromkeys(BEARING_KEYS, math.nan)
+        return dict.fromkeys(BEARING_KEYS, None)
     cyc = shaft.cycle
     centre = cyc.eccentricity[:, i, 0, :]
     contact = {"contact_power_W": float(shaft.contact_power[i]),
@@ -86,10 +92,64 @@ def bearing_summary(shaft: CrankshaftRun | None, i: int) -> dict[str, float]:
             "cavitated_fraction": float(cyc.cavitated[:, i].mean()), **contact}
 
 
+def orbit_verdict(converged: bool, revolutions: int) -> str:
+    """One line on an orbit search: found, or ``no attracting orbit within N revolutions``."""
+    if converged:
+        return f"attracting orbit found in {revolutions} revolutions"
+    return f"no attracting orbit within {revolutions} revolutions"
+
+
+def multiplier_of(converged: bool, value: float | None) -> str:
+    """What a reported largest multiplier is of (the text beside it in every summary)."""
+    if converged:
+        return "the attracting orbit (all |lambda| < 1)"
+    if value is not None:
+        return ("the last Newton (shooting) matrix of a search that gave up: not the "
+                "stability of an orbit")
+    return "none: the search gave up before a revolution with tangent (no Newton matrix)"
+
+
+def stability_summary(piston: PistonRun, shaft: CrankshaftRun | None) -> dict[str, Any]:
+    """The ``stability`` section: each part's largest multiplier (None where there is
+    none: ``null``) and, beside it, what it is the multiplier of."""
+    out: dict[str, Any] = {}
+    for part, run in (("piston", piston), ("shaft", shaft)):
+        if run is None:
+            out.update({f"{part}_max_multiplier": None,
+                        f"{part}_max_multiplier_of": "not computed: only the piston ran"})
+            continue
+        value = finite_or_none(run.max_multiplier)
+        out.update({f"{part}_max_multiplier": value,
+                    f"{part}_max_multiplier_of": multiplier_of(run.converged, value)})
+    return out
+
+
+def search_summary(piston: PistonRun, shaft: CrankshaftRun | None) -> dict[str, Any]:
+    """The ``orbit_search`` section: per part, whether it found an attracting orbit, the
+    revolutions it took, its residual ``max |P(x) - x|`` (the orbit's; of a search that
+    gave up, its smallest) [scaled], the verdict and how it went."""
+    out: dict[str, Any] = {}
+    for part, run in (("piston", piston), ("shaft", shaft)):
+        if run is None:
+            out.update({f"{part}_converged": None, f"{part}_revolutions": None,
+                        f"{part}_residual": None,
+                        f"{part}_verdict": "not computed: only the piston ran",
+                        f"{part}_search": None})
+            continue
+        residual = run.change if part == "piston" else run.result.residual
+        message = run.message if part == "piston" else run.result.message
+        out.update({f"{part}_converged": bool(run.converged),
+                    f"{part}_revolutions": int(run.cycles),
+                    f"{part}_residual": finite_or_none(residual),
+                    f"{part}_verdict": orbit_verdict(run.converged, run.cycles),
+                    f"{part}_search": message})
+    return out
+
+
 def run_summary(case: Case, model: str, piston: PistonRun, shaft: CrankshaftRun | None,
                 wall: float) -> dict[str, Any]:
-    """``summary.json``: the case, the model, convergence, and the piston, bearing and
-    stability sections.
+    """``summary.json``: the case, the model, convergence, and the piston, bearing,
+    stability and orbit-search sections (strict JSON: nothing non-finite).
 
     Parameters
     ----------
@@ -98,8 +158,8 @@ def run_summary(case: Case, model: str, piston: PistonRun, shaft: CrankshaftRun 
     piston
         The piston's orbit.
     shaft
-        The shaft's orbit; None when only the piston ran (bearing sections NaN, the
-        shaft's multiplier NaN, ``converged`` and ``cycles`` the piston's).
+        The shaft's orbit; None when only the piston ran (bearing sections and the
+        shaft's numbers None, ``converged`` and ``cycles`` the piston's).
     wall
         Wall time of the run [s].
     """
@@ -112,14 +172,19 @@ def run_summary(case: Case, model: str, piston: PistonRun, shaft: CrankshaftRun 
         "wall_time_s": float(wall),
         "piston": piston_summary(piston),
         **{name: bearing_summary(shaft, i) for i, name in enumerate(BEARINGS)},
-        "stability": {"piston_max_multiplier": piston.max_multiplier,
-                      "shaft_max_multiplier": (shaft.max_multiplier if shaft is not None
-                                               else math.nan)},
+        "stability": stability_summary(piston, shaft),
+        "orbit_search": search_summary(piston, shaft),
     }
 
 
 def piston_cli_summary(run: PistonRun) -> dict[str, Any]:
-    """What ``crankfilm piston --json`` prints: convergence, the piston section and the
-    largest Floquet multiplier."""
-    return {"converged": run.converged, "cycles": run.cycles, **piston_summary(run),
-            "piston_max_multiplier": run.max_multiplier}
+    """What ``crankfilm piston --json`` prints: convergence, the revolutions, the residual
+    and verdict of the search, the piston section and the largest multiplier (None when
+    there is none, with what it is of beside it)."""
+    search = search_summary(run, None)
+    stab = stability_summary(run, None)
+    return {"converged": run.converged, "cycles": run.cycles,
+            "residual": search["piston_residual"], "verdict": search["piston_verdict"],
+            **piston_summary(run),
+            "piston_max_multiplier": stab["piston_max_multiplier"],
+            "piston_max_multiplier_of": stab["piston_max_multiplier_of"]}
