@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 from typing import Annotated
 
 import typer
@@ -177,7 +176,9 @@ def _dimensionless_mode(l_over_d, eccentricity, model, cavitation, fd, g, as_jso
     out = steady.dimensionless(l_over_d, eccentricity, model, cavitation, fd, g)
     out.update(dimensionless_coefficients(l_over_d, eccentricity, model, cavitation, fd, g))
     if as_json:
-        typer.echo(json.dumps(out))
+        from crankfilm.results.finite import json_text
+
+        typer.echo(json_text(out))
         return
     print_table("Raimondi–Boyd quantities", [
         *summary_rows(out, DIMENSIONLESS_ROWS),
@@ -226,7 +227,9 @@ def _dimensional_mode(si, model, cavitation, fd, g, speed_range, table, as_json,
                                             _speed_range(speed_range), model, cavitation, fd,
                                             g))
     if as_json:
-        typer.echo(json.dumps(out))
+        from crankfilm.results.finite import json_text
+
+        typer.echo(json_text(out))
         return
     print_table(f"Equilibrium under {si['load']:g} N ({model} model)", [
         *summary_rows(out, DIMENSIONAL_ROWS),

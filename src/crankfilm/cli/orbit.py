@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 from typing import Annotated
 
 import typer
@@ -101,7 +100,9 @@ def orbit(
                  tolerance, max_cycles)
     out = res.summary()
     if as_json:
-        typer.echo(json.dumps(out))
+        from crankfilm.results.finite import json_text
+
+        typer.echo(json_text(out))
         return
     run = res.periodic
     from crankfilm.units import M3S_TO_CM3H

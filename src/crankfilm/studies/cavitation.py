@@ -17,7 +17,6 @@ judged under it (a trend with holes would be judged on the points that happened 
 from __future__ import annotations
 
 import dataclasses
-import json
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -25,6 +24,7 @@ from typing import Any
 import pandas as pd
 
 from crankfilm.constants import CAVITATION_MODELS
+from crankfilm.results.finite import write_json
 from crankfilm.studies.findings import Finding, StudyResult, bearing_findings
 
 __all__ = ["COMPARED", "QUICK_COMPARED", "Comparison", "Verdict", "compare",
@@ -230,10 +230,9 @@ def write_findings(out_dir: Path, found: list[Finding], comp: Comparison) -> tup
     condition only, on the whole plan."""
     rows = _rows(found, comp)
     jpath, cpath = out_dir / "findings.json", out_dir / "findings.csv"
-    jpath.write_text(json.dumps({"cavitation_models": list(comp.models),
-                                 "compared_studies": list(comp.studies),
-                                 "not_judged": comp.missing, "findings": rows},
-                                indent=2, ensure_ascii=False) + "\n", encoding="utf-8")
+    write_json(jpath, {"cavitation_models": list(comp.models),
+                       "compared_studies": list(comp.studies), "not_judged": comp.missing,
+                       "findings": rows})
     flat = [{"finding": r["finding"], "holds": r["holds"], "ours": r["ours"],
              "holds_under": ";".join(r["holds_under"]),
              **{m: r["cavitation"].get(m, {}).get("verdict", "not compared")

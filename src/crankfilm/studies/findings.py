@@ -77,7 +77,10 @@ def _monotone(values, sign: int) -> bool:
 
 
 def _fmt(values, unit="") -> str:
-    return ", ".join(f"{v:.4g}" for v in values) + (f" {unit}" if unit else "")
+    """``values`` as text for a finding (its ``ours`` in findings.json); a value that is not
+    a finite number (a run without the result) is ``no result``, never ``nan``."""
+    return ", ".join(f"{v:.4g}" if np.isfinite(v) else "no result" for v in values) + (
+        f" {unit}" if unit else "")
 
 
 def findings(results: dict[str, StudyResult]) -> list[Finding]:

@@ -6,7 +6,10 @@ numbers the job returned.
 
 ``sweep.nc`` holds *every* case of the sweep along ``case`` (case id as index), each
 case's ``result.nc`` variables with their own dimensions (``crank_angle``, ``bearing``,
-``location``, ``axis``, ...), failed cases as NaN. ``status``, ``error``,
+``location``, ``axis``, ...). A value the join has no number for (a failed case, a field
+a case does not carry, e.g. h/σ of smooth surfaces, a shorter history) is a missing
+value: the CF ``_FillValue``, with the reasons in the variable's ``missing_reason``
+attribute (:mod:`crankfilm.results.finite`). ``status``, ``error``,
 ``bearing_model`` and each varied field (SI, ``units`` attribute) are coordinates along
 ``case``; the summary numbers are variables along ``case``, named as the CSV columns,
 with their units. Its attributes are the case fields shared by every case (SI) and
@@ -50,8 +53,9 @@ _ID_COLUMNS = ("case_id", "bearing_model", "status", "error")
 def flatten_summary(summary: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
     """The numbers of a summary, nested keys joined with dots.
 
-    Text entries (``case``, ``bearing_model``) are left out; ``None`` (a NaN in JSON)
-    becomes NaN.
+    Text entries (``case``, ``bearing_model``) are left out; ``None`` (``null`` in JSON:
+    not defined for the case) becomes NaN, an empty cell in ``sweep.csv`` and a declared
+    missing value in ``sweep.nc``.
 
     Examples
     --------
@@ -97,7 +101,9 @@ def _number_columns(spec: SweepSpec, table: pd.DataFrame) -> list[str]:
 
 
 def _cases_along(spec: SweepSpec, out: Path, table: pd.DataFrame) -> xr.Dataset:
-    """The ok cases' datasets along ``case``, reindexed to every case (failed: NaN)."""
+    """The ok cases' datasets along ``case``, reindexed to every case; every value the
+    join leaves without a number (a failed case, a field a case does not carry, a shorter
+    history) is a declared missing value (:func:`_declare_missing`)."""
     import pandas as pd
     import xarray as xr
 
@@ -106,10 +112,67 @@ def _cases_along(spec: SweepSpec, out: Path, table: pd.DataFrame) -> xr.Dataset:
     if not ok:
         return xr.Dataset(coords={"case": ids})
     parts = _common_coords([open_dataset(case_dir(out, sc) / "result.nc") for sc in ok])
+    absent = {name for d in parts for name in d.data_vars
+              if any(name not in e.data_vars for e in parts)}
+    padded = {dim for dim in set().union(*(d.dims for d in parts))
+              if len({d.sizes.get(dim) for d in parts}) > 1}
     ds = xr.concat(parts, dim=pd.Index([sc.case_id for sc in ok], name="case"),
                    data_vars="all", coords="different", compat="equals", join="outer",
                    combine_attrs="drop_conflicts")
-    return ds.reindex(case=ids)
+    ds = ds.reindex(case=ids)
+    _declare_missing(ds, [i for i in ids if i not in {sc.case_id for sc in ok}], absent,
+                     padded)
+    return ds
+
+
+#: Why a joined value is missing.
+FAILED = "failed cases (status failed, see error): no results"
+PADDED = ("beyond the end of the case's {dim} (the cases' lengths differ: the join pads "
+          "the shorter ones)")
+#: Why a case does not carry a variable: name fragment -> reason (else :data:`ABSENT`).
+_ABSENT_WHY = {
+    "min_film_parameter": "cases with smooth surfaces: no roughness, so the film parameter "
+                          "h/sigma is not defined",
+    "contact_pressure": "cases whose surfaces never touched: no asperity contact pressure",
+    "film_fraction": "cases without a mass-conserving (jfo) film: no film fraction",
+}
+ABSENT = "cases whose result.nc has no such variable"
+
+
+def _declare_missing(ds: xr.Dataset, failed: list[str], absent: set[str],
+                     padded: set[str]) -> None:
+    """Declare the NaN the join made in ``ds`` missing, with each reason that applies
+    (failed cases, variables some cases lack, padded dimensions), beside the reasons
+    the cases' own files gave."""
+    import numpy as np
+
+    from crankfilm.results.finite import missing
+
+    for name, var in ds.data_vars.items():
+        if var.dtype.kind not in "fc" or not np.isnan(var.values).any():
+            continue
+        attrs = dict(var.attrs)
+        if failed and "case" in var.dims and bool(var.sel(case=failed).isnull().any()):
+            attrs = missing(attrs, FAILED)
+        if name in absent:
+            attrs = missing(attrs, next((why for k, why in _ABSENT_WHY.items() if k in name),
+                                        ABSENT))
+        for dim in sorted(padded & set(var.dims)):
+            attrs = missing(attrs, PADDED.format(dim=dim))
+        var.attrs.update(attrs)
+
+
+def _column_reason(col: str) -> str:
+    """Why a summary column is empty for an ok case (its summary.json has ``null``)."""
+    if col.endswith("min_film_parameter"):
+        return _ABSENT_WHY["min_film_parameter"]
+    if col.startswith(("main_bearing.", "sub_bearing.", "stability.shaft", "orbit_search.shaft")):
+        return ("not computed where only the piston ran (the sweep's piston job), or "
+                "null in the case's summary.json")
+    if col.endswith("max_multiplier"):
+        return ("the orbit search gave up before a revolution with tangent: no Newton matrix "
+                "(see orbit_search in the case's summary.json)")
+    return "null in the case's summary.json: not defined for that case"
 
 
 def _common_coords(parts: list) -> list:
@@ -145,7 +208,10 @@ def _case_coords(spec: SweepSpec, table: pd.DataFrame) -> dict[str, tuple]:
 
 
 def _joined_dataset(spec: SweepSpec, out: Path, table: pd.DataFrame) -> xr.Dataset:
+    import numpy as np
+
     from crankfilm.results.datasets import case_attributes
+    from crankfilm.results.finite import missing
 
     ds = _cases_along(spec, out, table)
     # Attributes: the case fields shared by every case of the sweep (whatever the ok
@@ -155,11 +221,16 @@ def _joined_dataset(spec: SweepSpec, out: Path, table: pd.DataFrame) -> xr.Datas
     ds.attrs = {k: v for k, v in per_case[0].items()
                 if k != "case" and all(a.get(k) == v for a in per_case[1:])}
     ds = ds.assign_coords(_case_coords(spec, table))
+    ok = (table["status"] == "ok").to_numpy()
     for col in _number_columns(spec, table):
         if col not in ds.variables:
-            ds[col] = ("case", table[col].astype(float).to_numpy(),
-                       {"units": summary_unit(col),
-                        "long_name": f"summary {col}, as in sweep.csv"})
+            values = table[col].astype(float).to_numpy()
+            attrs = {"units": summary_unit(col), "long_name": f"summary {col}, as in sweep.csv"}
+            if np.isnan(values[~ok]).any():
+                attrs = missing(attrs, FAILED)
+            if np.isnan(values[ok]).any():
+                attrs = missing(attrs, _column_reason(col))
+            ds[col] = ("case", values, attrs)
     ds.attrs.update({
         "sweep.name": spec.name, "sweep.base": spec.base,
         "sweep.bearing_models": ",".join(spec.bearing_models),
