@@ -134,7 +134,7 @@ def search_summary(piston: PistonRun, shaft: CrankshaftRun | None) -> dict[str, 
             out.update({f"{part}_converged": None, f"{part}_revolutions": None,
                         f"{part}_residual": None,
                         f"{part}_verdict": "not computed: only the piston ran",
-                        f"{part}_search": None})
+                        f"{part}_search": "not computed: only the piston ran"})
             continue
         residual = run.change if part == "piston" else run.result.residual
         message = run.message if part == "piston" else run.result.message

@@ -2,7 +2,9 @@
 
 ``sweep.csv`` has one row per case: ``case_id``, ``bearing_model``, ``status``, ``error``,
 each varied field (dotted name, SI value), then :data:`SUMMARY_COLUMNS` and any other
-numbers the job returned.
+numbers the job returned, and last :data:`EMPTY_COLUMN`: a number a case does not have
+(a failed case, h/σ of smooth surfaces, the bearings of the piston job) is an empty
+cell, never ``nan``, and that column says why.
 
 ``sweep.nc`` holds *every* case of the sweep along ``case`` (case id as index), each
 case's ``result.nc`` variables with their own dimensions (``crank_angle``, ``bearing``,
@@ -37,7 +39,7 @@ if TYPE_CHECKING:
     import pandas as pd
     import xarray as xr
 
-__all__ = ["SUMMARY_COLUMNS", "flatten_summary", "join_sweep"]
+__all__ = ["EMPTY_COLUMN", "SUMMARY_COLUMNS", "flatten_summary", "join_sweep"]
 
 #: Summary numbers every job returns, flattened with dots, in the order of ``sweep.csv``.
 SUMMARY_COLUMNS: tuple[str, ...] = (
@@ -45,9 +47,13 @@ SUMMARY_COLUMNS: tuple[str, ...] = (
     *(f"piston.{k}" for k in PISTON_KEYS),
     *(f"{b}.{k}" for b in BEARINGS for k in BEARING_KEYS),
     "stability.piston_max_multiplier", "stability.shaft_max_multiplier",
+    *(f"orbit_search.{p}_{k}" for p in ("piston", "shaft")
+      for k in ("converged", "revolutions", "residual")),
 )
 #: Columns of ``sweep.csv`` before the varied fields.
 _ID_COLUMNS = ("case_id", "bearing_model", "status", "error")
+#: The last column of ``sweep.csv``: why the row's empty number cells are empty.
+EMPTY_COLUMN = "empty_because"
 
 
 def flatten_summary(summary: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
@@ -93,11 +99,41 @@ def _table(spec: SweepSpec, recs: list[dict]) -> pd.DataFrame:
             table[col] = table[col].astype("boolean")
         elif given and all(isinstance(v, int) and not isinstance(v, bool) for v in given):
             table[col] = table[col].astype("Int64")
+    numbers = _number_columns(spec, table)
+    table[EMPTY_COLUMN] = [_empty_because(r, numbers) for _, r in table.iterrows()]
     return table
 
 
+def _empty_because(row: pd.Series, numbers: list[str]) -> str:
+    """Why the empty number cells of a ``sweep.csv`` row are empty: ``reason: columns``
+    per reason (a whole section as ``section.*``), ``;``-separated; "" if none is."""
+    empty = [c for c in numbers if _is_na(row[c])]
+    if not empty:
+        return ""
+    if row["status"] != "ok":
+        return "failed case (see error): no results"
+    # A section with no number at all was not computed (the bearings of the piston job).
+    sections = {c.split(".")[0] for c in numbers if "." in c}
+    whole = sorted(sec for sec in sections
+                   if all(c in empty for c in numbers if c.startswith(f"{sec}.")))
+    groups: dict[str, list[str]] = {}
+    if whole:
+        groups["not computed for this case"] = [f"{sec}.*" for sec in whole]
+    for col in empty:
+        if col.split(".")[0] not in whole:
+            groups.setdefault(_column_reason(col), []).append(col)
+    return "; ".join(f"{why}: {', '.join(cols)}" for why, cols in groups.items())
+
+
+def _is_na(value) -> bool:
+    import pandas as pd
+
+    return bool(pd.isna(value))
+
+
 def _number_columns(spec: SweepSpec, table: pd.DataFrame) -> list[str]:
-    return list(table.columns[len(_ID_COLUMNS) + len(spec.varied_fields):])
+    return [c for c in table.columns[len(_ID_COLUMNS) + len(spec.varied_fields):]
+            if c != EMPTY_COLUMN]
 
 
 def _cases_along(spec: SweepSpec, out: Path, table: pd.DataFrame) -> xr.Dataset:
@@ -168,7 +204,7 @@ def _column_reason(col: str) -> str:
         return _ABSENT_WHY["min_film_parameter"]
     if col.startswith(("main_bearing.", "sub_bearing.", "stability.shaft", "orbit_search.shaft")):
         return ("not computed where only the piston ran (the sweep's piston job), or "
-                "null in the case's summary.json")
+                "null in the case's summary.json (see the texts beside it there)")
     if col.endswith("max_multiplier"):
         return ("the orbit search gave up before a revolution with tangent: no Newton matrix "
                 "(see orbit_search in the case's summary.json)")
