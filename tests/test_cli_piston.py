@@ -19,11 +19,14 @@ def test_piston_json_summary_and_files(tmp_path):
     r = run_process("piston", *COARSE, "--out", str(tmp_path), "--json")
     assert r.returncode == 0, r.stderr
     out = json.loads(r.stdout)
-    assert set(out) == {"converged", "cycles", "power_W", "leakage_cm3_per_h",
-                        "max_eccentricity_ratio", "min_film_um", "contact_power_W",
-                        "max_contact_force_N", "contact_fraction", "min_film_parameter",
-                        "piston_max_multiplier"}
+    assert set(out) == {"converged", "cycles", "residual", "verdict", "power_W",
+                        "leakage_cm3_per_h", "max_eccentricity_ratio", "min_film_um",
+                        "contact_power_W", "max_contact_force_N", "contact_fraction",
+                        "min_film_parameter", "piston_max_multiplier",
+                        "piston_max_multiplier_of"}
     assert out["converged"] is True and out["cycles"] >= 2
+    assert out["verdict"] == f"attracting orbit found in {out['cycles']} revolutions"
+    assert "attracting orbit" in out["piston_max_multiplier_of"]
     assert 0.0 < out["piston_max_multiplier"] < 1.0  # the orbit reported attracts
     assert out["power_W"] > 0 and out["leakage_cm3_per_h"] > 0
     assert 0 < out["min_film_um"] < 4.0

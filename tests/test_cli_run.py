@@ -53,8 +53,10 @@ def test_run_writes_summary_dataset_and_figures(tmp_path):
     assert r.returncode == 0, r.stderr
     s = json.loads((tmp_path / "summary.json").read_text())
     assert set(s) == {"case", "bearing_model", "converged", "cycles", "wall_time_s", "piston",
-                      "main_bearing", "sub_bearing", "stability"}
-    assert set(s["stability"]) == {"piston_max_multiplier", "shaft_max_multiplier"}
+                      "main_bearing", "sub_bearing", "stability", "orbit_search"}
+    assert set(s["stability"]) == {"piston_max_multiplier", "shaft_max_multiplier",
+                                   "piston_max_multiplier_of", "shaft_max_multiplier_of"}
+    assert s["orbit_search"]["piston_converged"] and s["orbit_search"]["shaft_converged"]
     assert 0.0 < s["stability"]["piston_max_multiplier"] < 1.0
     assert 0.0 < s["stability"]["shaft_max_multiplier"] < 1.0
     assert set(s["piston"]) == PISTON_KEYS

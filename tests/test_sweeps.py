@@ -21,6 +21,7 @@ import pytest
 import xarray as xr
 
 from crankfilm.errors import CaseError, InputError
+from crankfilm.studies.joins import EMPTY_COLUMN, TEXT_COLUMNS
 from crankfilm.studies.sweeps import (
     SUMMARY_COLUMNS,
     SweepError,
@@ -128,7 +129,8 @@ def test_dask_local_cluster_matches_local_processes(tmp_path):
 
     a, b = read_csv(tmp_path / "local"), read_csv(tmp_path / "dask")
     assert list(a.columns) == ["case_id", "bearing_model", "status", "error",
-                               "piston.clearance", *SUMMARY_COLUMNS]
+                               "piston.clearance", *SUMMARY_COLUMNS, *TEXT_COLUMNS,
+                               EMPTY_COLUMN]
     # Identical to the last bit (wall time aside): the computation is deterministic.
     pd.testing.assert_frame_equal(a.drop(columns="wall_time_s"),
                                   b.drop(columns="wall_time_s"), check_exact=True)

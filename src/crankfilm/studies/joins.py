@@ -2,7 +2,8 @@
 
 ``sweep.csv`` has one row per case: ``case_id``, ``bearing_model``, ``status``, ``error``,
 each varied field (dotted name, SI value), then :data:`SUMMARY_COLUMNS` and any other
-numbers the job returned, and last :data:`EMPTY_COLUMN`: a number a case does not have
+numbers the job returned, then the texts :data:`TEXT_COLUMNS` (what each multiplier is
+of, each search's verdict) and last :data:`EMPTY_COLUMN`: a number a case does not have
 (a failed case, h/σ of smooth surfaces, the bearings of the piston job) is an empty
 cell, never ``nan``, and that column says why.
 
@@ -39,7 +40,8 @@ if TYPE_CHECKING:
     import pandas as pd
     import xarray as xr
 
-__all__ = ["EMPTY_COLUMN", "SUMMARY_COLUMNS", "flatten_summary", "join_sweep"]
+__all__ = ["EMPTY_COLUMN", "SUMMARY_COLUMNS", "TEXT_COLUMNS", "flatten_summary",
+           "join_sweep"]
 
 #: Summary numbers every job returns, flattened with dots, in the order of ``sweep.csv``.
 SUMMARY_COLUMNS: tuple[str, ...] = (
@@ -52,6 +54,12 @@ SUMMARY_COLUMNS: tuple[str, ...] = (
 )
 #: Columns of ``sweep.csv`` before the varied fields.
 _ID_COLUMNS = ("case_id", "bearing_model", "status", "error")
+#: Texts of the summary kept in ``sweep.csv`` after the numbers: what each multiplier is
+#: of (an attracting orbit, or the last Newton matrix of a search that gave up) and each
+#: search's verdict.
+TEXT_COLUMNS: tuple[str, ...] = (
+    "stability.piston_max_multiplier_of", "stability.shaft_max_multiplier_of",
+    "orbit_search.piston_verdict", "orbit_search.shaft_verdict")
 #: The last column of ``sweep.csv``: why the row's empty number cells are empty.
 EMPTY_COLUMN = "empty_because"
 
@@ -100,8 +108,17 @@ def _table(spec: SweepSpec, recs: list[dict]) -> pd.DataFrame:
         elif given and all(isinstance(v, int) and not isinstance(v, bool) for v in given):
             table[col] = table[col].astype("Int64")
     numbers = _number_columns(spec, table)
+    for col in TEXT_COLUMNS:
+        table[col] = [_text(rec, col) for rec in recs]
     table[EMPTY_COLUMN] = [_empty_because(r, numbers) for _, r in table.iterrows()]
     return table
+
+
+def _text(rec: Mapping[str, Any], dotted: str) -> str:
+    """The text at ``section.key`` of a case record ("" where it has none)."""
+    sec, key = dotted.split(".", 1)
+    value = rec.get(sec, {}).get(key) if isinstance(rec.get(sec), Mapping) else None
+    return value if isinstance(value, str) else ""
 
 
 def _empty_because(row: pd.Series, numbers: list[str]) -> str:
@@ -133,7 +150,7 @@ def _is_na(value) -> bool:
 
 def _number_columns(spec: SweepSpec, table: pd.DataFrame) -> list[str]:
     return [c for c in table.columns[len(_ID_COLUMNS) + len(spec.varied_fields):]
-            if c != EMPTY_COLUMN]
+            if c != EMPTY_COLUMN and c not in TEXT_COLUMNS]
 
 
 def _cases_along(spec: SweepSpec, out: Path, table: pd.DataFrame) -> xr.Dataset:
