@@ -109,9 +109,12 @@ def check_summary(summary: Mapping[str, Any], where: str = "", nan_ok: bool = Fa
     instead. Any other section (smooth surfaces: ``min_film_parameter`` None or absent) is
     refused at ``max_eccentricity_ratio`` >= 1, a film collapse.
 
-    NaN means "not computed" in a summary: a film section (:data:`FILM_SECTIONS`) whose
-    numbers are all NaN is skipped, and other sections (e.g. stability multipliers of a
-    run that did not converge) may hold NaN; infinities are refused everywhere.
+    A number a run does not define is None in the summaries crankfilm builds (``null``
+    in JSON, with the reason in a text beside it), and is skipped here. For summaries
+    from other jobs NaN still means "not computed": a film section
+    (:data:`FILM_SECTIONS`) whose numbers are all NaN is skipped, and other sections may
+    hold NaN; infinities are refused everywhere. (The JSON and netCDF writers refuse
+    any NaN left: :mod:`crankfilm.results.finite`.)
 
     Parameters
     ----------
