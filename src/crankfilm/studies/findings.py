@@ -266,12 +266,19 @@ def _fig3_finding(base: StudyResult) -> Finding:
 
 
 def stability_table(results: dict[str, StudyResult]) -> pd.DataFrame:
-    """Each run's largest Floquet multipliers (below 1: the orbit reported attracts)."""
+    """Each run's largest Floquet multipliers (below 1: the orbit reported attracts).
+
+    ``orbit``: what the multipliers are of: the periodic orbit, or (a search that gave up)
+    its last Newton matrix, which says nothing of an orbit's stability.
+    """
     rows = []
     for key, res in results.items():
         for _, r in res.table.iterrows():
+            ok = r["status"] == "ok"
             rows.append({"study": key, "case_id": r["case_id"],
                          "bearing_model": r["bearing_model"], "status": r["status"],
+                         "orbit": ("periodic orbit" if ok and bool(r["converged"]) else
+                                   "none found: last Newton matrix" if ok else "run failed"),
                          "piston |λ|max": r.get("stability.piston_max_multiplier", np.nan),
                          "shaft |λ|max": r.get("stability.shaft_max_multiplier", np.nan),
                          "revolutions": r["cycles"]})

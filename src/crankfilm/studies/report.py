@@ -45,7 +45,8 @@ def write_report(out_dir: Path, figs: dict, table: pd.DataFrame, found: list[Fin
         f"<td class='{'ok' if f.holds else 'no'}'>{'holds' if f.holds else 'does not hold'}"
         "</td></tr>" for f in found)
     stab = stability_table(results)
-    n_attract = int(((stab["piston |λ|max"] < 1) & (stab["shaft |λ|max"] < 1)).sum())
+    t = tally(results)
+    n_attract = t.total - len(t.failed) - len(t.collapsed) - len(t.lost) - len(t.loose)
     lost_html = _lost_runs(results)
     base = _baseline_cavitation()
     cav_html = ("" if comp is None else "<h2>The bearing findings under each cavitation "
@@ -84,7 +85,7 @@ oil's shear. h/σ is the smallest film parameter over the orbit (empty for smoot
 {power_split_table(results).to_html(index=False, float_format=lambda v: f"{v:.4g}",
                                     na_rep="")}
 <h2>Stability of every run: largest Floquet multipliers</h2>
-{stab.to_html(index=False, float_format=lambda v: f"{v:.4f}")}
+{stab.to_html(index=False, float_format=lambda v: f"{v:.4f}", na_rep="")}
 </body></html>
 """
     path = out_dir / "report.html"
