@@ -1,10 +1,12 @@
 """Where the cases of a sweep run: local worker processes, or a Dask cluster.
 
 Every executor is a ``concurrent.futures.Executor``: a local ``ProcessPoolExecutor``
-(:func:`local_pool`), a Dask cluster through ``distributed.Client.get_executor()``, or one
-the caller passes. Each worker limits its thread pools to one thread
-(:func:`crankfilm.studies.jobs.execute`, with threadpoolctl), as Dask's nanny does, so
-that N workers use N cores and both give the same numbers to the last bit.
+(:func:`local_pool`), a Dask cluster through
+:class:`~crankfilm.studies.cluster.ClusterCases` (a case lost with its worker is submitted
+again; a stopped sweep stops the cases running on the cluster), or one the caller passes.
+Each worker limits its thread pools to one thread (:func:`crankfilm.studies.jobs.execute`,
+with threadpoolctl), as Dask's nanny does, so that N workers use N cores and both give the
+same numbers to the last bit.
 
 Local workers are spawned (fresh interpreters; forking a parent that holds threads, from
 numba, dask or rich, can deadlock) and each watches the sweep's process: killed outright
@@ -84,7 +86,31 @@ def _dask(address: str) -> tuple[Executor, Close]:
         raise InputError("--scheduler", address, f"cannot connect to a Dask scheduler "
                          f"({type(exc).__name__}: {' '.join(str(exc).split())[:160]})"
                          ) from None
-    return client.get_executor(), lambda wait: client.close()
+    from crankfilm.studies.cluster import ClusterCases
+
+    cases = ClusterCases(client)
+
+    def close(wait: bool) -> None:
+        try:
+            if not wait:  # interrupted: the cases running on the cluster must stop too
+                cases.stop()
+        finally:
+            client.close()
+
+    return cases, close
+
+
+def _client(client: Any) -> tuple[Executor, Close]:
+    """The caller's ``distributed.Client``: stopped cases stop, the client stays open."""
+    from crankfilm.studies.cluster import ClusterCases
+
+    cases = ClusterCases(client)
+
+    def close(wait: bool) -> None:
+        if not wait:
+            cases.stop()
+
+    return cases, close
 
 
 def open_executor(executor: Any, job: Job, workers: int | None,
@@ -104,7 +130,7 @@ def open_executor(executor: Any, job: Job, workers: int | None,
     if isinstance(executor, str):
         return _dask(executor)
     if hasattr(executor, "get_executor"):  # a distributed.Client: the caller owns it
-        return executor.get_executor(), lambda wait: None
+        return _client(executor)
     if isinstance(executor, Executor):
         return executor, lambda wait: None
     raise TypeError(f"executor must be None, 'processes', a scheduler address, a "

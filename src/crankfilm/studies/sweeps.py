@@ -25,8 +25,9 @@ An exception raised by the job is caught in the worker; the case is recorded wit
 from __future__ import annotations
 
 import traceback
+from collections import Counter
 from collections.abc import Callable
-from concurrent.futures import Future, as_completed
+from concurrent.futures import FIRST_COMPLETED, Future, wait
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -180,37 +181,47 @@ def _compute(todo: list[SweepCase], out: Path, job: Job, keys: dict[str, str],
              workers: int | None) -> None:
     """Run the ``todo`` cases, writing each record as it finishes (into ``outcomes``).
 
-    On an interrupt (SIGINT, SIGTERM) the workers are stopped, every unfinished case is
-    recorded as ``interrupted`` (transient: a rerun computes it) and the interrupt is
-    passed on.
+    A case lost with its worker is submitted again where the executor says it can be
+    (``resubmit(exc)``: a Dask cluster, up to
+    :data:`~crankfilm.studies.cluster.LOST_RESUBMITS` times), else recorded as lost. On an
+    interrupt (SIGINT, SIGTERM) the workers, or the cases running on the cluster, are
+    stopped, every unfinished case is recorded as ``interrupted`` (transient: a rerun
+    computes it) and the interrupt is passed on.
     """
+    from crankfilm.studies.cluster import LOST_RESUBMITS
     from crankfilm.studies.faults import signals_live
 
     name = job_name(job)
     ex, close = open_executor(executor, job, workers, len(todo))
-    futures: dict[Future, SweepCase] = {}
-    finished = False
+    resubmit = getattr(ex, "resubmit", lambda exc: False)
+    pending: dict[Future, SweepCase] = {}
+    lost: Counter[str] = Counter()
+    done, finished = 0, False
     try:
         for sc in todo:
-            futures[ex.submit(execute, job, sc.case, sc.bearing_model)] = sc
-        waiting = as_completed(futures)
-        for done in range(1, len(futures) + 1):
+            pending[ex.submit(execute, job, sc.case, sc.bearing_model)] = sc
+        while pending:
             with signals_live():  # the only place a signal stops the sweep
-                fut = next(waiting)
-            sc = futures[fut]
-            try:
-                res = fut.result()
-            except Exception as exc:  # the machinery, not the job
-                res = _lost(exc)
-            outcomes[sc.case_id] = write_record(out, sc, keys[sc.case_id], name, res)
-            report(done, len(todo), outcomes[sc.case_id])
+                ready, _ = wait(pending, return_when=FIRST_COMPLETED)
+            for fut in ready:
+                sc = pending.pop(fut)
+                try:
+                    res = fut.result()
+                except Exception as exc:  # the machinery, not the job
+                    if resubmit(exc) and lost[sc.case_id] < LOST_RESUBMITS:
+                        lost[sc.case_id] += 1
+                        pending[ex.submit(execute, job, sc.case, sc.bearing_model)] = sc
+                        continue
+                    res = _lost(exc)
+                outcomes[sc.case_id] = write_record(out, sc, keys[sc.case_id], name, res)
+                done += 1
+                report(done, len(todo), outcomes[sc.case_id])
         finished = True
     finally:
+        close(finished)  # interrupted: first, as a cluster stops its cases through the futures
         if not finished:
-            for f in futures:
+            for f in pending:
                 f.cancel()
-        close(finished)
-        if not finished:
             for sc in todo:
                 if sc.case_id not in outcomes:
                     write_interrupted(out, sc, keys[sc.case_id], name)

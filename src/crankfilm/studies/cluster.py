@@ -1,0 +1,171 @@
+"""The cases of a sweep on a Dask cluster: rerun when a worker dies, stopped on a signal.
+
+:class:`ClusterCases` is the ``concurrent.futures.Executor`` a sweep submits its cases to
+on a ``distributed.Client``. Two things Dask alone does not do:
+
+- **A case whose worker died is submitted again.** The scheduler reschedules a task whose
+  worker died up to ``distributed.scheduler.allowed-failures`` times, then gives up with
+  ``KilledWorker`` (at once where a cluster sets it to 0). A sweep then submits the case
+  afresh, up to :data:`LOST_RESUBMITS` times (:meth:`ClusterCases.resubmit`); the client
+  alone writes records, so a case is in the store once however often it ran.
+- **A stopped sweep stops its running cases.** Cancelling a future releases the task on the
+  scheduler, but a worker cannot stop the thread already running it: the case runs on,
+  unseen. Each case therefore runs under :func:`run_stoppable`, whose watcher thread waits
+  on a ``distributed.Event`` of the sweep; :meth:`ClusterCases.stop` sets it, and the
+  watcher raises :class:`CaseStopped` in the case's thread (``PyThreadState_SetAsyncExc``,
+  delivered at the next Python bytecode, so within a time step of the solvers). This works
+  on a cluster the sweep does not own, without restarting anyone's workers.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import threading
+import time
+import uuid
+from collections.abc import Callable
+from concurrent.futures import Executor, Future
+from concurrent.futures import wait as wait_futures
+from typing import Any
+
+__all__ = ["LOST_RESUBMITS", "STOP_GRACE_S", "STOP_POLL_S", "STOPPED", "CaseStopped",
+           "ClusterCases", "run_stoppable"]
+
+#: How often a case submitted again after its worker died, at most.
+LOST_RESUBMITS = 2
+#: How long a watcher waits on the stop event per call [s] (a set event wakes it at once).
+STOP_POLL_S = 1.0
+#: How long :meth:`ClusterCases.stop` waits for the running cases to end [s].
+STOP_GRACE_S = 15.0
+#: What a stopped case returns (the sweep, stopped, records it as interrupted).
+STOPPED = {"status": "stopped"}
+
+
+class CaseStopped(BaseException):
+    """Raised in a case's thread when its sweep stops; not an ``Exception``, so that a
+    job's or :func:`~crankfilm.studies.jobs.execute`'s ``except Exception`` lets it pass."""
+
+
+def _raise_in(thread_id: int) -> bool:
+    """Raise :class:`CaseStopped` in thread ``thread_id`` at its next bytecode."""
+    n = ctypes.pythonapi.PyThreadState_SetAsyncExc(ctypes.c_ulong(thread_id),
+                                                   ctypes.py_object(CaseStopped))
+    return n == 1
+
+
+class _Watch:
+    """The watcher of one running case: raises in it once, and only while it runs."""
+
+    def __init__(self, thread_id: int) -> None:
+        self.thread_id = thread_id
+        self.lock = threading.Lock()
+        self.ended = False
+        self.raised = False
+
+    def watch(self, event: Any) -> None:
+        while True:
+            hit = event.wait(timeout=STOP_POLL_S)
+            with self.lock:  # the case ends, or is stopped, not both
+                if self.ended:
+                    return
+                if hit:
+                    self.raised = _raise_in(self.thread_id)
+                    return
+
+    def end(self) -> bool:
+        """Mark the case ended; True if it was stopped (the exception is on its way)."""
+        with self.lock:
+            self.ended = True
+            return self.raised
+
+
+def run_stoppable(stop: str, fn: Callable[..., Any], *args: Any) -> Any:
+    """Run ``fn(*args)`` on a Dask worker, unless or until the event ``stop`` is set.
+
+    Returns
+    -------
+    The value of ``fn``, or :data:`STOPPED` if the sweep stopped before or while it ran.
+    """
+    from distributed import Event, get_client
+
+    event = Event(stop, client=get_client())
+    if event.is_set():  # queued when the sweep stopped
+        return STOPPED
+    w = _Watch(threading.get_ident())
+    threading.Thread(target=w.watch, args=(event,), daemon=True,
+                     name="crankfilm-stop-watch").start()
+    try:
+        value = fn(*args)
+        if w.end():  # stopped as the case ended: take the exception here, not in Dask
+            while True:
+                time.sleep(0.01)
+        return value
+    except CaseStopped:
+        w.end()
+        return STOPPED
+
+
+class ClusterCases(Executor):
+    """Submit cases to the cluster of ``client``, each under :func:`run_stoppable`.
+
+    Parameters
+    ----------
+    client : distributed.Client
+        Left open by :meth:`shutdown`; the caller closes it.
+    """
+
+    def __init__(self, client: Any) -> None:
+        self._client = client
+        self._executor = client.get_executor(pure=False)  # each case runs, never shared
+        self.stop_name = f"crankfilm-sweep-stop-{uuid.uuid4().hex}"
+        self._futures: dict[Future, str] = {}  # each case's future and its task's key
+
+    def submit(self, fn: Callable[..., Any], /, *args: Any, **kwargs: Any) -> Future:
+        if kwargs:
+            raise TypeError("ClusterCases.submit takes positional arguments only")
+        key = f"crankfilm-case-{uuid.uuid4().hex}"
+        fut = self._executor.submit(run_stoppable, self.stop_name, fn, *args, key=key)
+        self._futures[fut] = key
+        return fut
+
+    @staticmethod
+    def resubmit(exc: BaseException) -> bool:
+        """Whether a case that raised ``exc`` was lost with its worker (to submit again)."""
+        from distributed import KilledWorker
+
+        return isinstance(exc, KilledWorker)
+
+    def stop(self, grace_s: float = STOP_GRACE_S) -> bool:
+        """Stop every case of this executor, the running ones included.
+
+        Sets the stop event, cancels the cases no worker has taken, waits up to
+        ``grace_s`` for the others to return, cancels what is left, and drops the event
+        when every case has returned.
+
+        Returns
+        -------
+        bool
+            True if every running case returned within ``grace_s``.
+        """
+        from distributed import Event
+
+        event = Event(self.stop_name, client=self._client)
+        event.set()
+        taken = {k for keys in self._client.processing().values() for k in keys}
+        pending = [f for f in self._futures if not f.done()]
+        for f in pending:  # queued: released on the scheduler, never started
+            if self._futures[f] not in taken:
+                f.cancel()
+        # A taken case returns at its next bytecode (or at once, if not yet started).
+        _, left = wait_futures(pending, timeout=grace_s)
+        for f in left:
+            f.cancel()
+        if not left:  # no watcher still needs the event
+            event.clear()
+        return not left
+
+    def shutdown(self, wait: bool = True, *, cancel_futures: bool = False) -> None:
+        if cancel_futures:
+            for f in self._futures:
+                f.cancel()
+        self._executor.shutdown(wait=wait)

@@ -1,0 +1,186 @@
+"""Sweep faults on a Dask cluster: a worker killed in the middle of a case, and a signal to
+the sweep (the cluster's client) while cases run there.
+
+One local cluster of two single-threaded worker processes serves the module. Its scheduler
+gives up on a task at the first death of its worker (``allowed_failures=0``, as a cluster
+may be configured to fail fast): the sweep, not Dask's own rescheduling, must rerun the
+case.
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import threading
+import time
+import uuid
+from pathlib import Path
+
+import pytest
+
+from crankfilm.studies.faults import SweepInterrupted
+from crankfilm.studies.sweeps import load_sweep, piston_job, run_sweep
+
+MARKS_ENV = "CRANKFILM_TEST_CLUSTER_MARKS"
+# Coarse numerics: a case is ~0.2 s of piston once compiled.
+SWEEP = """
+[vary]
+"oil.viscosity" = ["4 mPa*s", "5 mPa*s", "6 mPa*s"]
+[set]
+"numerics.piston_grid" = "16x4"
+"numerics.steps_per_cycle" = 36
+"numerics.max_cycles" = 2
+"""
+CASES = {"c000-finite", "c001-finite", "c002-finite"}
+#: Most rounds of piston a held case runs (~0.2 s each): far beyond the test's span.
+MAX_ROUNDS = 300
+
+
+# --------------------------------------------------------------------------------------
+# jobs (top level: pickled by reference into the workers)
+
+
+def _marks() -> Path:
+    return Path(os.environ[MARKS_ENV])
+
+
+def _mu(case) -> str:
+    return f"{case.oil.viscosity * 1e3:g}"
+
+
+def killing_job(case, model):
+    """piston_job, noting its worker's pid; the 5 mPa s case kills its worker, once."""
+    marks = _marks()
+    (marks / f"start-{_mu(case)}-{os.getpid()}-{uuid.uuid4().hex}").write_text("")
+    if _mu(case) == "5":
+        try:  # O_EXCL: exactly one attempt kills, however the attempts interleave
+            with open(marks / "killed", "x") as fh:
+                fh.write(str(os.getpid()))
+        except FileExistsError:
+            pass
+        else:
+            time.sleep(0.5)  # mid-case: the task has been running a while
+            os.kill(os.getpid(), signal.SIGKILL)
+    return piston_job(case, model)
+
+
+def heartbeat_job(case, model):
+    """piston_job; while ``$MARKS/hold`` exists, the 5 and 6 mPa s cases run it round after
+    round, writing a heartbeat before each."""
+    marks = _marks()
+    beat = marks / f"{_mu(case)}-{uuid.uuid4().hex}.beat"
+    rounds = MAX_ROUNDS if _mu(case) != "4" and (marks / "hold").exists() else 1
+    for i in range(rounds):
+        beat.write_text(f"{i} {time.time_ns()}")
+        out = piston_job(case, model)
+        if not (marks / "hold").exists():
+            break
+    (marks / f"{_mu(case)}-{uuid.uuid4().hex}.done").write_text("")
+    return out
+
+
+# --------------------------------------------------------------------------------------
+# fixtures and helpers
+
+
+@pytest.fixture(scope="module")
+def marks(tmp_path_factory):
+    # Set before the workers start: they copy the environment at their start.
+    d = tmp_path_factory.mktemp("cluster-marks")
+    old = os.environ.get(MARKS_ENV)
+    os.environ[MARKS_ENV] = str(d)
+    yield d
+    if old is None:
+        os.environ.pop(MARKS_ENV, None)
+    else:
+        os.environ[MARKS_ENV] = old
+
+
+@pytest.fixture(scope="module")
+def client(marks):
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None,
+                                  scheduler_kwargs={"allowed_failures": 0}) as cluster, \
+            distributed.Client(cluster) as c:
+        yield c
+
+
+def _sweep(tmp_path: Path):
+    path = tmp_path / "s.toml"
+    path.write_text(SWEEP)
+    return load_sweep(path)
+
+
+def _records(out: Path) -> dict[str, int]:
+    """case id -> mtime of its summary.json."""
+    return {p.parent.name: p.stat().st_mtime_ns for p in out.glob("cases/*/summary.json")}
+
+
+def _beats(marks: Path) -> dict[str, str]:
+    return {p.name: p.read_text() for p in marks.glob("*.beat")}
+
+
+def _wait_for(cond, what: str, timeout_s: float = 45) -> None:
+    deadline = time.monotonic() + timeout_s
+    while not cond():
+        assert time.monotonic() < deadline, f"{what}: not within {timeout_s} s"
+        time.sleep(0.05)
+
+
+# --------------------------------------------------------------------------------------
+# tests
+
+
+@pytest.mark.slow
+def test_a_worker_killed_mid_case_reruns_the_case_elsewhere_once(tmp_path, marks, client):
+    spec = _sweep(tmp_path)
+    out = tmp_path / "out"
+    res = run_sweep(spec, out, killing_job, executor=client)
+    assert res.n_ok == 3 and res.n_computed == 3, [o.error for o in res.outcomes]
+    killed = int((marks / "killed").read_text())
+    # the killed case started twice: in the worker it killed, then in another process
+    pids = [int(p.name.split("-")[2]) for p in marks.glob("start-5-*")]
+    assert len(pids) == 2 and pids[0] != pids[1] and killed in pids
+    # one record per case, none interrupted, one row each in sweep.csv
+    assert {p.name for p in (out / "cases").iterdir()} == CASES
+    assert set(_records(out)) == CASES and not list(out.glob("cases/*/interrupted.json"))
+    assert sorted(res.table["case_id"]) == sorted(CASES) and res.table["status"].eq("ok").all()
+
+
+@pytest.mark.slow
+def test_a_signal_to_the_client_stops_the_tasks_running_on_the_cluster(tmp_path, marks,
+                                                                       client):
+    client.wait_for_workers(2, timeout=30)  # a worker the last test killed is back
+    for p in marks.iterdir():
+        p.unlink()
+    spec = _sweep(tmp_path)
+    out = tmp_path / "out"
+    (marks / "hold").write_text("")
+
+    def signal_once_a_held_case_runs() -> None:
+        _wait_for(lambda: _beats(marks) and "c000-finite" in _records(out),
+                  "a held case running and a finished one")
+        os.kill(os.getpid(), signal.SIGTERM)
+
+    sender = threading.Thread(target=signal_once_a_held_case_runs, daemon=True)
+    sender.start()
+    with pytest.raises(SweepInterrupted):
+        run_sweep(spec, out, heartbeat_job, executor=client)
+    sender.join(1)
+    # stopped within the sweep's stop: no held case ran to its end, none beats on
+    assert not list(marks.glob("[56]-*.done"))
+    beats = _beats(marks)
+    time.sleep(2.0)  # ten rounds of a case that ran on
+    assert _beats(marks) == beats, "a case still runs on the cluster after the signal"
+
+    before = _records(out)
+    assert set(before) == {"c000-finite"}
+    assert {p.parent.name for p in out.glob("cases/*/interrupted.json")} == CASES - {
+        "c000-finite"}
+    (marks / "hold").unlink()
+    again = run_sweep(spec, out, heartbeat_job, executor=client)
+    assert again.n_ok == 3 and again.n_computed == 2 and again.n_skipped == 1
+    after = _records(out)
+    assert set(after) == CASES and after["c000-finite"] == before["c000-finite"]
+    assert not list(out.glob("cases/*/interrupted.json"))
