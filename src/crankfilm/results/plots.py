@@ -1,7 +1,9 @@
 """Figures: functions that take data and return a matplotlib Figure.
 
 Figures are built on the object-oriented API with the Agg canvas, so nothing touches
-pyplot's global state and no display is needed. Save with ``fig.savefig(path)``.
+pyplot's global state and no display is needed. Save with
+``write_atomic(path, lambda p: fig.savefig(p))`` (:mod:`crankfilm.results.files`), so that
+an interrupted save leaves no half-written image.
 """
 
 from __future__ import annotations

@@ -24,6 +24,7 @@ from typing import Any
 import pandas as pd
 
 from crankfilm.constants import CAVITATION_MODELS
+from crankfilm.results.files import write_atomic
 from crankfilm.results.finite import write_json
 from crankfilm.studies.findings import Finding, StudyResult, bearing_findings
 
@@ -237,7 +238,7 @@ def write_findings(out_dir: Path, found: list[Finding], comp: Comparison) -> tup
              "holds_under": ";".join(r["holds_under"]),
              **{m: r["cavitation"].get(m, {}).get("verdict", "not compared")
                 for m in comp.models}} for r in rows]
-    pd.DataFrame(flat).to_csv(cpath, index=False)
+    write_atomic(cpath, lambda p: pd.DataFrame(flat).to_csv(p, index=False))
     return jpath, cpath
 
 

@@ -13,6 +13,7 @@ import pandas as pd
 
 from crankfilm.dynamics.journal import FilmCollapseError
 from crankfilm.errors import FilmCollapse
+from crankfilm.results.files import write_atomic
 from crankfilm.studies.cavitation import Comparison, comparison_html
 from crankfilm.studies.findings import Finding, stability_table
 from crankfilm.studies.mixed import mixed_html, power_split_table
@@ -89,7 +90,7 @@ oil's shear. h/σ is the smallest film parameter over the orbit (empty for smoot
 </body></html>
 """
     path = out_dir / "report.html"
-    path.write_text(page, encoding="utf-8")
+    write_atomic(path, lambda p: p.write_text(page, encoding="utf-8"))
     return path
 
 

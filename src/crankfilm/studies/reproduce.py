@@ -25,6 +25,7 @@ import xarray as xr
 from crankfilm.constants import BEARING_MODELS
 from crankfilm.errors import InputError
 from crankfilm.results import plots
+from crankfilm.results.files import write_atomic
 from crankfilm.results.netcdf import open_dataset
 from crankfilm.studies.cavitation import (
     compare,
@@ -299,6 +300,9 @@ def reproduce(out_dir: str | Path, quick: bool = False, workers: int = 2,
     every point of the full run, on those coarse numerics: a check, in minutes, that
     every study point reaches an attracting orbit, not numbers to conclude from.
 
+    Every file is written atomically (:func:`crankfilm.results.files.write_atomic`): a run
+    interrupted while writing leaves each file as it was, or whole and new.
+
     Returns
     -------
     dict
@@ -316,10 +320,11 @@ def reproduce(out_dir: str | Path, quick: bool = False, workers: int = 2,
             if r.study.cavitation is None and not r.study.mixed}
     base = baseline().numerics.cavitation
     figs = figures(main)
+    # Each file written beside its name and renamed: an interrupted run leaves the old one.
     for k, fig in figs.items():
-        fig.savefig(out / f"{k}.png", dpi=110)
+        write_atomic(out / f"{k}.png", lambda p, fig=fig: fig.savefig(p, dpi=110))
     tab = table2_columns(table2(main), results, table2, base)
-    tab.to_csv(out / "table2.csv", index=False)
+    write_atomic(out / "table2.csv", lambda p: tab.to_csv(p, index=False))
     found = findings(main)
     comp = compare(results, quick, base)
     write_findings(out, found, comp)
