@@ -165,8 +165,8 @@ def test_a_signal_to_the_client_stops_the_tasks_running_on_the_cluster(tmp_path,
 
     sender = threading.Thread(target=signal_once_a_held_case_runs, daemon=True)
     sender.start()
-    with pytest.raises(SweepInterrupted):
-        run_sweep(spec, out, heartbeat_job, executor=client)
+    with pytest.raises(SweepInterrupted):  # by address: the sweep's own client, as the CLI's
+        run_sweep(spec, out, heartbeat_job, executor=client.scheduler.address)
     sender.join(1)
     # stopped within the sweep's stop: no held case ran to its end, none beats on
     assert not list(marks.glob("[56]-*.done"))

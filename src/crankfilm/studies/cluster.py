@@ -64,7 +64,10 @@ class _Watch:
 
     def watch(self, event: Any) -> None:
         while True:
-            hit = event.wait(timeout=STOP_POLL_S)
+            try:
+                hit = event.wait(timeout=STOP_POLL_S)
+            except Exception:  # the scheduler is gone: nobody is left to stop the case
+                return
             with self.lock:  # the case ends, or is stopped, not both
                 if self.ended:
                     return
@@ -149,10 +152,13 @@ class ClusterCases(Executor):
         """
         from distributed import Event
 
-        event = Event(self.stop_name, client=self._client)
-        event.set()
-        taken = {k for keys in self._client.processing().values() for k in keys}
         pending = [f for f in self._futures if not f.done()]
+        try:
+            event = Event(self.stop_name, client=self._client)
+            event.set()
+            taken = {k for keys in self._client.processing().values() for k in keys}
+        except Exception:  # the scheduler is gone, and its cases with it
+            taken, event = set(), None
         for f in pending:  # queued: released on the scheduler, never started
             if self._futures[f] not in taken:
                 f.cancel()
@@ -160,9 +166,12 @@ class ClusterCases(Executor):
         _, left = wait_futures(pending, timeout=grace_s)
         for f in left:
             f.cancel()
-        if not left:  # no watcher still needs the event
-            event.clear()
-        return not left
+        if event is not None and not left:  # no watcher still needs the event
+            try:
+                event.clear()
+            except Exception:  # the scheduler went meanwhile: nothing to clear
+                pass
+        return event is not None and not left
 
     def shutdown(self, wait: bool = True, *, cancel_futures: bool = False) -> None:
         if cancel_futures:

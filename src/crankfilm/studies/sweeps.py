@@ -6,7 +6,8 @@ The parts, each in its module:
   (:func:`load_sweep`, :func:`parse_sweep`; its shape in :mod:`~crankfilm.studies.schema`);
 - :mod:`~crankfilm.studies.jobs`: what each case runs (:func:`piston_job`,
   ``crankfilm.runs.run_case``) and the wrapper that records a job's failure;
-- :mod:`~crankfilm.studies.executors`: local worker processes or a Dask cluster;
+- :mod:`~crankfilm.studies.executors`: local worker processes or a Dask cluster
+  (:mod:`~crankfilm.studies.cluster`);
 - :mod:`~crankfilm.studies.store`: the per-case records on disk, and resume;
 - :mod:`~crankfilm.studies.joins`: ``sweep.csv`` and ``sweep.nc``;
 - :mod:`~crankfilm.studies.faults`: one sweep per directory, signals, lost workers.
@@ -15,8 +16,11 @@ This module runs them: :func:`run_sweep` skips the cases already done, runs a jo
 remaining case on an executor, writes each case as soon as it finishes, then joins.
 
 Faults: one sweep at a time per directory (:func:`crankfilm.studies.faults.sweep_lock`).
-SIGINT and SIGTERM stop the local workers and mark each unfinished case with
+SIGINT and SIGTERM stop the local workers, or the cases running on a Dask cluster
+(:mod:`~crankfilm.studies.cluster`), and mark each unfinished case with
 ``interrupted.json``; workers whose parent died (SIGKILL) end themselves within a second.
+On a Dask cluster a case whose worker died is submitted again (up to
+:data:`~crankfilm.studies.cluster.LOST_RESUBMITS` times) before it counts as lost.
 An exception raised by the job is caught in the worker; the case is recorded with
 ``status = "failed"`` and ``error = "<ExceptionType>: <message>"`` (plus the traceback in
 ``summary.json``), and the sweep goes on.
@@ -27,7 +31,7 @@ from __future__ import annotations
 import traceback
 from collections import Counter
 from collections.abc import Callable
-from concurrent.futures import FIRST_COMPLETED, Future, wait
+from concurrent.futures import Future, as_completed
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -194,33 +198,39 @@ def _compute(todo: list[SweepCase], out: Path, job: Job, keys: dict[str, str],
     name = job_name(job)
     ex, close = open_executor(executor, job, workers, len(todo))
     resubmit = getattr(ex, "resubmit", lambda exc: False)
-    pending: dict[Future, SweepCase] = {}
+    submitted: list[Future] = []
+
+    def submit(sc: SweepCase) -> Future:
+        submitted.append(ex.submit(execute, job, sc.case, sc.bearing_model))
+        return submitted[-1]
+
+    pending = {submit(sc): sc for sc in todo}
     lost: Counter[str] = Counter()
     done, finished = 0, False
     try:
-        for sc in todo:
-            pending[ex.submit(execute, job, sc.case, sc.bearing_model)] = sc
-        while pending:
-            with signals_live():  # the only place a signal stops the sweep
-                ready, _ = wait(pending, return_when=FIRST_COMPLETED)
-            for fut in ready:
-                sc = pending.pop(fut)
+        while pending:  # rounds: the cases, then those submitted again
+            waiting, again = as_completed(pending), {}
+            for _ in range(len(pending)):
+                with signals_live():  # the only place a signal stops the sweep
+                    fut = next(waiting)
+                sc = pending[fut]
                 try:
                     res = fut.result()
                 except Exception as exc:  # the machinery, not the job
                     if resubmit(exc) and lost[sc.case_id] < LOST_RESUBMITS:
                         lost[sc.case_id] += 1
-                        pending[ex.submit(execute, job, sc.case, sc.bearing_model)] = sc
+                        again[submit(sc)] = sc
                         continue
                     res = _lost(exc)
                 outcomes[sc.case_id] = write_record(out, sc, keys[sc.case_id], name, res)
                 done += 1
                 report(done, len(todo), outcomes[sc.case_id])
+            pending = again
         finished = True
     finally:
         close(finished)  # interrupted: first, as a cluster stops its cases through the futures
         if not finished:
-            for f in pending:
+            for f in submitted:
                 f.cancel()
             for sc in todo:
                 if sc.case_id not in outcomes:
