@@ -32,8 +32,9 @@ SWEEP = """
 "numerics.max_cycles" = 2
 """
 CASES = {"c000-finite", "c001-finite", "c002-finite"}
-#: Most rounds of piston a held case runs (~0.2 s each): far beyond the test's span.
-MAX_ROUNDS = 300
+#: Most rounds of piston a held case runs (~0.2 s each): far beyond the test's span, and
+#: a bound on how long a case that is never stopped holds the test.
+MAX_ROUNDS = 150
 
 
 # --------------------------------------------------------------------------------------
@@ -159,7 +160,8 @@ def test_a_signal_to_the_client_stops_the_tasks_running_on_the_cluster(tmp_path,
     (marks / "hold").write_text("")
 
     def signal_once_a_held_case_runs() -> None:
-        _wait_for(lambda: _beats(marks) and "c000-finite" in _records(out),
+        _wait_for(lambda: any(n[0] in "56" for n in _beats(marks))
+                  and "c000-finite" in _records(out),
                   "a held case running and a finished one")
         os.kill(os.getpid(), signal.SIGTERM)
 
@@ -180,7 +182,8 @@ def test_a_signal_to_the_client_stops_the_tasks_running_on_the_cluster(tmp_path,
         "c000-finite"}
     (marks / "hold").unlink()
     again = run_sweep(spec, out, heartbeat_job, executor=client)
-    assert again.n_ok == 3 and again.n_computed == 2 and again.n_skipped == 1
+    assert again.n_ok == 3 and again.n_computed == 2 and again.n_skipped == 1, [
+        o.error for o in again.outcomes]
     after = _records(out)
     assert set(after) == CASES and after["c000-finite"] == before["c000-finite"]
     assert not list(out.glob("cases/*/interrupted.json"))

@@ -13,13 +13,16 @@ on a ``distributed.Client``. Two things Dask alone does not do:
   unseen. Each case therefore runs under :func:`run_stoppable`, whose watcher thread waits
   on a ``distributed.Event`` of the sweep; :meth:`ClusterCases.stop` sets it, and the
   watcher raises :class:`CaseStopped` in the case's thread (``PyThreadState_SetAsyncExc``,
-  delivered at the next Python bytecode, so within a time step of the solvers). This works
-  on a cluster the sweep does not own, without restarting anyone's workers.
+  delivered at the next Python bytecode, so within a time step of the solvers; never in
+  the middle of an import or a numba compilation, which would leave the worker broken).
+  This works on a cluster the sweep does not own, without restarting anyone's workers.
 """
 
 from __future__ import annotations
 
 import ctypes
+import os
+import sys
 import threading
 import time
 import uuid
@@ -37,6 +40,8 @@ LOST_RESUBMITS = 2
 STOP_POLL_S = 1.0
 #: How long :meth:`ClusterCases.stop` waits for the running cases to end [s].
 STOP_GRACE_S = 15.0
+#: How often a stop waiting for a case to leave an import or a compilation looks again [s].
+_DEFER_S = 0.02
 #: What a stopped case returns (the sweep, stopped, records it as interrupted).
 STOPPED = {"status": "stopped"}
 
@@ -44,6 +49,23 @@ STOPPED = {"status": "stopped"}
 class CaseStopped(BaseException):
     """Raised in a case's thread when its sweep stops; not an ``Exception``, so that a
     job's or :func:`~crankfilm.studies.jobs.execute`'s ``except Exception`` lets it pass."""
+
+
+#: Where a case is not stopped until it has left (checked by file name of each frame): an
+#: import cut halfway leaves the worker's modules broken for the cases after (seen:
+#: ``ImportError: numpy._core.multiarray failed to import``), so do a compilation.
+_UNSAFE = ("<frozen importlib", f"{os.sep}importlib{os.sep}", f"{os.sep}numba{os.sep}",
+           f"{os.sep}llvmlite{os.sep}")
+
+
+def _stoppable_now(thread_id: int) -> bool:
+    """Whether thread ``thread_id`` runs none of :data:`_UNSAFE` (importing, compiling)."""
+    frame = sys._current_frames().get(thread_id)
+    while frame is not None:
+        if any(u in frame.f_code.co_filename for u in _UNSAFE):
+            return False
+        frame = frame.f_back
+    return True
 
 
 def _raise_in(thread_id: int) -> bool:
@@ -68,12 +90,19 @@ class _Watch:
                 hit = event.wait(timeout=STOP_POLL_S)
             except Exception:  # the scheduler is gone: nobody is left to stop the case
                 return
+            if hit:
+                break
+            with self.lock:
+                if self.ended:
+                    return
+        while True:  # stop: once the case is out of any import or compilation
             with self.lock:  # the case ends, or is stopped, not both
                 if self.ended:
                     return
-                if hit:
+                if _stoppable_now(self.thread_id):
                     self.raised = _raise_in(self.thread_id)
                     return
+            time.sleep(_DEFER_S)
 
     def end(self) -> bool:
         """Mark the case ended; True if it was stopped (the exception is on its way)."""
