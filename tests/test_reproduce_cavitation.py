@@ -26,7 +26,7 @@ def test_full_plan_reruns_the_bearing_finding_studies_under_gumbel_and_jfo_finit
     assert "piston_clearance" not in cav.COMPARED  # no bearing finding reads it
     for s in extra:
         assert s.bearing_models == ("finite",) and s.figures == ()
-        spec = rp._spec(s, quick=False)
+        spec = rp._spec(s, coarse=False)
         assert {c.case.numerics.cavitation for c in spec.cases} == {s.cavitation}
         assert {c.bearing_model for c in spec.cases} == {"finite"}
         if s.cavitation == "jfo":  # fed at h_max by the case's feed = "auto"
@@ -39,7 +39,7 @@ def test_full_plan_reruns_the_bearing_finding_studies_under_gumbel_and_jfo_finit
 def test_quick_plan_adds_the_baseline_point_under_each_other_condition_only():
     extra = cav.comparison_studies(rp.studies(quick=True), quick=True)
     assert [s.key for s in extra] == ["baseline@gumbel", "baseline@jfo"]
-    specs = [rp._spec(s, quick=True) for s in extra]
+    specs = [rp._spec(s, coarse=True) for s in extra]
     assert [len(sp.cases) for sp in specs] == [1, 1]
     c = specs[1].cases[0].case
     assert c.numerics.cavitation == "jfo" and c.numerics.bearing_grid == (36, 12)
