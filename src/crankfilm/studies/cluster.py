@@ -153,6 +153,11 @@ class ClusterCases(Executor):
         self._futures: dict[Future, str] = {}  # each case's future and its task's key
 
     def submit(self, fn: Callable[..., Any], /, *args: Any, **kwargs: Any) -> Future:
+        """Run ``fn`` with the positional ``args`` on the cluster, stoppable by the sweep.
+
+        Returns the case's future; keyword arguments are refused (the cluster's task
+        takes the case's own key).
+        """
         if kwargs:
             raise TypeError("ClusterCases.submit takes positional arguments only")
         key = f"crankfilm-case-{uuid.uuid4().hex}"
