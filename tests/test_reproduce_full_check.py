@@ -33,7 +33,7 @@ def test_a_failed_run_is_named_and_the_report_does_not_say_every_run_attracts():
     assert t.total == 2 and not t.all_attract
     assert t.failed == ("viscosity@jfo c003: SolverError: Newton iteration of the step to "
                         "crank angle 88.0 deg",)
-    text = _lost_runs(results)
+    text = _lost_runs(tally(results))
     assert "c003" in text and "Every run reached" not in text
 
 
@@ -42,7 +42,7 @@ def test_a_periodic_orbit_with_a_multiplier_outside_the_unit_circle_is_not_calle
                                  {"case_id": "c002", "stability.piston_max_multiplier": None}])}
     t = tally(results)
     assert t.loose == ("masses c001", "masses c002") and not t.failed and not t.lost
-    assert "Every run reached" not in _lost_runs(results)
+    assert "Every run reached" not in _lost_runs(tally(results))
 
 
 def test_a_collapsed_film_is_a_finding_of_the_model_not_a_failed_run():
@@ -57,7 +57,7 @@ def test_a_collapsed_film_is_a_finding_of_the_model_not_a_failed_run():
     assert t.failed == ("bearing_clearance@jfo c001: SolverError: piston: Newton on the "
                         "piston velocities did not converge",)
     assert not t.answered
-    assert "no lubricated periodic orbit, a finding of the model" in _lost_runs(results)
+    assert "no lubricated periodic orbit, a finding of the model" in _lost_runs(tally(results))
     t_only = tally({"k": _table([results["bearing_clearance@jfo"].table.iloc[0].to_dict()])})
     assert t_only.answered and not t_only.all_attract
 
@@ -65,7 +65,7 @@ def test_a_collapsed_film_is_a_finding_of_the_model_not_a_failed_run():
 def test_every_run_attracting_is_said_only_then():
     results = {"baseline": _table([{"case_id": "c000"}, {"case_id": "c001"}])}
     assert tally(results).all_attract
-    assert "Every run reached an attracting periodic orbit" in _lost_runs(results)
+    assert "Every run reached an attracting periodic orbit" in _lost_runs(tally(results))
 
 
 def test_the_full_check_runs_every_point_of_the_full_run():

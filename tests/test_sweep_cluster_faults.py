@@ -20,17 +20,11 @@ import pytest
 
 from crankfilm.studies.faults import SweepInterrupted
 from crankfilm.studies.sweeps import load_sweep, piston_job, run_sweep
+from tests.test_sweep_faults import FAST
 
 MARKS_ENV = "CRANKFILM_TEST_CLUSTER_MARKS"
-# Coarse numerics: a case is ~0.2 s of piston once compiled.
-SWEEP = """
-[vary]
-"oil.viscosity" = ["4 mPa*s", "5 mPa*s", "6 mPa*s"]
-[set]
-"numerics.piston_grid" = "16x4"
-"numerics.steps_per_cycle" = 36
-"numerics.max_cycles" = 2
-"""
+# Coarse numerics: a case is ~0.2 s of piston once compiled (the local fault tests').
+SWEEP = FAST
 CASES = {"c000-finite", "c001-finite", "c002-finite"}
 #: Most rounds of piston a held case runs (~0.2 s each): far beyond the test's span, and
 #: a bound on how long a case that is never stopped holds the test.
@@ -88,13 +82,9 @@ def heartbeat_job(case, model):
 def marks(tmp_path_factory):
     # Set before the workers start: they copy the environment at their start.
     d = tmp_path_factory.mktemp("cluster-marks")
-    old = os.environ.get(MARKS_ENV)
-    os.environ[MARKS_ENV] = str(d)
-    yield d
-    if old is None:
-        os.environ.pop(MARKS_ENV, None)
-    else:
-        os.environ[MARKS_ENV] = old
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setenv(MARKS_ENV, str(d))
+        yield d
 
 
 @pytest.fixture(scope="module")

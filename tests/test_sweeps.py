@@ -73,13 +73,9 @@ def flaky_job(case, model):
 def marks(tmp_path_factory):
     # Set before any worker starts: spawned workers copy the environment at their start.
     d = tmp_path_factory.mktemp("marks")
-    old = os.environ.get(MARKS_ENV)
-    os.environ[MARKS_ENV] = str(d)
-    yield d
-    if old is None:
-        os.environ.pop(MARKS_ENV, None)
-    else:
-        os.environ[MARKS_ENV] = old
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setenv(MARKS_ENV, str(d))
+        yield d
 
 
 @pytest.fixture(scope="module")

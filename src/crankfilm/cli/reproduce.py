@@ -57,8 +57,7 @@ def reproduce(
 def _say_runs(runs, full_check: bool) -> None:
     """How the runs ended; under ``--full-check``, exit 1 unless every run attracts or is
     a collapsed film (a finding of the model)."""
-    bad = len(runs.failed) + len(runs.lost) + len(runs.loose) + len(runs.collapsed)
-    typer.echo(f"runs: {runs.total}, on an attracting periodic orbit: {runs.total - bad}, "
+    typer.echo(f"runs: {runs.total}, on an attracting periodic orbit: {runs.attracting}, "
                f"no lubricated orbit (the film collapses): {len(runs.collapsed)}")
     for word, names in (("film collapses", runs.collapsed), ("failed", runs.failed),
                         ("no periodic orbit", runs.lost), ("not shown to attract", runs.loose)):

@@ -106,13 +106,6 @@ def run_estimate(piston_grid: tuple[int, int], bearing_grid: tuple[int, int] | N
     return Estimate(memory, per_step * float(steps) * float(cycles))
 
 
-def _over_memory(est: Estimate) -> bool:
-    # The memory tests of size_problem, in its order (memory is refused before time).
-    free = available_memory()
-    return not math.isfinite(est.memory) or est.memory > free or (
-        not allow_large() and est.memory > MEMORY_FRACTION * free)
-
-
 def run_culprit(piston_grid: tuple[int, int], bearing_grid: tuple[int, int] | None,
                 steps: int, cycles: int) -> str:
     """The numerics field whose cost term dominates :func:`run_estimate`: the one to name
@@ -138,7 +131,7 @@ def run_culprit(piston_grid: tuple[int, int], bearing_grid: tuple[int, int] | No
     # steps x cycles: the factor that grew more over the baseline's is the culprit.
     history = "steps_per_cycle" if steps / STEPS_PER_CYCLE >= cycles / BASELINE_CYCLES \
         else "max_cycles"
-    if _over_memory(est):
+    if size_problem("", "", Estimate(est.memory, 0.0)) is not None:  # the memory is over
         terms = {"piston_grid": piston[0], "bearing_grid": bearing[0],
                  history: est.memory - piston[0] - bearing[0]}
         return max(terms, key=terms.__getitem__)

@@ -36,17 +36,10 @@ from typing import Any
 
 from crankfilm.errors import InputError
 
-__all__ = ["ANGULAR_UNITS", "MAX_LENGTH", "dimension_words", "parse_quantity",
-           "quantity_range"]
+__all__ = ["MAX_LENGTH", "dimension_words", "parse_quantity", "quantity_range"]
 
 #: Longest quantity text accepted [characters].
 MAX_LENGTH = 64
-#: The usual names of units that carry an angle (what makes a speed or an angle
-#: unambiguous). The check counts every unit pint roots in radians (mrad, gon, sr too).
-ANGULAR_UNITS = frozenset({"rpm", "rps", "rev", "revolution", "revolutions", "rad", "radian",
-                           "radians", "deg", "degree", "degrees", "turn", "turns", "cycle",
-                           "cycles", "arcdeg", "arcmin", "arcsec"})
-
 _NUMBER = r"[-+]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][-+]?\d{1,3})?"
 _NAME = r"[A-Za-z][A-Za-z_]*"
 _POWER = r"(?:(?:\^|\*\*)[-+]?\d)?"

@@ -190,9 +190,7 @@ def piston_run(par: PistonParams, inputs: CycleInputs, result: ShootingResult,
     hist = np.concatenate([r.orbit for r in revs], axis=0)
     lam = result.multipliers
     mult = lam if lam is not None else np.full(4, np.nan)
-    mono = (orb.cycle.monodromy if result.converged and orb is not None
-            else result.last_monodromy)
-    mono = mono if mono is not None else np.full((4, 4), np.nan)
+    mono = result.monodromy if result.monodromy is not None else np.full((4, 4), np.nan)
     return PistonRun(inputs.phi, ev.extra, hist, len(revs), result.converged, result.residual,
                      par, tuple(range(1, len(revs))), mult, mono,
                      tuple(o.max_multiplier for o in result.repelling), result.message)

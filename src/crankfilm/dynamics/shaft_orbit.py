@@ -283,9 +283,7 @@ class CrankshaftRun:
     def monodromy(self) -> np.ndarray:
         """Monodromy matrix of the orbit; of a search that gave up, its last Newton
         matrix's (NaN if it had none)."""
-        r = self.result
-        mono = (r.orbit.cycle.monodromy if r.converged and r.orbit is not None
-                else r.last_monodromy)
+        mono = self.result.monodromy
         return mono if mono is not None else np.full((16, 16), np.nan)
 
 

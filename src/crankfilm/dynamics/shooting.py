@@ -28,7 +28,6 @@ import numpy as np
 from crankfilm.dynamics.shooting_result import CycleEval, Orbit, ShootingResult, floquet
 from crankfilm.errors import SolverError
 
-
 #: Newton tolerance of a coarse level [scaled units]: its orbit is only the start of
 #: Newton on the finer one, which begins a discretisation error away from it (1e-3 to
 #: 1e-2 on the baseline), so it stops at 3 % of the clearance and hands over its orbit

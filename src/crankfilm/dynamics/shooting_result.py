@@ -122,6 +122,14 @@ class ShootingResult:
     last_monodromy: np.ndarray | None = None
 
     @property
+    def monodromy(self) -> np.ndarray | None:
+        """The monodromy to report: the attracting orbit's when the search converged, else
+        its last Newton matrix's (None without one)."""
+        if self.converged and self.orbit is not None:
+            return self.orbit.cycle.monodromy
+        return self.last_monodromy
+
+    @property
     def multipliers(self) -> np.ndarray | None:
         """The multipliers to report, largest magnitude first: the attracting orbit's when
         the search converged, else those of its last Newton matrix (None without one)."""

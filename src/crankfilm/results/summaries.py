@@ -57,12 +57,7 @@ def piston_summary(run: PistonRun) -> dict[str, float | None]:
             "contact_power_W": float(run.contact_power),
             "max_contact_force_N": float(run.max_contact_force),
             "contact_fraction": float(run.contact_fraction),
-            "min_film_parameter": _optional(run.min_film_parameter)}
-
-
-def _optional(value: float | None) -> float | None:
-    """A number that smooth surfaces do not define: None (``null`` in JSON), never NaN."""
-    return finite_or_none(value)
+            "min_film_parameter": finite_or_none(run.min_film_parameter)}
 
 
 def bearing_summary(shaft: CrankshaftRun | None, i: int) -> dict[str, float | None]:
@@ -81,7 +76,7 @@ def bearing_summary(shaft: CrankshaftRun | None, i: int) -> dict[str, float | No
     contact = {"contact_power_W": float(shaft.contact_power[i]),
                "max_contact_force_N": float(shaft.max_contact_force[i]),
                "contact_fraction": float(shaft.contact_fraction[i]),
-               "min_film_parameter": _optional(shaft.min_film_parameter[i])}
+               "min_film_parameter": finite_or_none(shaft.min_film_parameter[i])}
     return {"power_W": float(cyc.power[:, i].mean()),
             "leakage_cm3_per_h": to_cm3_per_h(cyc.leakage[:, i].mean()),
             "max_eccentricity_ratio": float(np.hypot(centre[:, 0], centre[:, 1]).max()),

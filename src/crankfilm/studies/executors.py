@@ -86,14 +86,11 @@ def _dask(address: str) -> tuple[Executor, Close]:
         raise InputError("--scheduler", address, f"cannot connect to a Dask scheduler "
                          f"({type(exc).__name__}: {' '.join(str(exc).split())[:160]})"
                          ) from None
-    from crankfilm.studies.cluster import ClusterCases
-
-    cases = ClusterCases(client)
+    cases, stop = _client(client)
 
     def close(wait: bool) -> None:
         try:
-            if not wait:  # interrupted: the cases running on the cluster must stop too
-                cases.stop()
+            stop(wait)
         finally:
             client.close()
 
@@ -107,7 +104,7 @@ def _client(client: Any) -> tuple[Executor, Close]:
     cases = ClusterCases(client)
 
     def close(wait: bool) -> None:
-        if not wait:
+        if not wait:  # interrupted: the cases running on the cluster must stop too
             cases.stop()
 
     return cases, close

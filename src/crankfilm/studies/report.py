@@ -39,16 +39,13 @@ def write_report(out_dir: Path, figs: dict, table: pd.DataFrame, found: list[Fin
     of :data:`SCOPES`."""
     n_conv = sum(int(r.table["converged"].eq(True).sum())
                  for r in results.values())
-    n_all = sum(len(r.table) for r in results.values())
-    n_failed = sum(int((r.table["status"] != "ok").sum()) for r in results.values())
     rows = "\n".join(
         f"<tr><td>{html.escape(f.text)}</td><td>{html.escape(f.ours)}</td>"
         f"<td class='{'ok' if f.holds else 'no'}'>{'holds' if f.holds else 'does not hold'}"
         "</td></tr>" for f in found)
     stab = stability_table(results)
     t = tally(results)
-    n_attract = t.total - len(t.failed) - len(t.collapsed) - len(t.lost) - len(t.loose)
-    lost_html = _lost_runs(results)
+    lost_html = _lost_runs(t)
     base = _baseline_cavitation()
     cav_html = ("" if comp is None else "<h2>The bearing findings under each cavitation "
                 "model</h2>\n" + comparison_html(comp, html.escape))
@@ -64,8 +61,8 @@ td, th {{ border: 1px solid #ccc; padding: 4px 8px; vertical-align: top; }}
 img {{ max-width: 100%; }}
 </style></head><body>
 <h1>Kim &amp; Han (2004) reproduced with crankfilm</h1>
-<p>{SCOPES[scope]} {n_all} runs, {n_failed} failed, {n_conv} converged
-to the periodic orbit within the revolution limit, {n_attract} on attracting orbits of both
+<p>{SCOPES[scope]} {t.total} runs, {len(t.failed) + len(t.collapsed)} failed, {n_conv} converged
+to the periodic orbit within the revolution limit, {t.attracting} on attracting orbits of both
 the piston and the shaft.</p>
 {lost_html}
 <h2>What the paper found, and what we find</h2>
@@ -118,9 +115,15 @@ class RunTally:
     collapsed: tuple[str, ...] = ()
 
     @property
+    def attracting(self) -> int:
+        """How many runs reached an attracting periodic orbit."""
+        return self.total - sum(map(len, (self.failed, self.lost, self.loose,
+                                          self.collapsed)))
+
+    @property
     def all_attract(self) -> bool:
         """Every run reached an attracting periodic orbit."""
-        return not (self.failed or self.lost or self.loose or self.collapsed)
+        return self.attracting == self.total
 
     @property
     def answered(self) -> bool:
@@ -153,10 +156,9 @@ def _is_collapse(error: str) -> bool:
     return error.split(":", 1)[0] in COLLAPSES
 
 
-def _lost_runs(results: dict[str, Any]) -> str:
+def _lost_runs(t: RunTally) -> str:
     """The paragraph on runs that failed, found no periodic orbit, or one that does not
     attract; the sentence that every run attracts only when that is so."""
-    t = tally(results)
     parts = []
     if t.collapsed:
         parts.append("<p>Design points with no lubricated periodic orbit, a finding of the "
