@@ -65,7 +65,10 @@ def _processes(job: Job, workers: int | None, n_jobs: int) -> tuple[Executor, Cl
     def close(wait: bool) -> None:
         if not wait:  # interrupted: running cases must stop, not finish unseen
             stop_workers(pool)
-        pool.shutdown(wait=wait, cancel_futures=True)
+        # With the workers gone the pool's manager thread ends at once; joining it keeps
+        # it from closing its wake-up pipe while the interpreter's exit handler writes to
+        # that pipe (a race of Python 3.11's concurrent.futures: "Bad file descriptor").
+        pool.shutdown(wait=True, cancel_futures=True)
 
     return pool, close
 
