@@ -70,8 +70,8 @@ from crankfilm.constants import (
 )
 from crankfilm.errors import FilmCollapse, InputError
 from crankfilm.film.bearing import BearingFilm
-from crankfilm.film.feed import Feed, as_feed
-from crankfilm.film.journal import Grid, JournalBearing
+from crankfilm.film.feed import Feed, FeedSet, HmaxLine, as_feed
+from crankfilm.film.journal import Grid, JournalBearing, JournalState
 
 
 class FilmCollapseError(FilmCollapse):
@@ -132,7 +132,7 @@ class FilmOptions:
     viscosity: float
     model: str = "finite"
     cavitation: str = "reynolds"
-    feed: str | Feed = "none"
+    feed: str | Feed | FeedSet = "none"
     grid: Grid = field(default_factory=Grid)
     collapse_fraction: float = COLLAPSE_FRACTION
     newton_tol: float = 1e-5
@@ -147,7 +147,7 @@ class FilmOptions:
                               ("stiffness", STIFFNESS_MODELS), ("scheme", SCHEMES)):
             if getattr(self, name) not in allowed:
                 raise InputError(name, getattr(self, name), f"must be one of {', '.join(allowed)}")
-        if not isinstance(self.feed, Feed) and self.feed not in DYNAMIC_FEEDS:
+        if not isinstance(self.feed, Feed | FeedSet) and self.feed not in DYNAMIC_FEEDS:
             raise InputError("feed", self.feed, f"must be one of {', '.join(DYNAMIC_FEEDS)}")
         if self.cavitation == "jfo" and self.model != "finite":
             raise InputError("cavitation", self.cavitation,
@@ -181,13 +181,13 @@ class Support:
     name: str
     bearing: JournalBearing
     kinematics: np.ndarray
-    feed: Feed | None = None
+    feed: Feed | FeedSet | None = None
 
-    def feed_of(self, options: FilmOptions) -> Feed:
-        """The feed this support's film is solved with."""
-        return self.feed if self.feed is not None else as_feed(options.feed)
+    def feed_of(self, options: FilmOptions) -> FeedSet:
+        """The feeds this support's film is solved with."""
+        return as_feed(self.feed if self.feed is not None else options.feed)
 
-    def step_feed(self, options: FilmOptions, q: np.ndarray) -> Feed:
+    def step_feed(self, options: FilmOptions, q: np.ndarray) -> FeedSet:
         """The feed of a step that starts at body position ``q``.
 
         A line at the largest film (``"hmax"``) is where the journal at the start of the
@@ -196,11 +196,10 @@ class Support:
         force discontinuous in the unknowns.
         """
         fd = self.feed_of(options)
-        if fd.kind != "hmax":
+        if not any(isinstance(it, HmaxLine) for it in fd.items):
             return fd
         x, y = (self.kinematics @ q)[:2]
-        angle = float(np.arctan2(-y, -x)) if (x or y) else np.pi
-        return Feed("groove", angle=angle, width=0.0, pressure=fd.pressure)
+        return fd.frozen_at(JournalState(x=x, y=y))
 
     @cached_property
     def edges(self) -> np.ndarray:

@@ -110,7 +110,7 @@ def solve_bearing(
             raise InputError("cavitation", cavitation, "needs the finite model, direct method")
         from crankfilm.film.jfo import solve_jfo
 
-        if history is None and as_feed(feed).kind == "none":
+        if history is None and as_feed(feed).empty:
             # Steady and unfed, the film only loses oil at its edges: its content is not
             # determined (it drains towards an empty film).
             raise InputError("feed", "none", "a steady mass-conserving (jfo) film needs an "

@@ -120,7 +120,7 @@ def dimensionless_coefficients(l_over_d: float, eps: float, model: str = "finite
     omega = 2 * np.pi * N
     from crankfilm.film.feed import as_feed
 
-    ang = 0.0 if as_feed(feed).kind != "none" and model == "finite" else 0.5 * grid.dtheta
+    ang = 0.0 if not as_feed(feed).empty and model == "finite" else 0.5 * grid.dtheta
     st = JournalState(x=eps * C * np.cos(ang), y=eps * C * np.sin(ang))
     bf = solve_bearing(bearing, grid, st, omega, mu, model, cavitation, feed,
                        where="steady bearing")

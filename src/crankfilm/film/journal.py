@@ -130,6 +130,9 @@ class JournalState:
         Rates of x, y [m/s].
     dalpha, dbeta : float
         Rates of alpha, beta [rad/s].
+    turn : float
+        How far the journal has turned from its reference position [rad]: where its feed
+        holes are (:class:`~crankfilm.film.feed.JournalHole`); no other film term uses it.
     """
 
     x: float = 0.0
@@ -140,6 +143,7 @@ class JournalState:
     dy: float = 0.0
     dalpha: float = 0.0
     dbeta: float = 0.0
+    turn: float = 0.0
 
     @property
     def aligned(self) -> bool:
@@ -276,14 +280,18 @@ def journal_build(bearing: JournalBearing, grid: Grid, state: JournalState, omeg
         raise ContactError(float(h.min()))
     h_tf = _h(bearing, state, fr.c_f, fr.s_f, fr.z)
     h_af = _h(bearing, state, fr.c_n, fr.s_n, fr.zf)
-    held = fr.no_hold if fd.kind == "none" else fd.mask(grid, state)
+    if fd.empty:
+        held, p_held = fr.no_hold, 0.0
+    else:
+        held, p_held = fd.held(grid.theta, fr.z, R, state)
+        p_held = p_held if np.ptp(p_held[held]) > 0.0 else float(p_held[held][0])
     if is_rough(bearing.surface):  # Patir–Cheng factors (crankfilm.film.journal_rough)
         from crankfilm.film.journal_rough import face_factors, rough_sources
 
         ff = face_factors(bearing.surface, h_tf, h_af, h)
         f = rough_sources(ff, fr.unit, state.velocities(), omega, viscosity, dth)
         return FilmProblem(gt=ff.gt / (R * dth) ** 2, ga=ff.ga / dz**2, f=f, p_lo=fr.zero,
-                           p_hi=fr.zero, held=held, p_held=fd.pressure), h, ff
+                           p_hi=fr.zero, held=held, p_held=p_held), h, ff
     # Conductances of the equation scaled by the cell area (Δθ Δζ cancels against R).
     gt = h_tf**3 / (R * dth) ** 2
     ga = h_af**3 / dz**2
@@ -294,7 +302,7 @@ def journal_build(bearing: JournalBearing, grid: Grid, state: JournalState, omeg
     dh_dtheta = (h_tf - np.roll(h_tf, 1, axis=0)) / dth
     f[0] = 6.0 * viscosity * omega * dh_dtheta + np.tensordot(v, f[1:], axes=1)
     return FilmProblem(gt=gt, ga=ga, f=f, p_lo=fr.zero, p_hi=fr.zero, held=held,
-                       p_held=fd.pressure), h, None
+                       p_held=p_held), h, None
 
 
 #: Names of the journal position coordinates, in the order of the position derivatives.

@@ -37,8 +37,9 @@ class FilmProblem:
         Edge pressures at ``j = 0`` and ``j = n_a`` [Pa], field 0 only.
     held : ndarray of bool, shape (n_t, n_a - 1)
         Interior nodes held at the supply pressure (oil feed).
-    p_held : float
-        The supply pressure of the held nodes [Pa] (default 0).
+    p_held : float or ndarray, shape (n_t, n_a - 1)
+        The supply pressure of the held nodes [Pa] (default 0): one for all, or one per
+        node (read where ``held``).
     """
 
     gt: np.ndarray
@@ -47,7 +48,18 @@ class FilmProblem:
     p_lo: np.ndarray
     p_hi: np.ndarray
     held: np.ndarray
-    p_held: float = 0.0
+    p_held: float | np.ndarray = 0.0
+
+    @property
+    def supplied(self) -> bool:
+        """True when a held node is at a supply pressure other than 0."""
+        return bool(np.any(np.asarray(self.p_held) != 0.0))
+
+    def held_pressures(self) -> np.ndarray:
+        """Supply pressure of the held nodes, in the order of ``p[:, 1:-1][held]`` [Pa]."""
+        p = self.p_held
+        return np.broadcast_to(p, self.held.shape)[self.held] if np.ndim(p) else \
+            np.full(int(self.held.sum()), float(p))
 
 
 @dataclass(frozen=True)

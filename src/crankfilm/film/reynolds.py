@@ -178,10 +178,10 @@ def solve(
     """
     check_options(cavitation, method)
     if method == "sor":
-        sol = _solve_sor(_fold_held(problem) if problem.p_held else problem,
+        sol = _solve_sor(_fold_held(problem) if problem.supplied else problem,
                          cavitation == "reynolds", warm, sor_omega, sor_tol, sor_max_sweeps,
                          where)
-        sol.p[:, 1:-1][problem.held] = problem.p_held
+        sol.p[:, 1:-1][problem.held] = problem.held_pressures()
         return sol
     out, it, cav = _direct(problem, cavitation, warm, max_iter, where)
     return _finish(problem, cavitation, out, it, cav)
@@ -211,9 +211,9 @@ _BORDER_RANK = 8
 def _direct(problem, cavitation, warm, max_iter, where, factor=False):
     """Active set (Reynolds) or one linear solve (Gümbel, unclipped); optionally the factor
     (``factor="border"``: the bordered active set's, under Reynolds cavitation)."""
-    if problem.p_held != 0.0:
+    if problem.supplied:
         out, it, cav = _direct(_fold_held(problem), cavitation, warm, max_iter, where, factor)
-        out[0, :, 1:-1][problem.held] = problem.p_held
+        out[0, :, 1:-1][problem.held] = problem.held_pressures()
         return out, it, cav
     n_f, n_t, n_nodes = problem.f.shape
     shape_int = (n_t, n_nodes - 2)

@@ -177,14 +177,17 @@ def equilibrium(bearing: JournalBearing, omega: float, viscosity: float, load: f
     for name, v in (("--speed", omega), ("--viscosity", viscosity), ("--load", load)):
         if not np.isfinite(v) or v <= 0.0:
             raise InputError(name, v, "must be positive")
+    from crankfilm.film.feed import as_feed
+
+    if as_feed(feed).turns:
+        raise InputError("feed", "journal hole", "a hole in the journal turns with it, so "
+                         "its film is never steady: run the shaft (crankfilm run)")
     args = (bearing, omega, viscosity, load, model, cavitation, feed)
     xy, sol, it = _newton(*args, grid, tol)
     eps = float(np.hypot(*xy) / bearing.clearance)
     los = xy / np.hypot(*xy)
     att = float(np.degrees(np.arccos(np.clip(np.dot(np.array([0.0, -1.0]), los), -1, 1))))
-    from crankfilm.film.feed import as_feed
-
-    fixed = as_feed(feed).kind == "groove"  # the film lies where the journal is
+    fixed = not as_feed(feed).rotation_invariant  # the film lies where the journal is
     st = JournalState(x=xy[0], y=xy[1]) if fixed else JournalState(x=eps * bearing.clearance)
     if sol.dp.shape[0] == len(VELOCITIES):
         h = film_thickness(bearing, st, grid.theta, zeta_nodes(bearing, grid))
@@ -299,7 +302,7 @@ def _force_and_jacobian(bearing, grid, xy, omega, viscosity, model, cavitation, 
     e = float(np.hypot(*xy))
     # A groove is fixed in the bearing: solve where the journal is, both columns from
     # the position derivative. Otherwise the film turns with the line of centres.
-    fixed = as_feed(feed).kind == "groove"
+    fixed = not as_feed(feed).rotation_invariant
     ang = 0.0 if fixed else float(np.arctan2(xy[1], xy[0]))
     st = JournalState(x=xy[0], y=xy[1]) if fixed else JournalState(x=e)
     n_q = 2 if fixed else 1
@@ -312,7 +315,7 @@ def _force_and_jacobian(bearing, grid, xy, omega, viscosity, model, cavitation, 
         problem, _ = journal_problem(bearing, grid, st, omega, viscosity, feed)
         dgt, dga, _ = journal_position_fields(bearing, grid, st, omega, viscosity, n_q)
         dc = couette_position_fields(bearing, grid, omega, viscosity, n_q, state=st)
-        terms = journal_jfo_terms(bearing, grid, st, omega, viscosity, as_feed(feed).pressure)
+        terms = journal_jfo_terms(bearing, grid, st, omega, viscosity, problem.p_held)
         dp = jfo.position_derivative(problem, terms, bf.solution, dgt, dga, dc)
         d_f = pressure_resultants(dp, bearing, grid)[:, :2]
         f_loc, sol = bf.loads.force, bf.solution

@@ -345,16 +345,11 @@ def _attribute(value: Any) -> float | int | str | None:
 
 
 def _feed_text(feed: Any) -> str:
-    """A bearing's feed as one attribute text: ``none``, ``hmax at 0 MPa``, ``groove at
-    90 deg, 20 deg wide, at 0.1 MPa`` (gauge)."""
-    kind = getattr(feed, "kind", str(feed))
-    if kind == "none":
-        return "none"
-    p = f"at {getattr(feed, 'pressure', 0.0) / 1e6:g} MPa"
-    if kind == "groove":
-        return (f"groove at {np.degrees(feed.angle):g} deg, {np.degrees(feed.width):g} deg "
-                f"wide, {p}")
-    return f"{kind} {p}"
+    """A bearing's feeds as one attribute text: ``none``, ``hmax at 0 MPa``, ``axial groove
+    at 90 deg, 20 deg wide, at 0.1 MPa`` (gauge), several joined by ``;``."""
+    from crankfilm.film.feed import as_feed
+
+    return as_feed(feed).describe()
 
 
 #: What the state vector of each orbit's monodromy matrix holds.
