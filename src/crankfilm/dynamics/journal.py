@@ -187,15 +187,17 @@ class Support:
         """The feeds this support's film is solved with."""
         return as_feed(self.feed if self.feed is not None else options.feed)
 
-    def step_feed(self, options: FilmOptions, q: np.ndarray) -> FeedSet:
-        """The feed of a step that starts at body position ``q``.
+    def step_feed(self, options: FilmOptions, q: np.ndarray, turn: float = 0.0) -> FeedSet:
+        """The feeds of a step that starts at body position ``q`` and ends with the journal
+        turned by ``turn`` [rad] (ω t: its holes are there for the whole step).
 
         A line at the largest film (``"hmax"``) is where the journal at the start of the
         step puts it, held there for the step: it jumps from node to node as the journal
         moves, and a feed moving within the step's Newton iteration would make the film
-        force discontinuous in the unknowns.
+        force discontinuous in the unknowns. A hole in the journal depends on time only,
+        so the step's film stays smooth in the unknowns.
         """
-        fd = self.feed_of(options)
+        fd = self.feed_of(options).turned(turn)
         if not any(isinstance(it, HmaxLine) for it in fd.items):
             return fd
         x, y = (self.kinematics @ q)[:2]

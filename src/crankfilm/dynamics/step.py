@@ -266,7 +266,7 @@ def step(body: FilmBody, state: BodyState, dt: float, q_ext: np.ndarray,
     carries = list(warm) if warm is not None else [None] * len(sups)
     warm = [film_solution(c) for c in carries]
     histories = _histories(body, state, dt, carries)
-    feeds = [s.step_feed(opt, state.q) for s in sups]
+    feeds = [s.step_feed(opt, state.q, body.omega * t_next) for s in sups]
     guard = _CollapseGuard(body, pred, deg)
     v_cur = guard.start(state.q)
     history: list[float] = []

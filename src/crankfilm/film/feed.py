@@ -7,8 +7,8 @@ A bearing takes any number of feeds (a :class:`FeedSet`), each one of
 * :class:`CircumferentialGroove`: a groove around the whole bearing at axial ``position``
   (from the mid-plane), ``width`` long: it splits the film in two;
 * :class:`JournalHole`: a hole (or slot) in the journal, at ``angle`` on the journal and
-  axial ``position``, turning with it at ω (the film's :attr:`JournalState.turn
-  <crankfilm.film.journal.JournalState.turn>` says how far it has turned);
+  axial ``position``, turning with it at ω (:meth:`FeedSet.turned` puts it where the
+  journal has turned to);
 * :class:`HmaxLine`: a line along the whole length at the largest film thickness,
   following the journal (Raimondi & Boyd's supply).
 
@@ -124,8 +124,8 @@ class JournalHole:
     Attributes
     ----------
     angle : float
-        Centre of the hole on the journal [rad]: its film angle θ, from +X in the
-        direction of rotation, when the journal has not turned (``turn = 0``).
+        Film angle θ of the hole's centre, from +X in the direction of rotation [rad],
+        where the journal is now (:meth:`FeedSet.turned` turns it with the journal).
     position : float
         Axial centre from the bearing's mid-plane [m].
     width : float
@@ -154,15 +154,11 @@ class JournalHole:
                                  "must be finite" + ("" if name == "position" else " and >= 0"))
         _check_pressure(self.pressure, "journal hole")
 
-    def centre(self, state) -> float:
-        """Film angle θ of the hole's centre at the journal's turn [rad]."""
-        return float(self.angle + getattr(state, "turn", 0.0))
-
     def cover(self, theta: np.ndarray, zeta: np.ndarray, radius: float,
               state) -> np.ndarray:
         """Nodes the hole's footprint covers (at least the nearest), shape
         (n_theta, len(zeta))."""
-        u = radius * _signed(theta - self.centre(state))[:, None]  # arc distance [m]
+        u = radius * _signed(theta - self.angle)[:, None]  # arc distance [m]
         v = (zeta - self.position)[None, :]
         a, b = 0.5 * self.width, 0.5 * self.length
         if self.round:
@@ -274,7 +270,7 @@ class FeedSet:
         radius : float
             Journal radius [m].
         state : JournalState
-            The journal's position (the hmax line) and turn (journal holes).
+            The journal's position (where the hmax line lies).
 
         Returns
         -------
@@ -302,6 +298,14 @@ class FeedSet:
         no width), for a step whose film must not jump within its Newton iteration."""
         return FeedSet(tuple(AxialGroove(it.angle_at(state), 0.0, it.pressure)
                              if isinstance(it, HmaxLine) else it for it in self.items))
+
+    def turned(self, turn: float) -> FeedSet:
+        """The feeds with every journal hole turned on by ``turn`` [rad] with the journal
+        (grooves and the hmax line belong to the bearing and stay)."""
+        if not self.turns or turn == 0.0:
+            return self
+        return FeedSet(tuple(replace(it, angle=it.angle + turn)
+                             if isinstance(it, JournalHole) else it for it in self.items))
 
     def with_pressure(self, pressure: float) -> FeedSet:
         """Every feed at the supply pressure ``pressure`` [Pa]."""

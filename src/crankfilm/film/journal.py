@@ -130,9 +130,6 @@ class JournalState:
         Rates of x, y [m/s].
     dalpha, dbeta : float
         Rates of alpha, beta [rad/s].
-    turn : float
-        How far the journal has turned from its reference position [rad]: where its feed
-        holes are (:class:`~crankfilm.film.feed.JournalHole`); no other film term uses it.
     """
 
     x: float = 0.0
@@ -143,7 +140,6 @@ class JournalState:
     dy: float = 0.0
     dalpha: float = 0.0
     dbeta: float = 0.0
-    turn: float = 0.0
 
     @property
     def aligned(self) -> bool:
