@@ -49,9 +49,10 @@ def test_groove_reaches_the_dynamics_in_si_at_its_angle_width_and_pressure():
     main, sub = adapters.shaft_params(case).bearings
     assert main.feed.kind == "none"
     assert sub.feed.kind == "groove"
-    assert sub.feed.angle == pytest.approx(math.pi / 2)
-    assert sub.feed.width == pytest.approx(math.pi / 6)
-    assert sub.feed.pressure == pytest.approx(2e5)
+    (groove,) = sub.feed.items
+    assert groove.angle == pytest.approx(math.pi / 2)
+    assert groove.width == pytest.approx(math.pi / 6)
+    assert groove.pressure == pytest.approx(2e5)
 
 
 def test_mass_conserving_film_without_a_feed_is_refused_naming_the_field():

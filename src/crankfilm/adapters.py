@@ -12,12 +12,20 @@ from collections.abc import Callable
 import numpy as np
 
 from crankfilm.config import Bearing, Case, Piston, feed_kind
+from crankfilm.config.feeds import FeedSpec
 from crankfilm.config.tables import read_pressure_table
 from crankfilm.constants import PATTERN_RATIO_RANGE
 from crankfilm.dynamics.crankshaft import CrankshaftParams, FilmOptions, ShaftBearing, Unbalance
 from crankfilm.dynamics.piston import CycleInputs
 from crankfilm.dynamics.piston import cycle_inputs as _cycle_inputs
-from crankfilm.film.feed import Feed
+from crankfilm.film.feed import (
+    AxialGroove,
+    CircumferentialGroove,
+    Feed,
+    FeedSet,
+    HmaxLine,
+    JournalHole,
+)
 from crankfilm.film.journal import Grid, JournalBearing
 from crankfilm.film.rough import Roughness, SkirtProfile, composite_modulus
 from crankfilm.film.skirt import PistonParams
@@ -147,11 +155,31 @@ def journal_bearing(bearing: Bearing) -> JournalBearing:
                           surface=bearing_surface(bearing))
 
 
-def feed(bearing: Bearing, cavitation: str) -> Feed:
-    """The oil feed of one bearing of a case under ``cavitation`` (``feed = "auto"``
-    resolved by :func:`crankfilm.config.feed_kind`)."""
-    return Feed(feed_kind(bearing.feed, cavitation), bearing.groove_angle,
-                bearing.groove_width, bearing.supply_pressure)
+def feed(bearing: Bearing, cavitation: str) -> FeedSet:
+    """The oil feeds of one bearing of a case under ``cavitation``, as the film takes them.
+
+    A ``feeds`` list is taken as given (``feed = "auto"`` adds nothing to it); without one,
+    the single feed of ``feed``, ``groove_angle``, ``groove_width`` and ``supply_pressure``
+    (``"auto"`` resolved by :func:`crankfilm.config.feed_kind`), as before the lists.
+    """
+    if bearing.feeds is None:
+        return Feed(feed_kind(bearing.feed, cavitation), bearing.groove_angle,
+                    bearing.groove_width, bearing.supply_pressure).feeds()
+    return FeedSet(tuple(_feed_item(it) for it in bearing.feeds))
+
+
+def _feed_item(it: FeedSpec) -> AxialGroove | CircumferentialGroove | JournalHole | HmaxLine:
+    """One feed of a case's list as the film's feed (SI throughout)."""
+    if it.type == "axial_groove":
+        return AxialGroove(it.angle, it.width, it.pressure)
+    if it.type == "circumferential_groove":
+        return CircumferentialGroove(it.position, it.width, it.pressure)
+    if it.type == "journal_hole":  # round: as wide around the journal as along it
+        return JournalHole(it.angle, it.position, it.diameter, it.diameter, it.pressure)
+    if it.type == "journal_slot":
+        return JournalHole(it.angle, it.position, it.width, it.length, it.pressure,
+                           round=False)
+    return HmaxLine(it.pressure)
 
 
 def shaft_params(case: Case, model: str | None = None, cavitation: str | None = None,

@@ -18,6 +18,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from crankfilm import adapters
+from crankfilm.config.feeds import short_problem
 from crankfilm.constants import BEARING_MODELS
 from crankfilm.dynamics import shaft_orbit as so
 from crankfilm.dynamics.piston import PistonRun
@@ -99,10 +100,17 @@ def simulate(case, bearing_model: str | None = None,
 
 
 def _check_short_feeds(case) -> None:
-    """The short model takes no groove or supply pressure (the case rules say so for a case
-    whose own model is short; this for ``--bearing-model short``)."""
+    """The short model takes no groove, hole or supply pressure (the case rules say so for a
+    case whose own model is short; this for ``--bearing-model short``), in a feeds list or
+    in the single-feed fields."""
     for name in BEARINGS:
         b = getattr(case, name)
+        if b.feeds is not None:
+            if (bad := short_problem(b.feeds)) is not None:
+                raise InputError("--bearing-model", "short", f"{name}.feeds[{bad[0]}] = "
+                                 f"{b.feeds.items[bad[0]].text()}: {bad[1]}: use the "
+                                 "finite model")
+            continue
         if b.feed == "groove" or b.supply_pressure > 0.0:
             raise InputError("--bearing-model", "short",
                              f"takes no groove or supply pressure, but {name} has feed = "

@@ -29,17 +29,19 @@ from pydantic import (
     BeforeValidator,
     ConfigDict,
     Field,
+    PlainValidator,
     TypeAdapter,
     ValidationError,
     ValidationInfo,
 )
 from pydantic_core import PydanticCustomError
 
+from crankfilm.config.feeds import FeedList, parse_feeds
 from crankfilm.config.quantity import parse_quantity
 from crankfilm.errors import InputError
 from crankfilm.units import registry
 
-__all__ = ["choice", "fail", "field_type", "format_value", "grid", "number", "path",
+__all__ = ["choice", "fail", "feed_list", "field_type", "format_value", "grid", "number", "path",
            "quantity", "resolve_types", "section", "si_text", "text", "validate_field", "whole",
            "why"]
 
@@ -50,9 +52,10 @@ GRID_MIN_NODES = 4
 _WHOLE_MAX = 10**12
 
 
-def fail(why: str, shown: Any = None) -> PydanticCustomError:
-    """A pydantic error that carries our own words (and the value as the user wrote it)."""
-    return PydanticCustomError("crankfilm", "{why}", {"why": why, "shown": shown})
+def fail(why: str, shown: Any = None, at: str = "") -> PydanticCustomError:
+    """A pydantic error that carries our own words (and the value as the user wrote it);
+    ``at``: the place within the field (``[1].width`` of a list of feeds)."""
+    return PydanticCustomError("crankfilm", "{why}", {"why": why, "shown": shown, "at": at})
 
 
 # --------------------------------------------------------------------------------------
@@ -88,6 +91,13 @@ def _grid_even(grid: tuple[int, int]) -> tuple[int, int]:
     if grid[0] < 8 or grid[0] % 2:
         raise fail("needs an even number of circumferential nodes, at least 8")
     return grid
+
+
+def _feeds(value: Any) -> FeedList:
+    try:
+        return parse_feeds(value)
+    except InputError as exc:
+        raise fail(exc.why, exc.value, exc.field) from None
 
 
 def _file_path(value: Any, info: ValidationInfo) -> Path | None:
@@ -199,6 +209,13 @@ def path(doc: str):
                   span="a file; relative to the case file")
 
 
+def feed_list(doc: str, source: str):
+    """A list of oil feeds (:mod:`crankfilm.config.feeds`): tables, or the one-line text;
+    optional (None: absent from the file)."""
+    return _field("feeds", doc, source, Annotated[FeedList | None, PlainValidator(_feeds)],
+                  None, span="tables or one-line text (see Oil feeds)", unset="feed, groove_*, supply_pressure")
+
+
 def section(cls: type) -> type:
     """A frozen dataclass whose fields pydantic validates by their metadata's ``type``
     (once :func:`resolve_types` has put the types on the fields)."""
@@ -264,6 +281,8 @@ def si_text(md: dict[str, Any], value: Any) -> Any:
         return f"{value[0]}x{value[1]}"
     if kind == "path":
         return None if value is None else str(value)
+    if kind == "feeds":
+        return None if value is None else value.raw()
     return value
 
 
@@ -285,6 +304,8 @@ def format_value(md: dict[str, Any], value: Any) -> str:
         return json.dumps(f"{value[0]}x{value[1]}", ensure_ascii=False)
     if kind == "int":
         return str(value)
+    if kind == "feeds":  # the one-line text (case show writes tables: render.py)
+        return json.dumps(value.text(), ensure_ascii=False)
     return json.dumps(str(value), ensure_ascii=False)
 
 

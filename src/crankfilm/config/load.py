@@ -119,8 +119,10 @@ def _problem(err: dict[str, Any], raw: dict) -> InputError:
     if kind == "missing":
         hint = f" [{md['show']}]" if md["show"] else ""
         return InputError(where, "<missing>", f"required: {md['doc']}{hint}")
-    shown = (err.get("ctx") or {}).get("shown")
-    return InputError(where, table[name] if shown is None else shown, why(md, err))
+    ctx = err.get("ctx") or {}
+    shown = ctx.get("shown")
+    return InputError(where + ctx.get("at", ""), table[name] if shown is None else shown,
+                      why(md, err))
 
 
 def _problems(exc: ValidationError, raw: dict) -> list[InputError]:
@@ -177,6 +179,10 @@ def _shown(raw: dict) -> dict[str, str]:
         for prefix, t in tables:
             for k, v in (t.items() if isinstance(t, dict) else ()):
                 shown[f"{prefix}.{k}"] = str(v)
+            feeds = t.get("feeds") if isinstance(t, dict) else None
+            for i, f in enumerate(feeds if isinstance(feeds, list) else ()):
+                for k, v in (f.items() if isinstance(f, dict) else ()):
+                    shown[f"{prefix}.feeds[{i}].{k}"] = str(v)
     return shown
 
 
@@ -189,7 +195,8 @@ def _from_raw(raw: dict, overrides: Iterable[str], name: str, base_dir: Path | N
         case = case_adapter().validate_python(raw, context=context)
     except ValidationError as exc:
         problems += _problems(exc, raw)
-    bad = {p.field for p in problems}
+    # a problem at main_bearing.feeds[1].width is one of the field main_bearing.feeds
+    bad = {f for p in problems for f in (p.field, p.field.split("[")[0])}
     values = _case_values(case) if case is not None else _partial_values(raw, bad, context)
     problems += rules.check(values, bad, _shown(raw))
     if problems:

@@ -10,7 +10,7 @@ from importlib import resources
 from crankfilm.config.fields import format_value
 from crankfilm.config.schema import SECTIONS, Case
 
-__all__ = ["BASELINE_NAME", "baseline_text", "case_to_text", "field_lines"]
+__all__ = ["BASELINE_NAME", "baseline_text", "case_to_text", "feed_tables", "field_lines"]
 
 #: Name of the shipped baseline case (what ``load_case(None)`` loads).
 BASELINE_NAME = "baseline"
@@ -29,9 +29,19 @@ def field_lines(obj: object) -> list[str]:
         if value is None:
             lines.append(f"# {f.name} = (not set)  # {f.metadata['doc']}")
             continue
+        if f.metadata["kind"] == "feeds" and value.items:
+            continue  # tables after the section's fields (feed_tables)
         lhs = f"{f.name} = {format_value(f.metadata, value)}"
         lines.append(f"{lhs:<40} # {f.metadata['doc']}")
     return lines
+
+
+def feed_tables(section: str, obj: object) -> list[str]:
+    """The ``[[section.feeds]]`` tables of a bearing's feeds list ([] for none)."""
+    feeds = getattr(obj, "feeds", None)
+    if feeds is None or not feeds.items:
+        return []
+    return [f"# {section}.feeds: {len(feeds.items)} oil feed(s)", *feeds.toml_lines(section)]
 
 
 def case_to_text(case: Case) -> str:
@@ -48,4 +58,5 @@ def case_to_text(case: Case) -> str:
             lines.append("")
             lines.append(f"[[{section}]]" if section == "eccentric_masses" else f"[{section}]")
             lines += field_lines(o)
+            lines += feed_tables(section, o)
     return "\n".join(lines) + "\n"

@@ -17,6 +17,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from crankfilm.config import limits
+from crankfilm.config.feeds import FeedList, placement_problems, short_problem
 from crankfilm.config.tables import read_pressure_table
 from crankfilm.constants import MAX_CLEARANCE_RATIO
 from crankfilm.errors import InputError
@@ -309,6 +310,11 @@ def feeds(c: Checker) -> None:
         c.blame("numerics.cavitation", cav, "needs numerics.bearing_model = finite (the short "
                 "model has no circumferential flow to carry the film content)")
     for b in ("main_bearing", "sub_bearing"):
+        if f"{b}.feeds" in c.bad:
+            continue
+        if (fl := c.values.get(b, {}).get("feeds")) is not None:
+            _feed_list(c, b, fl, cav)
+            continue
         if not (v := c.get(f"{b}.feed")) or cav is None:
             continue
         kind = feed_kind(v[0], cav)
@@ -328,6 +334,28 @@ def feeds(c: Checker) -> None:
         if kind == "groove" and (w := c.get(f"{b}.groove_width")) and w[0] >= 2 * math.pi:
             c.blame(f"{b}.groove_width", w[0], "must be below 360 deg (the groove leaves "
                     "some of the circumference to the film)")
+
+
+def _feed_list(c: Checker, b: str, fl: FeedList, cav: str | None) -> None:
+    """The rules of a bearing's feeds list: alone (not with feed or supply_pressure), fed
+    under jfo, taken by the model, inside the bearing."""
+    if (v := c.get(f"{b}.feed")) and v[0] != "auto":
+        c.blame(f"{b}.feed", v[0], f"give the oil feed either as {b}.feeds or as feed, "
+                "groove_* and supply_pressure, not both: remove feed (or set it to auto)")
+    if (p := c.get(f"{b}.supply_pressure")) and p[0] > 0.0:
+        c.blame(f"{b}.supply_pressure", p[0], f"with {b}.feeds each feed has its own "
+                "pressure: remove supply_pressure and give the feeds a pressure")
+    where = f"{b}.feeds"
+    if cav == "jfo" and not fl.items:
+        c.blame(where, fl, "a mass-conserving film (numerics.cavitation = jfo) needs an oil "
+                "feed: list at least one")
+    if (m := c.get("numerics.bearing_model")) and m[0] == "short" and (
+            bad := short_problem(fl)) is not None:
+        c.blame(f"{where}[{bad[0]}]", fl.items[bad[0]].text(),
+                f"{bad[1]}: use numerics.bearing_model = finite")
+    if v := c.get(f"{b}.length", f"{b}.radius"):
+        for at, shown, why in placement_problems(fl, *v):
+            c.blame(where + at, shown, why)
 
 
 def mass_names(c: Checker) -> None:

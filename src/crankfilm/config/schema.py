@@ -22,8 +22,10 @@ from typing import Annotated, Any
 
 from pydantic import ConfigDict, Field, TypeAdapter
 
+from crankfilm.config.feeds import FeedList
 from crankfilm.config.fields import (
     choice,
+    feed_list,
     format_value,
     grid,
     number,
@@ -261,6 +263,11 @@ class Bearing:
     supply_pressure: float = quantity("Pa", "MPa", (0, 50),
                                       "oil supply pressure, gauge (above the crankcase)", R,
                                       positive=False, default=0.0)
+    #: Optional: None (absent from the file) means the feed given by the four fields above.
+    feeds: FeedList | None = feed_list(
+        "oil feeds, any number, instead of feed, groove_*, supply_pressure: axial_groove "
+        "angle from +X in the direction of rotation; journal_hole/slot angle on the journal "
+        "at crank angle 0", R)
     roughness: float = _roughness("journal and bushing")
     asperity_density_radius: float = _density_radius()
     asperity_ratio: float = _asperity_ratio()

@@ -73,7 +73,7 @@ def field_value(case: Case, key: str) -> Any:
         return "x".join(str(x) for x in v)
     if v is None or isinstance(v, Path):
         return "" if v is None else str(v)
-    return v
+    return v if isinstance(v, int | float | str) else str(v)  # a feeds list: its text
 
 
 def field_unit(key: str) -> str:

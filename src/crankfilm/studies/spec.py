@@ -159,7 +159,12 @@ def _own(prefix: str, key: str, value: Any, found: list[InputError]) -> list[Inp
     Problems of other fields may be settled by other entries of the sweep; they are
     judged once every case is assembled.
     """
-    return [InputError(f"{prefix}.{key}", value, p.why) for p in found if p.field == key]
+    own = [InputError(f"{prefix}.{key}", value, p.why) for p in found if p.field == key]
+    # a place within the field (main_bearing.feeds[1].width): named, with its own value
+    # and the entry it is in (one of several in [vary])
+    return own + [InputError(f"{prefix}.{p.field}", p.value, p.why + (
+        f" (in {value!r})" if str(value) != str(p.value) else "")) for p in found
+        if p.field.startswith(f"{key}[")]
 
 
 def _resolve_base(base: str | None, base_dir: Path | None,
