@@ -213,7 +213,8 @@ def feed_list(doc: str, source: str):
     """A list of oil feeds (:mod:`crankfilm.config.feeds`): tables, or the one-line text;
     optional (None: absent from the file)."""
     return _field("feeds", doc, source, Annotated[FeedList | None, PlainValidator(_feeds)],
-                  None, span="tables or one-line text (see Oil feeds)", unset="feed, groove_*, supply_pressure")
+                  None, span="tables or one-line text (see Oil feeds)",
+                  unset="feed, groove_*, supply_pressure")
 
 
 def section(cls: type) -> type:
