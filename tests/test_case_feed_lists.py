@@ -128,6 +128,8 @@ def test_with_a_list_auto_adds_no_groove_under_jfo():
      "20mm: wrong dimension: needs a pure number"),
     ("main_bearing.feeds=axial_groove 90 20deg", "main_bearing.feeds[0].angle",
      "90: needs an angular unit, e.g. deg or rpm (Hz, 1/s and bare numbers are ambiguous)"),
+    ("main_bearing.feeds=axial_groove 90deg nan deg", "main_bearing.feeds[0].width",
+     "nan: not a finite number"),
     ("main_bearing.feeds=journal_hole 0deg 0mm 3mm -1MPa", "main_bearing.feeds[0].pressure",
      "-1MPa: must not be negative"),
     ("sub_bearing.feeds=hmax; slit 3mm", "sub_bearing.feeds[1]",

@@ -248,6 +248,8 @@ _NUMBER = r"[-+]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][-+]?\d{1,3})?"
 _VALUE = re.compile(rf"\s*(?:([A-Za-z_]\w*)\s*=\s*)?({_NUMBER}(?:\s*(?![A-Za-z_]\w*\s*=)"
                     r"[A-Za-z_µμ°][^\s,;=]*)?)\s*(?:,|(?=\s)|$)")
 _TYPE = re.compile(r"\s*([A-Za-z_]\w*)")
+_NOT_FINITE = re.compile(r"\s*(?:([A-Za-z_]\w*)\s*=\s*)?([-+]?(?:nan|inf(?:inity)?|∞)\S*)",
+                         re.IGNORECASE)
 
 
 def _item_table(text: str, i: int) -> dict[str, str]:
@@ -260,10 +262,13 @@ def _item_table(text: str, i: int) -> dict[str, str]:
     if kind not in TYPES:
         raise InputError(at, shown, f"unknown feed type {kind!r}; expected {_TYPE_LIST}")
     names = list(TYPES[kind])
-    table, order, named = {"type": kind}, iter(names), False
+    table, pos, named = {"type": kind}, 0, False
     while rest.strip():
         v = _VALUE.match(rest)
         if v is None:
+            if (bad := _NOT_FINITE.match(rest)) and (bad.group(1) or pos < len(names)):
+                raise InputError(f"{at}.{bad.group(1) or names[pos]}", bad.group(2),
+                                 "not a finite number")
             raise InputError(at, shown, f"cannot read {rest.strip()!r}: {_WORDS[kind]} takes "
                              f"{', '.join(names)}, as quantities in that order (90deg 3mm) "
                              "or named (width=20deg)")
@@ -271,10 +276,10 @@ def _item_table(text: str, i: int) -> dict[str, str]:
         if name is None:
             if named:
                 raise InputError(at, shown, "a value in order after a named one: name it")
-            name = next(order, None)
-            if name is None:
+            if pos == len(names):
                 raise InputError(at, shown, f"too many values: {_WORDS[kind]} takes "
                                  f"{', '.join(names)}")
+            name, pos = names[pos], pos + 1
         elif name not in names:
             raise InputError(f"{at}.{name}", v.group(2), f"not a field of {_WORDS[kind]}; it "
                              f"takes {', '.join(names)}")

@@ -304,7 +304,7 @@ def feed_kind(feed: str, cavitation: str) -> str:
 
 def feeds(c: Checker) -> None:
     """jfo needs the finite model and a fed film; a supply pressure needs a feed; a groove
-    leaves some of the circumference to the film."""
+    leaves some of the circumference to the film; a feeds list as :func:`_feed_list`."""
     cav = c.values.get("numerics", {}).get("cavitation")
     if cav == "jfo" and (v := c.get("numerics.bearing_model")) and v[0] != "finite":
         c.blame("numerics.cavitation", cav, "needs numerics.bearing_model = finite (the short "
