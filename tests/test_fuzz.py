@@ -159,7 +159,7 @@ def test_fuzz_set_option_never_crashes_and_names_the_field(key, value, sep):
     assert r.code == 2, (r.code, r.err)
     lines = [ln.strip() for ln in r.err.splitlines()[1:]] or [r.err[len("error: "):]]
     for ln in lines:
-        assert re.match(r"^(--set|[\w.]+) = ", ln), ln
+        assert re.match(r"^(--set|[\w.]+(\[\d+\][\w.]*)?) = ", ln), ln  # feeds[1].width
 
 
 # --------------------------------------------------------------------------------------
