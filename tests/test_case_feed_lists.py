@@ -235,9 +235,12 @@ def test_one_line_text_round_trips_through_set_and_case_show(text):
 
 
 def test_case_show_writes_the_feeds_as_tables_in_readable_units():
-    case = load_case(None, ["main_bearing.feeds=axial_groove 90deg 20deg 0.05MPa; "
-                            "journal_hole 0deg 2mm 3mm"])
-    text = case_to_text(case)
+    from crankfilm.cli.harness import invoke
+
+    r = invoke(["case", "show", "--set", "main_bearing.feeds=axial_groove 90deg 20deg "
+                "0.05MPa; journal_hole 0deg 2mm 3mm"])
+    assert r.code == 0, r.err
+    text = r.out
     block = text[text.index("[[main_bearing.feeds]]"):text.index("[sub_bearing]")]
     assert block.count("[[main_bearing.feeds]]") == 2
     for line in ('type = "axial_groove"', 'angle = "90 deg"', 'width = "20 deg"',
@@ -250,8 +253,13 @@ def test_case_show_writes_the_feeds_as_tables_in_readable_units():
 
 
 def test_case_new_template_carries_a_commented_feeds_example_that_loads(tmp_path):
-    text = baseline_text()
+    from crankfilm.cli.harness import invoke
+
+    r = invoke(["case", "new", str(tmp_path / "new.toml")])
+    assert r.code == 0, r.err
+    text = (tmp_path / "new.toml").read_text(encoding="utf-8")
     assert "\n# [[main_bearing.feeds]]\n" in text
+    assert load_case(tmp_path / "new.toml").main_bearing.feeds is None  # commented out
     assert "\n[[" not in text.split("[sub_bearing]")[0].replace("[[eccentric", "")
     # uncommented, the example is a case with that list
     lines = text.split("\n[sub_bearing]")[0].splitlines()

@@ -7,6 +7,8 @@ never the films, the dynamics or anything above.
   metadata, validated by pydantic;
 - :mod:`~crankfilm.config.rules`: the rules that tie fields together (geometry, shaft,
   sizes, gas and CoolProp);
+- :mod:`~crankfilm.config.feeds`: a bearing's list of oil feeds (tables, the one-line
+  text of ``--set`` and sweep files), as plain SI data;
 - :mod:`~crankfilm.config.load`: TOML, ``--set`` overrides, :func:`load_case`;
 - :mod:`~crankfilm.config.render`: the baseline text and ``case show``;
 - :mod:`~crankfilm.config.tables`: the crank-angle CSV tables (pressure, loads);
