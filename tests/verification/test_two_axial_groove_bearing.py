@@ -10,7 +10,9 @@ in petrobras/ross), at their tolerances.
 
 The L/D = 1 table's S = 0.358 row is left out, as there: its printed Kyy (1.48, against
 1.56 and 1.55 in the rows on either side) breaks the column's otherwise smooth trend, a
-misprint in the table rather than physics (this film passes through 1.56 there).
+misprint in the table rather than physics: this film's Kyy runs smoothly through a
+broad maximum there (1.565, 1.594, 1.617, 1.630, 1.629, 1.561 at S = 0.635, 0.5, 0.42,
+0.358, 0.3, 0.235), 0.15 above the printed value, just outside the tolerance.
 
 Frames. L&T put x along the (downward) load and y horizontal, 90° ahead of x in the
 direction of rotation; ``S = μ N L D (R/C)² / W`` with N [rev/s], ``K_ij = k_ij C / W``,
