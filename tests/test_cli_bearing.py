@@ -207,3 +207,111 @@ def test_bad_roughness_option_gives_one_line_naming_it(extra, option):
     assert r.returncode != 0 and "Traceback" not in r.stderr
     lines = [ln for ln in r.stderr.strip().splitlines() if ln.strip()]
     assert len(lines) == 1 and option in lines[0], r.stderr
+
+
+DIMENSIONAL = ["--radius", "8mm", "--length", "19.5mm", "--clearance", "11um", "--viscosity",
+               "5 mPa*s", "--speed", "3570rpm", "--load", "800N"]
+#: Two 20° grooves at the horizontal split under the (downward) load, one fed at 0.1 MPa.
+TWO_GROOVES = ["--groove", "90deg:20deg", "--groove", "-90deg:20deg:0.1MPa"]
+
+
+def _two_grooves_in_the_library():
+    """The same two grooves as film feeds: θ = 3π/2 + angle from +X."""
+    from crankfilm.film.feed import AxialGroove
+
+    w = np.radians(20.0)
+    return [AxialGroove(0.0, w), AxialGroove(np.pi, w, 0.1e6)]
+
+
+def test_two_grooves_through_the_command_give_the_library_coefficients():
+    from crankfilm.film.coefficients import film_coefficients
+    from crankfilm.film.journal import Grid, JournalBearing
+    from crankfilm.film.steady import equilibrium
+
+    r = run_cli("bearing", *DIMENSIONAL, *TWO_GROOVES, "--json")
+    assert r.returncode == 0, r.stderr
+    out = json.loads(r.stdout)
+    assert set(out) == DIM_KEYS
+    jb, omega, g = JournalBearing(8e-3, 19.5e-3, 11e-6), 3570 * np.pi / 30, Grid()
+    feed = _two_grooves_in_the_library()
+    eq = equilibrium(jb, omega, 5e-3, 800.0, "finite", "reynolds", feed, g)
+    co = film_coefficients(jb, g, eq.film_frame_state(jb.clearance), omega, 5e-3, eq.film,
+                           "finite", "reynolds", feed)
+    assert out["eccentricity"] == pytest.approx(eq.eccentricity, rel=1e-9)
+    assert out["attitude_deg"] == pytest.approx(eq.attitude_deg, rel=1e-9)
+    np.testing.assert_allclose(out["stiffness_N_per_m"], co.stiffness, rtol=1e-9)
+    np.testing.assert_allclose(out["damping_Ns_per_m"], co.damping, rtol=1e-9)
+    # The second groove matters: one groove alone puts the journal elsewhere.
+    one = json.loads(run_cli("bearing", *DIMENSIONAL, *TWO_GROOVES[:2], "--json").stdout)
+    assert abs(one["attitude_deg"] - out["attitude_deg"]) > 0.5
+
+
+def test_two_grooves_tabulate_their_coefficients_in_rotor_axes(tmp_path):
+    path = tmp_path / "k.csv"
+    r = run_cli("bearing", *DIMENSIONAL, *TWO_GROOVES, "--json", "--speed-range",
+                "3570rpm:3570rpm:1", "--table", str(path))
+    assert r.returncode == 0, r.stderr
+    out = json.loads(r.stdout)
+    k, c = np.array(out["stiffness_N_per_m"]), np.array(out["damping_Ns_per_m"])
+    head, row = path.read_text().splitlines()
+    t = dict(zip(head.split(","), map(float, row.split(",")), strict=True))
+    # rotor x = load y, rotor y = -load x
+    for m, name in ((k, "k"), (c, "c")):
+        assert [t[f"{name}{p}"] for p in ("xx", "xy", "yx", "yy")] == pytest.approx(
+            [m[1, 1], -m[1, 0], -m[0, 1], m[0, 0]], rel=1e-9)
+
+
+def test_a_single_groove_option_is_the_feed_groove_options():
+    legacy = run_cli("bearing", *DIMENSIONAL, "--feed", "groove", "--groove-angle", "90deg",
+                     "--groove-width", "20deg", "--supply-pressure", "0.1MPa", "--json")
+    new = run_cli("bearing", *DIMENSIONAL, "--groove", "90deg:20deg", "--supply-pressure",
+                  "0.1MPa", "--json")
+    assert legacy.returncode == 0 and new.returncode == 0, legacy.stderr + new.stderr
+    assert json.loads(new.stdout) == json.loads(legacy.stdout)
+
+
+@pytest.mark.parametrize(("value", "why"), [
+    ("90deg", "must read ANGLE:WIDTH[:PRESSURE]"),           # no width
+    ("90deg:", "must read ANGLE:WIDTH[:PRESSURE]"),
+    ("90deg:20deg:0.1MPa:1", "must read ANGLE:WIDTH[:PRESSURE]"),
+    ("90kg:20deg", "ANGLE 90kg: not an angle"),               # a bad unit
+    ("90:20deg", "ANGLE 90: needs an angular unit"),
+    ("90deg:20mm", "WIDTH 20mm: not an angle"),
+    ("90deg:20deg:1kg", "PRESSURE 1kg: wrong dimension"),
+    ("400deg:20deg", "ANGLE must be in [-360 deg, 360 deg]"),
+    ("90deg:360deg", "WIDTH must be in [0 deg, 360 deg)"),    # the whole circle
+    ("90deg:-2deg", "WIDTH must be in [0 deg, 360 deg)"),
+    ("90deg:20deg:-1bar", "PRESSURE must be in [0, 50 MPa]"),
+    ("90deg:20deg:60MPa", "PRESSURE must be in [0, 50 MPa]"),
+])
+def test_bad_groove_is_refused_in_one_line_before_any_solve(monkeypatch, value, why):
+    from crankfilm.film import steady
+
+    def no_work(*args, **kwargs):
+        raise AssertionError("the equilibrium was solved before the options were checked")
+
+    monkeypatch.setattr(steady, "equilibrium", no_work)
+    r = run_cli("bearing", *DIMENSIONAL, "--groove", "90deg:20deg", "--groove", value)
+    assert r.returncode == 2 and "Traceback" not in r.stderr
+    lines = [ln for ln in r.stderr.strip().splitlines() if ln.strip()]
+    assert len(lines) == 1, r.stderr
+    assert lines[0].startswith(f"error: --groove = {value}: {why}"), lines[0]
+
+
+@pytest.mark.parametrize(("extra", "option"), [
+    (["--feed", "groove"], "--feed"), (["--feed", "hmax"], "--feed"),
+    (["--groove-angle", "90deg"], "--groove-angle"), (["--groove-width", "20deg"],
+                                                      "--groove-width"),
+])
+def test_groove_option_with_the_single_feed_options_is_refused(extra, option):
+    r = run_cli("bearing", *DIMENSIONAL, "--groove", "90deg:20deg", *extra)
+    assert r.returncode == 2
+    assert r.stderr.strip().startswith(f"error: {option} = "), r.stderr
+    assert "cannot be given with --groove" in r.stderr
+
+
+def test_groove_option_needs_the_dimensional_mode():
+    r = run_cli("bearing", "--l-over-d", "1", "--eccentricity", "0.5", "--groove",
+                "90deg:20deg")
+    assert r.returncode == 2
+    assert r.stderr.strip().startswith("error: --groove = 90deg:20deg: needs the dimensional")

@@ -84,16 +84,31 @@ def bearing(
     cavitation: Annotated[SteadyCavitation, typer.Option(
         help="Cavitation condition (jfo: mass-conserving, finite model).")
     ] = SteadyCavitation.reynolds,
-    feed: Annotated[Feed, typer.Option(
-        help="hmax: oil fed on the line of maximum film (Raimondi & Boyd) | groove: an axial "
-             "groove fixed in the bearing (dimensional mode) | none",
-    )] = Feed.hmax,
-    groove_angle: Annotated[str, typer.Option(
-        help="Groove centre, from the load line in the direction of rotation, e.g. 90deg.",
-    )] = "90deg",
-    groove_width: Annotated[str, typer.Option(help="Groove width, e.g. 20deg.")] = "0deg",
+    feed: Annotated[Feed | None, typer.Option(
+        help="hmax (the default without --groove): oil fed on the line of maximum film "
+             "(Raimondi & Boyd) | groove: one axial groove at --groove-angle (dimensional "
+             "mode) | none",
+        show_default=False,
+    )] = None,
+    groove: Annotated[list[str] | None, typer.Option(
+        metavar="ANGLE:WIDTH[:PRESSURE]",
+        help="An axial groove fixed in the bearing; repeat it for more (dimensional mode, "
+             "instead of --feed). ANGLE: its centre from the load line in the direction of "
+             "rotation, in [-360deg, 360deg]; WIDTH in [0deg, 360deg); PRESSURE: its supply "
+             "above the crankcase, 0 to 50MPa (default --supply-pressure). E.g. --groove "
+             "90deg:20deg --groove -90deg:20deg:0.1MPa.",
+        show_default=False,
+    )] = None,
+    groove_angle: Annotated[str | None, typer.Option(
+        help="With --feed groove: the groove's centre, from the load line in the direction "
+             "of rotation, e.g. 90deg (default 90deg).", show_default=False,
+    )] = None,
+    groove_width: Annotated[str | None, typer.Option(
+        help="With --feed groove: its width, e.g. 20deg (default 0deg).",
+        show_default=False)] = None,
     supply_pressure: Annotated[str, typer.Option(
-        help="Oil supply pressure above the crankcase, e.g. 0.1MPa.")] = "0Pa",
+        help="Oil supply pressure above the crankcase, e.g. 0.1MPa (each --groove's unless "
+             "it gives its own).")] = "0Pa",
     grid: GridOpt = GRID,
     speed_range: Annotated[str | None, typer.Option(
         help="Dimensional mode: speeds START:STOP:COUNT (e.g. 1000rpm:6000rpm:11) at which "
@@ -123,13 +138,18 @@ def bearing(
     --load) finds the equilibrium under the load and prints its film numbers. With
     --roughness > 0 (dimensional mode) the surfaces are rough: the asperities carry what
     the film cannot (Greenwood–Tripp), with boundary friction, and the film has the
-    Patir–Cheng flow factors.
+    Patir–Cheng flow factors. In dimensional mode --groove (repeatable) puts axial
+    grooves in the bearing, e.g. --groove 90deg:20deg --groove -90deg:20deg: two 20°
+    grooves at the horizontal split under a downward load.
     """
-    model, cavitation, feed = model.value, cavitation.value, feed.value
+    model, cavitation = model.value, cavitation.value
+    feed = None if feed is None else feed.value
     if cavitation == "jfo" and model != "finite":
         raise InputError("--cavitation", cavitation, "needs --model finite")
     g = check_grid(grid, 200)  # ~40 Newton steps of 3 solves, and the capacity
-    fd = _feed(feed, groove_angle, groove_width, supply_pressure)
+    fd = (_grooves(groove, feed, groove_angle, groove_width, supply_pressure) if groove
+          else _feed(feed or "hmax", groove_angle or "90deg", groove_width or "0deg",
+                     supply_pressure))
     dims = {k: v for k, v in zip(_DIMENSIONAL, (radius, length, clearance, viscosity, speed,
                                                  load), strict=True) if v is not None}
     if l_over_d is not None or eccentricity is not None:
@@ -140,6 +160,9 @@ def bearing(
             missing = "--l-over-d" if l_over_d is None else "--eccentricity"
             raise InputError(missing, "missing", "dimensionless mode needs both --l-over-d "
                              "and --eccentricity")
+        if groove:
+            raise InputError("--groove", groove[0], "needs the dimensional mode (its angle "
+                             "is measured from the load)")
         if fd.kind == "groove":
             raise InputError("--feed", feed, "a groove needs the dimensional mode (its angle "
                              "is measured from the load)")
@@ -303,6 +326,51 @@ def _feed(kind: str, angle: str, width: str, pressure: str):
     if kind == "none" and p > 0.0:
         raise InputError("--supply-pressure", pressure, "needs --feed hmax or groove")
     return Feed(kind, 1.5 * np.pi + a, w, p)
+
+
+#: What a ``--groove`` value reads like.
+GROOVE_FORM = "ANGLE:WIDTH[:PRESSURE], e.g. 90deg:20deg or -90deg:20deg:0.1MPa"
+
+
+def _grooves(texts: list[str], kind, angle, width, pressure: str):
+    """The axial grooves of the ``--groove`` options, as a feed set (θ = 3π/2 + angle)."""
+    from crankfilm.film.feed import FeedSet
+
+    for opt, v in (("--feed", kind), ("--groove-angle", angle), ("--groove-width", width)):
+        if v is not None:
+            raise InputError(opt, v, "cannot be given with --groove: give each groove as "
+                             "--groove " + GROOVE_FORM.split(", e.g.")[0])
+    p = _feed("hmax", "0deg", "0deg", pressure).pressure  # --supply-pressure, checked
+    return FeedSet(tuple(_groove(text, p) for text in texts))
+
+
+def _groove(text: str, default_pressure: float):
+    """One ``--groove ANGLE:WIDTH[:PRESSURE]`` as an :class:`AxialGroove` [rad, rad, Pa]."""
+    import numpy as np
+
+    from crankfilm.config.quantity import parse_quantity
+    from crankfilm.film.feed import AxialGroove
+
+    parts = str(text).split(":")
+    if len(parts) not in (2, 3) or not all(v.strip() for v in parts):
+        raise InputError("--groove", text, f"must read {GROOVE_FORM}")
+    # (name, unit, allowed range as (lo, hi, hi included), shown)
+    spec = (("ANGLE", "rad", (-2 * np.pi, 2 * np.pi, True), "[-360 deg, 360 deg]"),
+            ("WIDTH", "rad", (0.0, 2 * np.pi, False), "[0 deg, 360 deg)"),
+            ("PRESSURE", "Pa", (0.0, 50e6, True), "[0, 50 MPa] (above the crankcase)"))
+    values = []
+    for part, (name, unit, (lo, hi, closed), shown) in zip(parts, spec, strict=False):
+        try:
+            v = parse_quantity(part.strip(), unit, "--groove")
+        except InputError as exc:  # (an angle is a pure number to the parser)
+            why = ("not an angle, e.g. 90deg" if unit == "rad" and "dimension" in exc.why
+                   else exc.why)
+            raise InputError("--groove", text, f"{name} {part.strip()}: {why}") from None
+        if not (lo <= v <= hi and (closed or v < hi)):
+            raise InputError("--groove", text, f"{name} must be in {shown}")
+        values.append(v)
+    a, w, *p = values
+    return AxialGroove(1.5 * np.pi + a, w, p[0] if p else default_pressure)
 
 
 def _speed_range(text: str):
