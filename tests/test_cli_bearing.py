@@ -8,6 +8,8 @@ import json
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from crankfilm.film.steady import dimensionless
 from tests.cli import run_cli, run_process
@@ -315,3 +317,20 @@ def test_groove_option_needs_the_dimensional_mode():
                 "90deg:20deg")
     assert r.returncode == 2
     assert r.stderr.strip().startswith("error: --groove = 90deg:20deg: needs the dimensional")
+
+
+_PART = st.one_of(st.sampled_from(["90deg", "-90deg", "20deg", "0.1MPa", "1e400deg", "nan deg",
+                                   "360deg", "-1bar", "2 kg", "deg", "", " ", "1e-300 rad"]),
+                  st.text(max_size=12))
+
+
+@settings(derandomize=True, database=None, deadline=None, max_examples=60)
+@given(parts=st.lists(_PART, min_size=1, max_size=4))
+def test_any_groove_text_is_one_error_line_naming_the_groove(parts):
+    """Dimensionless mode refuses any groove after reading it: whatever the text, one
+    ``error: --groove = ...`` line, never a traceback."""
+    value = ":".join(parts)
+    r = run_cli("bearing", "--l-over-d", "1", "--eccentricity", "0.5", "--groove", value)
+    assert r.returncode == 2
+    lines = [ln for ln in r.stderr.strip().splitlines() if ln.strip()]
+    assert len(lines) == 1 and lines[0].startswith("error: --groove = "), r.stderr
