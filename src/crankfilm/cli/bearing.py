@@ -8,6 +8,7 @@ import typer
 
 from crankfilm.cli.compiling import announce_compiling
 from crankfilm.cli.display import print_table, summary_rows
+from crankfilm.cli.grooves import grooves_feed
 from crankfilm.cli.options import (
     GRID,
     BearingModel,
@@ -147,9 +148,12 @@ def bearing(
     if cavitation == "jfo" and model != "finite":
         raise InputError("--cavitation", cavitation, "needs --model finite")
     g = check_grid(grid, 200)  # ~40 Newton steps of 3 solves, and the capacity
-    fd = (_grooves(groove, feed, groove_angle, groove_width, supply_pressure) if groove
-          else _feed(feed or "hmax", groove_angle or "90deg", groove_width or "0deg",
-                     supply_pressure))
+    if groove:
+        fd = grooves_feed(groove, feed, groove_angle, groove_width,
+                          _supply_pressure(supply_pressure))
+    else:
+        fd = _feed(feed or "hmax", groove_angle or "90deg", groove_width or "0deg",
+                   supply_pressure)
     dims = {k: v for k, v in zip(_DIMENSIONAL, (radius, length, clearance, viscosity, speed,
                                                  load), strict=True) if v is not None}
     if l_over_d is not None or eccentricity is not None:
@@ -304,6 +308,20 @@ def _surface(roughness, density_radius, ratio, pattern, modulus, mu_b):
         raise InputError(names.get(exc.field, exc.field), exc.value, exc.why) from None
 
 
+def _supply_pressure(text: str) -> float:
+    """``--supply-pressure`` [Pa], gauge, in its physical range [0, 50 MPa]."""
+    import numpy as np
+
+    from crankfilm.config.quantity import parse_quantity
+
+    p = parse_quantity(text, "Pa", "--supply-pressure")
+    if not np.isfinite(p) or p < 0.0:
+        raise InputError("--supply-pressure", text, "must be >= 0")
+    if p > 50e6:
+        raise InputError("--supply-pressure", text, "must be at most 50 MPa (physical range)")
+    return float(p)
+
+
 def _feed(kind: str, angle: str, width: str, pressure: str):
     """The feed of the options; a groove's angle is turned from the load (along -Y) to θ."""
     import numpy as np
@@ -313,64 +331,16 @@ def _feed(kind: str, angle: str, width: str, pressure: str):
 
     a = parse_quantity(angle, "rad", "--groove-angle")
     w = parse_quantity(width, "rad", "--groove-width")
-    p = parse_quantity(pressure, "Pa", "--supply-pressure")
-    for opt, v, text in (("--groove-width", w, width), ("--supply-pressure", p, pressure)):
-        if not np.isfinite(v) or v < 0.0:
-            raise InputError(opt, text, "must be >= 0")
+    if not np.isfinite(w) or w < 0.0:
+        raise InputError("--groove-width", width, "must be >= 0")
     # Physical ranges, as for the case fields (issue 11).
-    for opt, v, text, hi, shown in (("--groove-angle", abs(a), angle, 2 * np.pi, "360 deg"),
-                                    ("--groove-width", w, width, 2 * np.pi, "360 deg"),
-                                    ("--supply-pressure", p, pressure, 50e6, "50 MPa")):
-        if v > hi:
-            raise InputError(opt, text, f"must be at most {shown} (physical range)")
+    for opt, v, text in (("--groove-angle", abs(a), angle), ("--groove-width", w, width)):
+        if v > 2 * np.pi:
+            raise InputError(opt, text, "must be at most 360 deg (physical range)")
+    p = _supply_pressure(pressure)
     if kind == "none" and p > 0.0:
         raise InputError("--supply-pressure", pressure, "needs --feed hmax or groove")
     return Feed(kind, 1.5 * np.pi + a, w, p)
-
-
-#: What a ``--groove`` value reads like.
-GROOVE_FORM = "ANGLE:WIDTH[:PRESSURE], e.g. 90deg:20deg or -90deg:20deg:0.1MPa"
-
-
-def _grooves(texts: list[str], kind, angle, width, pressure: str):
-    """The axial grooves of the ``--groove`` options, as a feed set (θ = 3π/2 + angle)."""
-    from crankfilm.film.feed import FeedSet
-
-    for opt, v in (("--feed", kind), ("--groove-angle", angle), ("--groove-width", width)):
-        if v is not None:
-            raise InputError(opt, v, "cannot be given with --groove: give each groove as "
-                             "--groove " + GROOVE_FORM.split(", e.g.")[0])
-    p = _feed("hmax", "0deg", "0deg", pressure).pressure  # --supply-pressure, checked
-    return FeedSet(tuple(_groove(text, p) for text in texts))
-
-
-def _groove(text: str, default_pressure: float):
-    """One ``--groove ANGLE:WIDTH[:PRESSURE]`` as an :class:`AxialGroove` [rad, rad, Pa]."""
-    import numpy as np
-
-    from crankfilm.config.quantity import parse_quantity
-    from crankfilm.film.feed import AxialGroove
-
-    parts = str(text).split(":")
-    if len(parts) not in (2, 3) or not all(v.strip() for v in parts):
-        raise InputError("--groove", text, f"must read {GROOVE_FORM}")
-    # (name, unit, allowed range as (lo, hi, hi included), shown)
-    spec = (("ANGLE", "rad", (-2 * np.pi, 2 * np.pi, True), "[-360 deg, 360 deg]"),
-            ("WIDTH", "rad", (0.0, 2 * np.pi, False), "[0 deg, 360 deg)"),
-            ("PRESSURE", "Pa", (0.0, 50e6, True), "[0, 50 MPa] (above the crankcase)"))
-    values = []
-    for part, (name, unit, (lo, hi, closed), shown) in zip(parts, spec, strict=False):
-        try:
-            v = parse_quantity(part.strip(), unit, "--groove")
-        except InputError as exc:  # (an angle is a pure number to the parser)
-            why = ("not an angle, e.g. 90deg" if unit == "rad" and "dimension" in exc.why
-                   else exc.why)
-            raise InputError("--groove", text, f"{name} {part.strip()}: {why}") from None
-        if not (lo <= v <= hi and (closed or v < hi)):
-            raise InputError("--groove", text, f"{name} must be in {shown}")
-        values.append(v)
-    a, w, *p = values
-    return AxialGroove(1.5 * np.pi + a, w, p[0] if p else default_pressure)
 
 
 def _speed_range(text: str):
