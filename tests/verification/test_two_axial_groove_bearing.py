@@ -30,7 +30,7 @@ import pytest
 from numpy.testing import assert_allclose
 
 from crankfilm.film.coefficients import film_coefficients
-from crankfilm.film.feed import AxialGroove
+from crankfilm.film.feed import AxialGroove, FeedSet
 from crankfilm.film.journal import Grid, JournalBearing
 from crankfilm.film.steady import equilibrium
 
@@ -88,3 +88,13 @@ def test_two_axial_groove_bearing_matches_lund_thomsen(l_over_d, row):
                      ("B_xx", bxx), ("B_xy", bxy), ("B_yx", bxy), ("B_yy", byy)):
         assert_allclose(got[key], ref, rtol=0.06, atol=0.06,
                         err_msg=f"{key} at L/D={l_over_d}, S={sommerfeld} vs Lund & Thomsen")
+
+
+def test_each_twenty_degree_groove_holds_nine_node_lines_leaving_160_degree_pads():
+    held, _ = FeedSet(TWO_GROOVES).held(GRID.theta, np.linspace(-0.5, 0.5, GRID.n_axial + 1),
+                                        R, None)
+    lines = np.flatnonzero(held[:, 0])
+    assert np.all(held == held[:, :1])  # along the whole length
+    assert lines.tolist() == [*range(0, 5), *range(68, 77), *range(140, 144)]
+    pads = np.diff(np.r_[lines, lines[0] + GRID.n_theta]) - 1  # free lines between grooves
+    assert sorted(pads[pads > 0] + 1) == [64, 64]  # 64 x 2.5° = 160° from edge to edge

@@ -75,7 +75,8 @@ class AxialGroove:
 
     def cover(self, theta: np.ndarray, zeta: np.ndarray, radius: float,
               state) -> np.ndarray:
-        """Nodes the groove covers, shape (n_theta, len(zeta))."""
+        """Nodes within the groove's width, its edges included (at least the nearest
+        node line), shape (n_theta, len(zeta))."""
         d = _signed(theta - self.angle)
         cols = np.abs(d) <= 0.5 * self.width + _TINY
         cols[np.argmin(np.abs(d))] = True
@@ -110,7 +111,8 @@ class CircumferentialGroove:
 
     def cover(self, theta: np.ndarray, zeta: np.ndarray, radius: float,
               state) -> np.ndarray:
-        """Nodes the groove covers, shape (n_theta, len(zeta))."""
+        """Nodes within the groove's width, its edges included (at least the nearest
+        node ring), shape (n_theta, len(zeta))."""
         d = zeta - self.position
         rows = np.abs(d) <= 0.5 * self.width + _TINY * max(1.0, abs(self.width))
         rows[np.argmin(np.abs(d))] = True
