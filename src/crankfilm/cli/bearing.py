@@ -8,6 +8,7 @@ import typer
 
 from crankfilm.cli.compiling import announce_compiling
 from crankfilm.cli.display import print_table, summary_rows
+from crankfilm.cli.grooves import grooves_feed
 from crankfilm.cli.options import (
     GRID,
     BearingModel,
@@ -84,16 +85,31 @@ def bearing(
     cavitation: Annotated[SteadyCavitation, typer.Option(
         help="Cavitation condition (jfo: mass-conserving, finite model).")
     ] = SteadyCavitation.reynolds,
-    feed: Annotated[Feed, typer.Option(
-        help="hmax: oil fed on the line of maximum film (Raimondi & Boyd) | groove: an axial "
-             "groove fixed in the bearing (dimensional mode) | none",
-    )] = Feed.hmax,
-    groove_angle: Annotated[str, typer.Option(
-        help="Groove centre, from the load line in the direction of rotation, e.g. 90deg.",
-    )] = "90deg",
-    groove_width: Annotated[str, typer.Option(help="Groove width, e.g. 20deg.")] = "0deg",
+    feed: Annotated[Feed | None, typer.Option(
+        help="hmax (the default without --groove): oil fed on the line of maximum film "
+             "(Raimondi & Boyd) | groove: one axial groove at --groove-angle (dimensional "
+             "mode) | none",
+        show_default=False,
+    )] = None,
+    groove: Annotated[list[str] | None, typer.Option(
+        metavar="ANGLE:WIDTH[:PRESSURE]",
+        help="An axial groove fixed in the bearing; repeat it for more (dimensional mode, "
+             "instead of --feed). ANGLE: its centre from the load line in the direction of "
+             "rotation, in [-360deg, 360deg]; WIDTH in [0deg, 360deg); PRESSURE: its supply "
+             "above the crankcase, 0 to 50MPa (default --supply-pressure). E.g. --groove "
+             "90deg:20deg --groove -90deg:20deg:0.1MPa.",
+        show_default=False,
+    )] = None,
+    groove_angle: Annotated[str | None, typer.Option(
+        help="With --feed groove: the groove's centre, from the load line in the direction "
+             "of rotation, e.g. 90deg (default 90deg).", show_default=False,
+    )] = None,
+    groove_width: Annotated[str | None, typer.Option(
+        help="With --feed groove: its width, e.g. 20deg (default 0deg).",
+        show_default=False)] = None,
     supply_pressure: Annotated[str, typer.Option(
-        help="Oil supply pressure above the crankcase, e.g. 0.1MPa.")] = "0Pa",
+        help="Oil supply pressure above the crankcase, e.g. 0.1MPa (each --groove's unless "
+             "it gives its own).")] = "0Pa",
     grid: GridOpt = GRID,
     speed_range: Annotated[str | None, typer.Option(
         help="Dimensional mode: speeds START:STOP:COUNT (e.g. 1000rpm:6000rpm:11) at which "
@@ -123,13 +139,21 @@ def bearing(
     --load) finds the equilibrium under the load and prints its film numbers. With
     --roughness > 0 (dimensional mode) the surfaces are rough: the asperities carry what
     the film cannot (Greenwood–Tripp), with boundary friction, and the film has the
-    Patir–Cheng flow factors.
+    Patir–Cheng flow factors. In dimensional mode --groove (repeatable) puts axial
+    grooves in the bearing, e.g. --groove 90deg:20deg --groove -90deg:20deg: two 20°
+    grooves at the horizontal split under a downward load.
     """
-    model, cavitation, feed = model.value, cavitation.value, feed.value
+    model, cavitation = model.value, cavitation.value
+    feed = None if feed is None else feed.value
     if cavitation == "jfo" and model != "finite":
         raise InputError("--cavitation", cavitation, "needs --model finite")
     g = check_grid(grid, 200)  # ~40 Newton steps of 3 solves, and the capacity
-    fd = _feed(feed, groove_angle, groove_width, supply_pressure)
+    if groove:
+        fd = grooves_feed(groove, feed, groove_angle, groove_width,
+                          _supply_pressure(supply_pressure))
+    else:
+        fd = _feed(feed or "hmax", groove_angle or "90deg", groove_width or "0deg",
+                   supply_pressure)
     dims = {k: v for k, v in zip(_DIMENSIONAL, (radius, length, clearance, viscosity, speed,
                                                  load), strict=True) if v is not None}
     if l_over_d is not None or eccentricity is not None:
@@ -140,6 +164,9 @@ def bearing(
             missing = "--l-over-d" if l_over_d is None else "--eccentricity"
             raise InputError(missing, "missing", "dimensionless mode needs both --l-over-d "
                              "and --eccentricity")
+        if groove:
+            raise InputError("--groove", groove[0], "needs the dimensional mode (its angle "
+                             "is measured from the load)")
         if fd.kind == "groove":
             raise InputError("--feed", feed, "a groove needs the dimensional mode (its angle "
                              "is measured from the load)")
@@ -281,6 +308,20 @@ def _surface(roughness, density_radius, ratio, pattern, modulus, mu_b):
         raise InputError(names.get(exc.field, exc.field), exc.value, exc.why) from None
 
 
+def _supply_pressure(text: str) -> float:
+    """``--supply-pressure`` [Pa], gauge, in its physical range [0, 50 MPa]."""
+    import numpy as np
+
+    from crankfilm.config.quantity import parse_quantity
+
+    p = parse_quantity(text, "Pa", "--supply-pressure")
+    if not np.isfinite(p) or p < 0.0:
+        raise InputError("--supply-pressure", text, "must be >= 0")
+    if p > 50e6:
+        raise InputError("--supply-pressure", text, "must be at most 50 MPa (physical range)")
+    return float(p)
+
+
 def _feed(kind: str, angle: str, width: str, pressure: str):
     """The feed of the options; a groove's angle is turned from the load (along -Y) to θ."""
     import numpy as np
@@ -290,16 +331,13 @@ def _feed(kind: str, angle: str, width: str, pressure: str):
 
     a = parse_quantity(angle, "rad", "--groove-angle")
     w = parse_quantity(width, "rad", "--groove-width")
-    p = parse_quantity(pressure, "Pa", "--supply-pressure")
-    for opt, v, text in (("--groove-width", w, width), ("--supply-pressure", p, pressure)):
-        if not np.isfinite(v) or v < 0.0:
-            raise InputError(opt, text, "must be >= 0")
+    if not np.isfinite(w) or w < 0.0:
+        raise InputError("--groove-width", width, "must be >= 0")
     # Physical ranges, as for the case fields (issue 11).
-    for opt, v, text, hi, shown in (("--groove-angle", abs(a), angle, 2 * np.pi, "360 deg"),
-                                    ("--groove-width", w, width, 2 * np.pi, "360 deg"),
-                                    ("--supply-pressure", p, pressure, 50e6, "50 MPa")):
-        if v > hi:
-            raise InputError(opt, text, f"must be at most {shown} (physical range)")
+    for opt, v, text in (("--groove-angle", abs(a), angle), ("--groove-width", w, width)):
+        if v > 2 * np.pi:
+            raise InputError(opt, text, "must be at most 360 deg (physical range)")
+    p = _supply_pressure(pressure)
     if kind == "none" and p > 0.0:
         raise InputError("--supply-pressure", pressure, "needs --feed hmax or groove")
     return Feed(kind, 1.5 * np.pi + a, w, p)
