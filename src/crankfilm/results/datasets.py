@@ -315,7 +315,9 @@ def run_dataset(case: Case, model: str, piston: PistonRun, shaft: CrankshaftRun,
                                            "to its upper edge ζ = +L/2 (1)"))
     _add_piston_theta(piston, data, coords)
     films = shaft.params.films
-    attrs = {**case_attributes(case), **_piston_attrs(piston), "bearing_model": model,
+    # The model that ran (a ``--bearing-model`` override included), not the case file's.
+    attrs = {**case_attributes(case), "numerics.bearing_model": model,
+             **_piston_attrs(piston), "bearing_model": model,
              "cavitation": films.cavitation,
              **{f"feed.{name}": _feed_text(b.feed if b.feed is not None else films.feed)
                 for name, b in zip(BEARING_NAMES, shaft.params.bearings, strict=False)},

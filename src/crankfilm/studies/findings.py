@@ -7,6 +7,7 @@ report lists every run's largest Floquet multipliers beside them.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Protocol
 
@@ -15,6 +16,7 @@ import pandas as pd
 import xarray as xr
 
 from crankfilm.constants import BEARING_MODELS
+from crankfilm.studies.decomposition import Decomposition, explain, finite_short_pairs
 from crankfilm.units import M_TO_UM, PAS_TO_MPAS, to_um
 
 
@@ -83,9 +85,15 @@ def _fmt(values, unit="") -> str:
         f" {unit}" if unit else "")
 
 
-def findings(results: dict[str, StudyResult]) -> list[Finding]:
-    """Each finding of BASELINE.md "What the paper found", judged on our results."""
-    return [*finite_short_findings(results), *_piston_findings(results),
+def findings(results: dict[str, StudyResult],
+             decompositions: Mapping[tuple[str, str], Decomposition] | None = None,
+             ) -> list[Finding]:
+    """Each finding of BASELINE.md "What the paper found", judged on our results.
+
+    ``decompositions``: the film and orbit factors of finite/short pairs
+    (:func:`finite_short_findings`), which the leakage and power findings give as their
+    reason."""
+    return [*finite_short_findings(results, decompositions), *_piston_findings(results),
             *_bearing_findings(results), *_mass_piston_findings(results),
             *_mass_shaft_findings(results)]
 
@@ -99,35 +107,52 @@ def bearing_findings(results: dict[str, StudyResult]) -> list[Finding]:
             *_mass_shaft_findings(results)]
 
 
-def finite_short_findings(results: dict[str, StudyResult]) -> list[Finding]:
-    """Finite against short at every study point of ``results`` (none without a pair)."""
+def finite_short_findings(results: dict[str, StudyResult],
+                          decompositions: Mapping[tuple[str, str], Decomposition] | None = None,
+                          ) -> list[Finding]:
+    """Finite against short at every study point of ``results`` (none without a pair).
+
+    Each is judged on what the runs report (the net ratio). With ``decompositions``
+    (keyed by study and the finite run's case id, :mod:`crankfilm.studies.decomposition`),
+    the leakage and power findings also say why: the film factor (the two films on the
+    same motion, the paper's argument), the orbit factor, and which decides."""
     out: list[Finding] = []
     bearings = ("main_bearing", "sub_bearing")
-    pairs = []
-    for res in results.values():
-        t = res.table[res.table["status"] == "ok"]
-        fin = t[t["bearing_model"] == "finite"].set_index(res.field() or "bearing_model")
-        sho = t[t["bearing_model"] == "short"].set_index(res.field() or "bearing_model")
-        if res.field() is None:
-            fin.index, sho.index = [0] * len(fin), [0] * len(sho)
-        for k in fin.index.intersection(sho.index):
-            pairs.append((fin.loc[k], sho.loc[k]))
+    pairs = finite_short_pairs(results)
     if not pairs:
         return out
+    decs = decompositions or {}
     for what, col, sign, word in (
         ("larger crankshaft orbits", "max_eccentricity_ratio", 1, "orbit"),
         ("higher bearing friction power", "power_W", 1, "power"),
         ("lower side leakage", "leakage_cm3_per_h", -1, "leakage"),
     ):
         ok = [all(sign * (f[f"{b}.{col}"] - s[f"{b}.{col}"]) > 0 for b in bearings)
-              for f, s in pairs]
-        base_f, base_s = pairs[0]
+              for _, f, s in pairs]
+        key0, base_f, base_s = pairs[0]
         ours = (f"finite {what.split()[0]} at {sum(ok)} of {len(ok)} study points (both "
                 f"bearings); baseline main/sub {word}: finite "
                 f"{base_f['main_bearing.' + col]:.4g}/{base_f['sub_bearing.' + col]:.4g}, short "
                 f"{base_s['main_bearing.' + col]:.4g}/{base_s['sub_bearing.' + col]:.4g}")
+        dec = decs.get((key0, str(base_f["case_id"])))
+        if word in ("power", "leakage") and dec is not None:
+            ours += "; " + explain(dec, word, what.split()[0])
+            ours += _film_tally(pairs, decs, word, sign)
         out.append(Finding(f"Finite model: {what} than the short model.", ours, all(ok)))
     return out
+
+
+def _film_tally(pairs, decs, word: str, sign: int) -> str:
+    """How many decomposed study points have the film factor on the paper's side (both
+    bearings, both orbits), when more than the baseline was decomposed."""
+    done = [decs[k, str(f["case_id"])] for k, f, _ in pairs if (k, str(f["case_id"])) in decs]
+    if len(done) < 2:
+        return ""
+    side = sum(all(np.all(sign * np.log(x) > 0) for x in (
+        getattr(d, word).film_on_finite_orbit, getattr(d, word).film_on_short_orbit))
+        for d in done)
+    return (f"; the film factor is on the paper's side at {side} of {len(done)} decomposed "
+            "study points")
 
 
 def _piston_findings(results: dict[str, StudyResult]) -> list[Finding]:

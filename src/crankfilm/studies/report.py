@@ -33,10 +33,12 @@ SCOPES = {
 
 def write_report(out_dir: Path, figs: dict, table: pd.DataFrame, found: list[Finding],
                  scope: str, results: dict[str, Any],
-                 comp: Comparison | None = None) -> Path:
+                 comp: Comparison | None = None,
+                 decomposition: pd.DataFrame | None = None) -> Path:
     """``report.html``: figures, Table 2 and the findings, side by side with the paper, and
     (with ``comp``) the bearing findings under every cavitation model. ``scope``: a key
-    of :data:`SCOPES`."""
+    of :data:`SCOPES`. ``decomposition``: the finite/short film and orbit factors
+    (``decomposition.csv``), shown under the findings."""
     n_conv = sum(int(r.table["converged"].eq(True).sum())
                  for r in results.values())
     rows = "\n".join(
@@ -69,6 +71,7 @@ the piston and the shaft.</p>
 <table><tr><th>paper</th><th>crankfilm</th><th></th></tr>
 {rows}
 </table>
+{_decomposition_html(decomposition)}
 {cav_html}
 <h2>Table 2: bearing friction power and side leakage, finite vs short</h2>
 <p>Under {html.escape(base)} cavitation; the columns <code>…@gumbel</code>, <code>…@jfo</code>
@@ -89,6 +92,22 @@ oil's shear. h/σ is the smallest film parameter over the orbit (empty for smoot
     path = out_dir / "report.html"
     write_atomic(path, lambda p: p.write_text(page, encoding="utf-8"))
     return path
+
+
+def _decomposition_html(dec: pd.DataFrame | None) -> str:
+    """The finite/short section: film factor (the two films on the same orbit) and orbit
+    factor (one film on the two orbits) of the leakage and the power, per study point."""
+    if dec is None or dec.empty:
+        return ""
+    cols = ["study", "case_id", "bearing", "quantity", "L_over_D", "film_on_finite_orbit",
+            "film_on_short_orbit", "orbit_of_short_film", "orbit_of_finite_film", "net"]
+    return ("<h2>Finite against short: film factor and orbit factor</h2>\n<p>Film factor: "
+            "finite / short film on the same journal motion (the finite run's orbit, the "
+            "short run's): below 1 for the leakage is the paper's argument. Orbit factor: one "
+            "film on the finite orbit / on the short orbit. net = finite run / short run = "
+            "film factor (finite orbit) × orbit factor (short film) (also written to "
+            "<code>decomposition.csv</code>).</p>\n"
+            + dec[cols].to_html(index=False, float_format=lambda v: f"{v:.4g}", na_rep=""))
 
 
 def _attracts(row: pd.Series) -> bool:

@@ -12,12 +12,14 @@ models each bearing finding holds.
 
 from __future__ import annotations
 
+import dataclasses
 import threading
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from functools import cache
 from pathlib import Path
+from typing import Any
 
 import pandas as pd
 import xarray as xr
@@ -33,6 +35,8 @@ from crankfilm.studies.cavitation import (
     table2_columns,
     write_findings,
 )
+from crankfilm.studies.decomposition import study_decompositions
+from crankfilm.studies.decomposition import table as decomposition_table
 from crankfilm.studies.findings import findings
 from crankfilm.studies.mixed import mixed_studies
 from crankfilm.studies.plan import Study
@@ -118,11 +122,13 @@ def _spec(study: Study, coarse: bool) -> SweepSpec:
 
 @dataclass
 class StudyResult:
-    """A finished study: its table (one row per case) and the per-case datasets."""
+    """A finished study: its table (one row per case), the per-case datasets and the
+    cases themselves (case id -> Case; what the finite/short decomposition re-solves)."""
 
     study: Study
     table: pd.DataFrame
     datasets: dict[str, xr.Dataset]
+    cases: dict[str, Any] = dataclasses.field(default_factory=dict)
 
     def field(self) -> str | None:
         """The dotted name of the study's first varied field (its x axis)."""
@@ -181,12 +187,12 @@ def run_studies(out_dir: Path, quick: bool = False, workers: int = 2,
     finally:
         pool.shutdown(wait=True, cancel_futures=True)
     out = {}
-    for key, (study, _) in specs.items():
+    for key, (study, sp) in specs.items():
         res = results[key]
         table = res.table
         dsets = {cid: open_dataset(res.out_dir / "cases" / cid / "result.nc")
                  for cid in table.loc[table["status"] == "ok", "case_id"]}
-        out[key] = StudyResult(study, table, dsets)
+        out[key] = StudyResult(study, table, dsets, {c.case_id: c.case for c in sp.cases})
     return out
 
 
@@ -294,7 +300,9 @@ def reproduce(out_dir: str | Path, quick: bool = False, workers: int = 2,
               progress: Callable[[int, int], None] | None = None,
               full_check: bool = False) -> dict:
     """Run every study and write the figures, ``table2.csv``, ``report.html`` and
-    ``findings.json`` / ``findings.csv``.
+    ``findings.json`` / ``findings.csv``, and ``decomposition.csv``: finite against short
+    leakage and power at every study point split into a film and an orbit factor
+    (:mod:`crankfilm.studies.decomposition`), the reason the finite/short findings give.
 
     ``quick``: few points on coarse numerics (:data:`QUICK_NUMERICS`). ``full_check``:
     every point of the full run, on those coarse numerics: a check, in minutes, that
@@ -309,7 +317,8 @@ def reproduce(out_dir: str | Path, quick: bool = False, workers: int = 2,
         ``report`` (path), ``findings`` (judged on the studies under the baseline's
         cavitation model), ``cavitation`` (:class:`~crankfilm.studies.cavitation.Comparison`
         of the bearing findings under every model), ``table2``, ``figures`` (paths),
-        ``runs`` (:class:`~crankfilm.studies.report.RunTally`: how every run ended).
+        ``runs`` (:class:`~crankfilm.studies.report.RunTally`: how every run ended),
+        ``decomposition`` (the table of ``decomposition.csv``).
     """
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
@@ -325,10 +334,16 @@ def reproduce(out_dir: str | Path, quick: bool = False, workers: int = 2,
         write_atomic(out / f"{k}.png", lambda p, fig=fig: fig.savefig(p, dpi=110))
     tab = table2_columns(table2(main), results, table2, base)
     write_atomic(out / "table2.csv", lambda p: tab.to_csv(p, index=False))
-    found = findings(main)
+    # The film and orbit factors of every finite/short pair (two film evaluations of a
+    # revolution each, seconds a pair): the reason the finite/short findings give.
+    decs = study_decompositions(main)
+    dtab = decomposition_table(decs)
+    write_atomic(out / "decomposition.csv", lambda p: dtab.to_csv(p, index=False))
+    found = findings(main, decs)
     comp = compare(results, quick, base)
     write_findings(out, found, comp)
     scope = "quick" if quick else "full-check" if full_check else "full"
-    report = write_report(out, figs, tab, found, scope, results, comp)
+    report = write_report(out, figs, tab, found, scope, results, comp, decomposition=dtab)
     return {"report": report, "findings": found, "cavitation": comp, "table2": tab,
+            "decomposition": dtab,
             "figures": [out / f"{k}.png" for k in sorted(figs)], "runs": tally(results)}
