@@ -47,7 +47,9 @@ def _issue_numbers() -> Decomposition:
     fos = np.array([0.81, 0.85]) * sos
     leak = Factors(fof, sof, fos, sos)
     power = Factors(*(np.array([4.0, 3.0]) for _ in range(4)))
-    return Decomposition(leak, power, np.array([1.22, 1.66]), ("reynolds", "reynolds"), 0.0)
+    size = np.array([[0.6, 0.5], [0.4, 0.3]])
+    return Decomposition(leak, power, np.array([1.22, 1.66]), size, ("reynolds", "reynolds"),
+                         0.0)
 
 
 def test_explanation_says_the_film_factor_holds_and_the_orbit_factor_decides():

@@ -151,6 +151,9 @@ class Decomposition:
         Side leakage [m³/s] and friction power [W].
     slenderness : ndarray, shape (n_b,)
         Each bearing's L/D [-] (the short model's premise is L/D well below 1).
+    orbit_size : ndarray, shape (2, n_b)
+        Largest centre eccentricity ratio ``|e|/C`` [-] of each bearing over the finite
+        run's orbit (row 0) and the short run's (row 1).
     cavitation : tuple of str
         The finite and the short film's cavitation conditions.
     seconds : float
@@ -160,6 +163,7 @@ class Decomposition:
     leakage: Factors
     power: Factors
     slenderness: np.ndarray
+    orbit_size: np.ndarray
     cavitation: tuple[str, str]
     seconds: float
 
@@ -178,6 +182,8 @@ class Decomposition:
                                 "short_on_short", "film_on_finite_orbit",
                                 "film_on_short_orbit", "orbit_of_finite_film",
                                 "orbit_of_short_film", "net")},
+                            "finite_max_eccentricity": float(self.orbit_size[0, k]),
+                            "short_max_eccentricity": float(self.orbit_size[1, k]),
                             "cavitation": "/".join(self.cavitation)})
         return out
 
@@ -205,9 +211,16 @@ def decompose(finite: OrbitRun, short: OrbitRun) -> Decomposition:
                for q in QUANTITIES}
     ld = np.array([b.bearing.length / (2.0 * b.bearing.radius)
                    for b in finite.params.bearings])
-    return Decomposition(factors["leakage"], factors["power"], ld,
+    size = np.array([_orbit_size(r) for r in (finite, short)])
+    return Decomposition(factors["leakage"], factors["power"], ld, size,
                          (finite.params.films.cavitation, short.params.films.cavitation),
                          seconds)
+
+
+def _orbit_size(run: OrbitRun) -> np.ndarray:
+    """Largest ``|e|/C`` at each bearing's centre over the run's orbit [-]."""
+    return np.array([np.hypot(*(s.kinematics[:2] @ run.positions.T)).max() / s.bearing.clearance
+                     for s in run.params.body.supports])
 
 
 def _pair(values: np.ndarray) -> str:
@@ -239,9 +252,11 @@ def explain(dec: Decomposition, quantity: str, claim: str) -> str:
     return (f"why, main/sub: on the same motion the finite film gives {quantity} "
             f"finite/short {_pair(film)} (finite orbit), {_pair(f.film_on_short_orbit)} "
             f"(short orbit): the paper's argument (the finite film gives {claim} {quantity} on "
-            f"the same motion) {same}; the short film on the finite orbit against its own "
-            f"(L/D {_pair(dec.slenderness)}) gives {_pair(orbit)}, the finite film "
-            f"{_pair(f.orbit_of_finite_film)}; net finite/short = film × orbit factor: "
+            f"the same motion) {same}; the orbits differ (largest |e|/C finite "
+            f"{_pair(dec.orbit_size[0])}, short {_pair(dec.orbit_size[1])}, at L/D "
+            f"{_pair(dec.slenderness)}): the short film on the finite orbit against its own "
+            f"gives {_pair(orbit)}, the finite film {_pair(f.orbit_of_finite_film)}; net "
+            f"finite/short = film × orbit factor: "
             + ", ".join(decides))
 
 
