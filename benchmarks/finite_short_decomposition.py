@@ -37,7 +37,7 @@ def main() -> None:
     with pd.option_context("display.width", 200, "display.float_format", "{:.4g}".format):
         print(pd.DataFrame(dec.rows())[cols].to_string(index=False))
     for q, claim in (("leakage", "lower"), ("power", "higher")):
-        print(f"\n{q}: {explain(dec, q, claim)}")
+        print(f"\n{q}: {explain(dec, q, claim, argument=q == 'leakage')}")
 
 
 if __name__ == "__main__":

@@ -53,14 +53,18 @@ def _issue_numbers() -> Decomposition:
 
 
 def test_explanation_says_the_film_factor_holds_and_the_orbit_factor_decides():
-    text = explain(_issue_numbers(), "leakage", "lower")
-    assert "finite/short 0.81/0.81 (finite orbit), 0.81/0.85 (short orbit)" in text
-    assert "(the finite film gives lower leakage on the same motion) holds" in text
+    text = explain(_issue_numbers(), "leakage", "lower", argument=True)
+    assert "same journal motion, 0.81/0.81 on the finite orbit, 0.81/0.85 on the short" in text
+    assert ("the finite film gives lower leakage on the same motion on both bearings and "
+            "orbits (the paper's argument holds)") in text
+    assert "orbit factor, one film on the finite over the short orbit" in text
+    assert "short film 1.37/1.66, finite film 1.37/1.58" in text
     assert "main 1.11 = 0.81 × 1.37 (the orbit factor decides)" in text
     assert "sub 1.34 = 0.81 × 1.66 (the orbit factor decides)" in text
     # the other way round: a short film that leaks less on the same motion
-    flipped = explain(_issue_numbers(), "leakage", "higher")
-    assert "does not hold on every bearing" in flipped
+    flipped = explain(_issue_numbers(), "leakage", "higher", argument=True)
+    assert "does not give higher leakage on the same motion on every bearing" in flipped
+    assert "(the paper's argument does not hold)" in flipped
 
 
 def _own_orbit_ratio(case, model: str) -> tuple[np.ndarray, np.ndarray]:

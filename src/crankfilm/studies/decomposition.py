@@ -184,7 +184,8 @@ class Decomposition:
                                 "orbit_of_short_film", "net")},
                             "finite_max_eccentricity": float(self.orbit_size[0, k]),
                             "short_max_eccentricity": float(self.orbit_size[1, k]),
-                            "cavitation": "/".join(self.cavitation)})
+                            "cavitation": "/".join(self.cavitation),
+                            "evaluations_s": self.seconds})
         return out
 
 
@@ -227,37 +228,40 @@ def _pair(values: np.ndarray) -> str:
     return "/".join(f"{v:.3g}" for v in values)
 
 
-def explain(dec: Decomposition, quantity: str, claim: str) -> str:
+def explain(dec: Decomposition, quantity: str, claim: str, argument: bool = False) -> str:
     """Why finite/short of ``quantity`` comes out as it does, with the numbers.
 
     ``claim``: the direction the paper gives the finite model, ``"lower"`` or
-    ``"higher"``. Says whether the film factor goes that way (the paper's argument: on
-    the same motion the finite film gives a ``claim`` value), which factor decides the net
-    on each bearing, and the identity that ties them.
+    ``"higher"``. Says whether the film factor goes that way on both bearings and orbits
+    (with ``argument``: that this is the paper's argument, and whether it holds), how the
+    orbits differ and the orbit factors, and on each bearing the net as film × orbit
+    factor and which of the two decides it.
     """
     f: Factors = getattr(dec, quantity)
     sign = -1.0 if claim == "lower" else 1.0
     film, orbit, net = f.film_on_finite_orbit, f.orbit_of_short_film, f.net
-    names = BEARING_NAMES[:len(net)]
-    same = "holds" if np.all(sign * np.log(film) > 0) and np.all(
-        sign * np.log(f.film_on_short_orbit) > 0) else "does not hold on every bearing"
+    side = bool(np.all(sign * np.log(film) > 0) and np.all(
+        sign * np.log(f.film_on_short_orbit) > 0))
+    same = (f"the finite film gives {claim} {quantity} on the same motion on both bearings "
+            "and orbits" if side else f"the finite film does not give {claim} {quantity} on "
+            "the same motion on every bearing and orbit")
+    if argument:
+        same += f" (the paper's argument {'holds' if side else 'does not hold'})"
     decides = []
-    for k, name in enumerate(names):
+    for k, name in enumerate(BEARING_NAMES[:len(net)]):
         lf, lo = np.log(film[k]), np.log(orbit[k])
         if lf * lo >= 0.0:
-            who = "film and orbit agree"
+            who = "film and orbit factor agree"
         else:
             who = "the film factor decides" if abs(lf) > abs(lo) else "the orbit factor decides"
         decides.append(f"{name} {net[k]:.3g} = {film[k]:.3g} × {orbit[k]:.3g} ({who})")
-    return (f"why, main/sub: on the same motion the finite film gives {quantity} "
-            f"finite/short {_pair(film)} (finite orbit), {_pair(f.film_on_short_orbit)} "
-            f"(short orbit): the paper's argument (the finite film gives {claim} {quantity} on "
-            f"the same motion) {same}; the orbits differ (largest |e|/C finite "
-            f"{_pair(dec.orbit_size[0])}, short {_pair(dec.orbit_size[1])}, at L/D "
-            f"{_pair(dec.slenderness)}): the short film on the finite orbit against its own "
-            f"gives {_pair(orbit)}, the finite film {_pair(f.orbit_of_finite_film)}; net "
-            f"finite/short = film × orbit factor: "
-            + ", ".join(decides))
+    return (f"why (main/sub): film factor, finite over short film on the same journal "
+            f"motion, {_pair(film)} on the finite orbit, {_pair(f.film_on_short_orbit)} on "
+            f"the short: {same}; orbit factor, one film on the finite over the short orbit "
+            f"(largest |e|/C finite {_pair(dec.orbit_size[0])}, short "
+            f"{_pair(dec.orbit_size[1])}; L/D {_pair(dec.slenderness)}): short film "
+            f"{_pair(orbit)}, finite film {_pair(f.orbit_of_finite_film)}; net finite/short = "
+            "film × orbit factor: " + ", ".join(decides))
 
 
 def finite_short_pairs(results: dict[str, Any]) -> list[tuple[str, pd.Series, pd.Series]]:

@@ -136,7 +136,7 @@ def finite_short_findings(results: dict[str, StudyResult],
                 f"{base_s['main_bearing.' + col]:.4g}/{base_s['sub_bearing.' + col]:.4g}")
         dec = decs.get((key0, str(base_f["case_id"])))
         if word in ("power", "leakage") and dec is not None:
-            ours += "; " + explain(dec, word, what.split()[0])
+            ours += "; " + explain(dec, word, what.split()[0], argument=word == "leakage")
             ours += _film_tally(pairs, decs, word, sign)
         out.append(Finding(f"Finite model: {what} than the short model.", ours, all(ok)))
     return out
