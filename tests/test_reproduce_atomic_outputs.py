@@ -47,7 +47,7 @@ def _figures(results) -> dict[str, Figure]:
     return {"fig03": fig}
 
 
-def _findings(results) -> list[Finding]:
+def _findings(results, decompositions=None) -> list[Finding]:
     return [Finding("Finite model: higher bearing friction power than the short model.",
                     "4.3 W against 4.1 W", True)]
 
