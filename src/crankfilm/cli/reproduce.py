@@ -24,9 +24,10 @@ def reproduce(
     workers: Annotated[int, typer.Option(min=1, help="Worker processes.")] = max(
         1, len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else 2),
 ) -> None:
-    """Run the paper's studies (BASELINE.md) and write fig03.png … fig12.png, table2.csv,
-    report.html and findings.json/.csv, with each of the paper's findings marked holds /
-    does not hold, the bearing findings under every cavitation model."""
+    """Run the paper's studies and write fig03.png … fig12.png, table2.csv,
+    decomposition.csv, report.html and findings.json/.csv, with each of the paper's
+    findings marked holds / does not hold, the bearing findings under every cavitation
+    model."""
     from crankfilm.results.files import prepare_out_dir
     from crankfilm.studies.reproduce import reproduce as run
 
@@ -39,7 +40,8 @@ def reproduce(
         res = run(out, quick=quick, workers=workers, progress=progress,
                   full_check=full_check)
     held = sum(f.holds for f in res["findings"])
-    typer.echo(f"{len(res['figures'])} figures, table2.csv, findings.csv and report.html in {out} "
+    typer.echo(f"{len(res['figures'])} figures, table2.csv, decomposition.csv, findings.csv and "
+               f"report.html in {out} "
                f"({time.perf_counter() - t0:.0f} s)")
     typer.echo(f"paper findings that hold: {held} of {len(res['findings'])}")
     for f in res["findings"]:

@@ -25,6 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from crankfilm.dynamics import crankshaft as cs
+from crankfilm.dynamics.content_march import CarriedContent, shoot_after_march
 from crankfilm.dynamics.film_content import FilmCarry
 from crankfilm.dynamics.journal import BodyState
 from crankfilm.dynamics.shaft_tangent import film_stiffness, local_state
@@ -102,18 +103,21 @@ def quasi_static_start(params, pin_force: np.ndarray, max_iter: int = 40) -> Bod
     return rest  # no quasi-static position found: the paper's start instead
 
 
-def shaft_cycle_map(params, pins: np.ndarray, cycle_fn, warm0: tuple | None = None):
+def shaft_cycle_map(params, pins: np.ndarray, cycle_fn, warm0: tuple | None = None,
+                    carry: list | None = None):
     """``(x, tangent) -> CycleEval`` of the shaft under the pin forces ``pins`` (n, 2).
 
     ``cycle_fn(carry, tangent)`` integrates one revolution (see
     :func:`crankfilm.dynamics.crankshaft.shaft_cycle`) and returns ``((state, warm), orbit, cycle,
     monodromy)``. ``warm0`` is what the first revolution's films start from (None: cold,
-    under jfo full films); each later one starts from where the last one ended.
+    under jfo full films); each later one starts from where the last one ended, kept in
+    ``carry`` (a one-element list, for a caller to read or replace; a new one if None).
     """
     body = params.body
     n = pins.shape[0]
     dt = 2.0 * np.pi / (params.omega * n)
-    warm: list = [warm0]
+    warm: list = carry if carry is not None else [None]
+    warm[0] = warm0
     sc = state_scale(body)
 
     def cycle(x: np.ndarray, tangent: bool) -> CycleEval:
@@ -143,7 +147,8 @@ def periodic_shaft(params, pins: np.ndarray, cycle_fn, tol: float = 1e-4,
     revolutions : list of CycleEval
         Every revolution integrated, in order.
     """
-    cycle, dt = shaft_cycle_map(params, pins, cycle_fn, warm)
+    carried: list = [None]
+    cycle, dt = shaft_cycle_map(params, pins, cycle_fn, warm, carried)
     revs: list[CycleEval] = []
 
     def logged(x, tangent):
@@ -156,12 +161,12 @@ def periodic_shaft(params, pins: np.ndarray, cycle_fn, tol: float = 1e-4,
         x0 = to_vector(params.body, dataclasses.replace(qs, q_prev=qs.q, v_prev=qs.v))
     else:
         x0 = np.asarray(start, dtype=float)
-    result = _settled(logged, x0, tol, max_total, progress,
-                      params.films.cavitation == "jfo")
+    content = CarriedContent(carried) if params.films.cavitation == "jfo" else None
+    result = _settled(logged, x0, tol, max_total, progress, content)
     return result, revs
 
 
-def _settled(cycle, x0, tol, budget, progress, jfo, rounds: int = 3) -> ShootingResult:
+def _settled(cycle, x0, tol, budget, progress, content, rounds: int = 3) -> ShootingResult:
     """Newton shooting, repeated from its root until the carried film fraction is periodic.
 
     θ at the start is not in the shooting vector: each revolution starts from the θ the
@@ -169,10 +174,24 @@ def _settled(cycle, x0, tol, budget, progress, jfo, rounds: int = 3) -> Shooting
     the full film, where θ = 1), so from the root a revolution or two more bring it to
     its periodic value; the root is accepted when θ changes by less than ``tol`` over
     the revolution. (Within a revolution the tangent does carry θ:
-    :mod:`crankfilm.dynamics.film_content`.)
+    :mod:`crankfilm.dynamics.film_content`.) Where θ settles so slowly that Newton stalls
+    on its drift, the rest of the budget marches, accelerated
+    (:func:`~crankfilm.dynamics.content_march.shoot_after_march`).
     """
-    result = attracting_orbit(cycle, x0, tol=tol, max_total=budget, on_cycle=progress,
-                              max_step=1.0)
+    jfo = content is not None
+    best: list[CycleEval | None] = [None]
+
+    def tracked(x, tangent):
+        ev = cycle(x, tangent)
+        if best[0] is None or ev.residual < best[0].residual:
+            best[0] = ev
+        return ev
+
+    result = attracting_orbit(tracked, x0, tol=tol, on_cycle=progress, max_step=1.0,
+                              max_total=budget // 2 if jfo else budget)
+    if jfo and not result.converged and best[0] is not None:
+        result = shoot_after_march(tracked, content, best[0].end, result, tol,
+                                   budget - result.cycles, progress)
     for k in range(rounds):
         if not (jfo and result.converged):
             return result
