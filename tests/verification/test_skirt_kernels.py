@@ -123,7 +123,7 @@ def test_film_loads_and_edge_flows_equal_the_numpy_twin(piston, cavitation, roug
         film = skirt_film(par, q, v, v_p, 0.95 * par.skirt_length, 2e5, dt=dt)
         fields = np.concatenate([film.solution.p[None], film.solution.dp])
         ref = twin.skirt_loads_reference(par, film.solution, film.geometry, fields, v_p,
-                                         film.min_film, film.terms)
+                                         film.min_film, film.terms, film.problem)
         friction = film.friction - film.boundary_friction
         for name in ("force", "moment", "jacobian", "friction_v", "q_top", "q_bottom",
                      "max_pressure", "min_film_at", "cavitated_share"):

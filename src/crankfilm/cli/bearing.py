@@ -190,7 +190,7 @@ def _dimensionless_mode(l_over_d, eccentricity, model, cavitation, fd, g, as_jso
 def _dimensional_mode(si, model, cavitation, fd, g, speed_range, table, as_json,
                       surface=None) -> None:
     from crankfilm.film import steady
-    from crankfilm.film.bearing import cavitated_fraction, supply_flow
+    from crankfilm.film.bearing import cavitated_fraction, film_flows
     from crankfilm.film.coefficients import PAIRS, film_coefficients, speed_table, write_ross_table
     from crankfilm.film.journal import JournalBearing
     from crankfilm.units import to_cm3_per_h, to_mpa, to_um
@@ -204,14 +204,15 @@ def _dimensional_mode(si, model, cavitation, fd, g, speed_range, table, as_json,
     st = eq.film_frame_state(jb.clearance)
     co = film_coefficients(jb, g, st, si["speed"], si["viscosity"], eq.film, model, cavitation,
                            fd)
-    supply = supply_flow(jb, g, st, si["speed"], si["viscosity"], eq.film, model, fd)
+    # the film's one leakage: conserved by its balance, second order (film_flows)
+    supply, leakage = film_flows(jb, g, st, si["speed"], si["viscosity"], eq.film, model, fd)
     out = {
         "eccentricity": eq.eccentricity,
         "attitude_deg": eq.attitude_deg,
         "min_film_um": to_um(ld.min_film),
         "max_pressure_MPa": to_mpa(ld.max_pressure),
         "power_W": ld.power,
-        "leakage_cm3_per_h": to_cm3_per_h(ld.leakage),
+        "leakage_cm3_per_h": to_cm3_per_h(leakage),
         "supply_cm3_per_h": to_cm3_per_h(supply),
         "cavitated_fraction": cavitated_fraction(eq.film),
         "stiffness_N_per_m": co.stiffness.tolist(),

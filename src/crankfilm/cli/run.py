@@ -60,7 +60,8 @@ def run(
               "max_eccentricity_ratio": ("largest eccentricity ratio", ""),
               "min_film_um": ("smallest film", "µm"), "max_pressure_MPa": ("peak pressure", "MPa"),
               "supply_cm3_per_h": ("oil in through the feed", "cm³/h"),
-              "side_flow_cm3_per_h": ("oil out at the sides (finite volumes)", "cm³/h"),
+              "leakage_edge_gradient_cm3_per_h": ("leakage from the edge gradients "
+                                                  "(diagnostic)", "cm³/h"),
               "cavitated_fraction": ("cavitated share of the film", ""),
               "contact_power_W": ("boundary (asperity) friction power", "W"),
               "max_contact_force_N": ("largest asperity contact force", "N"),

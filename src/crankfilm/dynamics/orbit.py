@@ -30,6 +30,7 @@ from crankfilm.dynamics.journal import (
 )
 from crankfilm.dynamics.periodic import PeriodicRun, march_to_periodic
 from crankfilm.dynamics.recorder import Recorder
+from crankfilm.dynamics.shaft_outputs import step_flows
 from crankfilm.dynamics.step import step
 from crankfilm.errors import InputError
 from crankfilm.film.journal import Grid, JournalBearing
@@ -84,7 +85,8 @@ class OrbitResult:
     load : ndarray, shape (N, 2)
         Applied load on the journal [N].
     power, leakage, min_film, max_pressure : ndarray, shape (N,)
-        Friction power [W], side leakage [m³/s], smallest film [m], peak pressure [Pa].
+        Friction power [W], side leakage (conserved, :func:`crankfilm.film.bearing.film_flows`)
+        [m³/s], smallest film [m], peak pressure [Pa].
     iterations : ndarray, shape (N,)
         Newton iterations per step.
     periodic : PeriodicRun
@@ -149,8 +151,9 @@ def _one_cycle(body: FilmBody, loads: np.ndarray, carry: tuple, clearance: float
     for i in range(n):
         state, res, warm = step(body, state, dt, loads[i], warm)
         ld = res.films[0].loads
+        leak = step_flows(body, state, res)[0, 1]  # conserved, second order
         rec.record(i, {"position": state.q, "force": res.loads[0, :2], "power": ld.power,
-                       "leakage": ld.leakage, "min_film": res.min_film[0],
+                       "leakage": leak, "min_film": res.min_film[0],
                        "max_pressure": ld.max_pressure, "iterations": res.iterations})
     return (state, warm), rec.arrays["position"] / clearance, rec.arrays
 

@@ -1,6 +1,6 @@
 """What a crankshaft revolution records: the per-step bearing outputs and their cycle.
 
-:class:`ShaftOutputs` are one step's (forces, moments, power, leakage, feed and side flows,
+:class:`ShaftOutputs` are one step's (forces, moments, power, leakage, feed flow,
 cavitated share, the film fraction under JFO, ...), :class:`ShaftCycle` a revolution's,
 stacked with the step axis first; :func:`outputs` builds a step's from the step's result.
 """
@@ -15,7 +15,8 @@ from crankfilm.dynamics.journal import BodyState, FilmBody
 from crankfilm.dynamics.shaft_tangent import local_state
 from crankfilm.film.bearing import cavitated_fraction, film_flows
 
-__all__ = ["CYCLE_FIELDS", "ShaftCycle", "ShaftOutputs", "outputs", "theta_change"]
+__all__ = ["CYCLE_FIELDS", "ShaftCycle", "ShaftOutputs", "outputs", "step_flows",
+           "theta_change"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -33,13 +34,16 @@ class ShaftOutputs:
     power : ndarray, shape (n_b,)
         Friction power [W].
     leakage : ndarray, shape (n_b,)
-        Side leakage, outward positive [m³/s].
+        Side leakage through both edges, outward positive [m³/s]: the face flow next to
+        the edges plus the edge half-cells' balance, conserved by the discrete balance
+        and second order (:func:`crankfilm.film.bearing.film_flows`); the short model:
+        its closed-form leakage.
     supply : ndarray, shape (n_b,)
         Oil flow into the film through the feed [m³/s] (the short model: its leakage).
-    side_flow : ndarray, shape (n_b,)
-        Side leakage as the finite volumes conserve it (the pressure flow through the
-        faces next to the edges, :func:`crankfilm.film.bearing.film_flows`) [m³/s];
-        the short model: its leakage.
+    leakage_edge_gradient : ndarray, shape (n_b,)
+        Diagnostic: the side leakage from the one-sided edge pressure gradients
+        (``BearingLoads.leakage``) [m³/s]; it tends to ``leakage`` as the grid is refined
+        but is not what the balance conserves.
     cavitated : ndarray, shape (n_b,)
         Cavitated share of the film area [-].
     theta : ndarray or None, shape (n_b, n_theta, n_axial + 1)
@@ -70,7 +74,7 @@ class ShaftOutputs:
     power: np.ndarray
     leakage: np.ndarray
     supply: np.ndarray
-    side_flow: np.ndarray
+    leakage_edge_gradient: np.ndarray
     cavitated: np.ndarray
     theta: np.ndarray | None
     min_film: np.ndarray
@@ -92,16 +96,16 @@ def outputs(params, new: BodyState, res, phi: float) -> ShaftOutputs:
         ecc[k, 0] = s.kinematics[:2] @ new.q / s.bearing.clearance
         ecc[k, 1:] = (s.edges @ new.q).reshape(2, 2)
     f = res.films
-    flows = _flows(body, new, res)
+    flows = step_flows(body, new, res)
     film = res.loads if res.contact is None else res.loads - res.contact
     return ShaftOutputs(
         crank_angle=float(phi % (2.0 * np.pi)),
         force=film[:, :2].copy(),
         moment=film[:, 2:].copy(),
         power=np.array([b.loads.power for b in f]),
-        leakage=np.array([b.loads.leakage for b in f]),
+        leakage=flows[:, 1],
         supply=flows[:, 0],
-        side_flow=flows[:, 1],
+        leakage_edge_gradient=np.array([b.loads.leakage for b in f]),
         cavitated=np.array([cavitated_fraction(b) for b in f]),
         theta=(np.stack([b.solution.theta for b in f])
                if body.options.cavitation == "jfo" else None),
@@ -129,8 +133,8 @@ def _contact_outputs(res) -> dict:
     }
 
 
-def _flows(body: FilmBody, state: BodyState, res) -> np.ndarray:
-    """(feed flow, side flow) of every support's film [m³/s]: where the step's last Newton
+def step_flows(body: FilmBody, state: BodyState, res) -> np.ndarray:
+    """(feed flow, leakage) of every support's film [m³/s]: where the step's last Newton
     iterate solved it, from that build (a film that kept none: at the accepted state)."""
     opt = body.options
     return np.array([film_flows(s.bearing, opt.grid,
@@ -146,7 +150,7 @@ class ShaftCycle:
     """Outputs over one revolution, step by step (arrays have a leading step axis).
 
     Attributes mirror :class:`ShaftOutputs`: ``crank_angle`` (N,) [rad], ``force`` and
-    ``moment`` (N, n_b, 2), ``power``, ``leakage``, ``supply``, ``side_flow``,
+    ``moment`` (N, n_b, 2), ``power``, ``leakage``, ``supply``, ``leakage_edge_gradient``,
     ``cavitated``, ``min_film``, ``max_pressure`` (N, n_b), ``eccentricity``
     (N, n_b, 3, 2), ``iterations`` (N,), ``pin_force`` (N, 2) [N], the applied crank-pin
     force, and ``theta`` (N, n_b, n_theta, n_axial + 1) under JFO (else None);
@@ -163,7 +167,7 @@ class ShaftCycle:
     power: np.ndarray
     leakage: np.ndarray
     supply: np.ndarray
-    side_flow: np.ndarray
+    leakage_edge_gradient: np.ndarray
     cavitated: np.ndarray
     min_film: np.ndarray
     max_pressure: np.ndarray
@@ -206,7 +210,8 @@ class ShaftCycle:
 
     @property
     def mean_leakage(self) -> np.ndarray:
-        """Cycle-mean side leakage of each bearing [m³/s]."""
+        """Cycle-mean side leakage of each bearing [m³/s] (conserved: under JFO over a
+        periodic orbit it equals :attr:`mean_supply`)."""
         return self.leakage.mean(axis=0)
 
     @property
@@ -215,9 +220,9 @@ class ShaftCycle:
         return self.supply.mean(axis=0)
 
     @property
-    def mean_side_flow(self) -> np.ndarray:
-        """Cycle-mean side flow of each bearing, as the finite volumes conserve it [m³/s]."""
-        return self.side_flow.mean(axis=0)
+    def mean_leakage_edge_gradient(self) -> np.ndarray:
+        """Diagnostic: cycle-mean edge-gradient leakage of each bearing [m³/s]."""
+        return self.leakage_edge_gradient.mean(axis=0)
 
     @property
     def mean_cavitated(self) -> np.ndarray:
@@ -226,9 +231,9 @@ class ShaftCycle:
 
 
 #: The per-step fields of :class:`ShaftOutputs` that a :class:`ShaftCycle` stacks.
-CYCLE_FIELDS = ("force", "moment", "power", "leakage", "supply", "side_flow", "cavitated",
-                 "min_film", "max_pressure", "eccentricity", "iterations", "contact_force",
-                 "boundary_power", "min_film_parameter")
+CYCLE_FIELDS = ("force", "moment", "power", "leakage", "supply", "leakage_edge_gradient",
+                "cavitated", "min_film", "max_pressure", "eccentricity", "iterations",
+                "contact_force", "boundary_power", "min_film_parameter")
 
 
 def theta_change(start, end) -> float:

@@ -23,7 +23,7 @@ from crankfilm.film.rough.flow_factors import (
     shear_flow_factor,
 )
 from crankfilm.film.rough.surface import Roughness
-from crankfilm.film.skirt import PistonFilm, PistonParams
+from crankfilm.film.skirt import PistonFilm, PistonParams, edge_flows
 from crankfilm.film.skirt_geometry import _Geometry, _weights, field_integrals_reference
 from crankfilm.film.skirt_rough import (
     ContactLoads,
@@ -127,9 +127,11 @@ def contact_loads_reference(par, geo: _Geometry, v_p: float) -> ContactLoads:
 
 def skirt_loads_reference(par: PistonParams, sol: FilmSolution, geo: _Geometry,
                           fields: np.ndarray, v_p: float, h_min: float,
-                          terms: JFOTerms | None = None) -> PistonFilm:
+                          terms: JFOTerms | None = None, problem=None) -> PistonFilm:
     """Numpy twin of :func:`crankfilm.film.skirt._skirt_loads` (the friction without the
-    asperities')."""
+    asperities'). The edge flows are numpy already (:func:`crankfilm.film.skirt.edge_flows`,
+    on the film's ``problem``); with no ``problem`` (Reynolds or Gümbel) the twin gives
+    the first-order one-sided edge flows instead."""
     R, mu = par.radius, par.viscosity
     dth = par.grid.dtheta
     cos_n = np.cos(par.grid.theta)
@@ -142,6 +144,9 @@ def skirt_loads_reference(par: PistonParams, sol: FilmSolution, geo: _Geometry,
         couette = couette * sol.theta
         q_edges = skirt_jfo.face_flows(mu, sol, terms, geo.h_af, geo.dx, v_p, R * dth, rg)
         share = skirt_jfo.cavitated_share(sol, par.grid.n_axial)
+    elif problem is not None:
+        q_edges = edge_flows(sol, geo, v_p, R * dth, mu, None, problem)
+        share = sol.cavitated.sum() / (sol.cavitated.shape[0] * par.grid.n_axial)
     else:
         if rg is None:
             flux = v_p * h / 2.0 - h**3 / (12.0 * mu) * np.gradient(sol.p, geo.dx, axis=1)

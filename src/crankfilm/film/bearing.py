@@ -18,6 +18,7 @@ from crankfilm.film.journal import (
     journal_problem,
 )
 from crankfilm.film.journal_jfo import ContentHistory
+from crankfilm.film.leakage import edge_outflows, edge_sources, jfo_edge_sources
 from crankfilm.film.loads import BearingLoads, bearing_loads
 from crankfilm.film.reynolds import FilmSolution
 from crankfilm.film.short_bearing import solve_short
@@ -214,7 +215,7 @@ def with_contact(stiffness: np.ndarray, film: BearingFilm) -> np.ndarray:
 def film_flows(bearing: JournalBearing, grid: Grid, state: JournalState, omega: float,
                viscosity: float, film: BearingFilm, model: BearingModel = "finite",
                feed="none") -> tuple[float, float]:
-    """Feed flow and side flow of a solved film [m³/s], from one build of its problem.
+    """Feed flow and side leakage of a solved film [m³/s], from one build of its problem.
 
     *Feed flow*: the oil entering through the feed. The feed nodes are held at the
     supply pressure; what their control volumes pass on to the film is the residual of
@@ -222,16 +223,17 @@ def film_flows(bearing: JournalBearing, grid: Grid, state: JournalState, omega: 
     pressure and squeeze flows together); a JFO film gives it from its own balance. With
     no feed it is 0.
 
-    *Side flow*: the side leakage as the finite volumes see it, the pressure flow through
-    the two rows of axial faces next to the edges. This is the leakage the discrete
-    balance conserves: in a steady JFO film it equals the feed flow to rounding (and over
-    a cycle, feed = side flow + the change of the film's content). ``BearingLoads.leakage``
-    takes the edge gradient to second order instead; the two converge to the same value,
-    this one at first order (5.5 % apart at 72x24, 2.9 % at 144x48 on the baseline main
-    bearing).
+    *Leakage*: the oil leaving through both edges, outward positive: the pressure flow
+    through the axial faces next to the edges plus the edge half-cells' balance
+    (:mod:`crankfilm.film.leakage`). The discrete balance conserves it: a steady JFO
+    film leaks its feed to rounding, and over a step feed = leakage + the change of the
+    film's content, the edge half cells' included. It is second order in the grid
+    (0.13 % from the fine-grid limit at 72x24 on the baseline main bearing at
+    ε = 0.58, where the face flow alone is 4.7 % short). ``BearingLoads.leakage`` keeps
+    the one-sided edge gradient, a diagnostic of the same limit.
 
     The short model has no circumferential flow to feed: it takes in whatever leaks, so
-    both are its side leakage.
+    both are its closed-form side leakage.
     """
     if model != "finite":
         return float(film.loads.leakage), float(film.loads.leakage)
@@ -239,21 +241,28 @@ def film_flows(bearing: JournalBearing, grid: Grid, state: JournalState, omega: 
         problem = film.problem
     else:
         problem, _ = journal_problem(bearing, grid, state, omega, viscosity, feed)
-    p = film.solution.p
-    area = bearing.radius * grid.dtheta * bearing.length / grid.n_axial
-    gt, ga = problem.gt, problem.ga
-    side = (ga[:, 0] * (p[:, 1] - p[:, 0]) + ga[:, -1] * (p[:, -2] - p[:, -1])).sum()
-    if getattr(film.solution, "supply", None) is not None:  # JFO: its own balance
-        supply = film.solution.supply.sum()
-    elif problem.held.any():
-        flux = (gt * (np.roll(p, -1, axis=0) - p)
-                + np.roll(gt, 1, axis=0) * (np.roll(p, 1, axis=0) - p))[:, 1:-1]
-        flux += ga[:, 1:] * (p[:, 2:] - p[:, 1:-1]) + ga[:, :-1] * (p[:, :-2] - p[:, 1:-1])
-        supply = (problem.f[0][:, 1:-1] - flux)[problem.held].sum()
+    sol = film.solution
+    p = sol.p
+    k = bearing.radius * grid.dtheta * bearing.length / grid.n_axial / (12.0 * viscosity)
+    if getattr(sol, "supply", None) is not None:  # JFO: its own balance
+        terms = _jfo_terms(bearing, grid, state, omega, viscosity, problem.p_held,
+                           film.history)
+        supply = sol.supply.sum()
+        sources = jfo_edge_sources(terms, sol.theta)
     else:
-        supply = 0.0
-    k = area / (12.0 * viscosity)
-    return float(supply * k), float(side * k)
+        sources = edge_sources(problem, sol.cavitated)
+        supply = _held_residual(problem, p) if problem.held.any() else 0.0
+    out_lo, out_hi = edge_outflows(problem, p, sources, k)
+    return float(supply * k), out_lo + out_hi
+
+
+def _held_residual(problem: reynolds.FilmProblem, p: np.ndarray) -> float:
+    """What the held (feed) nodes pass on to the film, problem units (summed)."""
+    gt, ga = problem.gt, problem.ga
+    flux = (gt * (np.roll(p, -1, axis=0) - p)
+            + np.roll(gt, 1, axis=0) * (np.roll(p, 1, axis=0) - p))[:, 1:-1]
+    flux += ga[:, 1:] * (p[:, 2:] - p[:, 1:-1]) + ga[:, :-1] * (p[:, :-2] - p[:, 1:-1])
+    return float((problem.f[0][:, 1:-1] - flux)[problem.held].sum())
 
 
 def supply_flow(bearing: JournalBearing, grid: Grid, state: JournalState, omega: float,
@@ -263,17 +272,18 @@ def supply_flow(bearing: JournalBearing, grid: Grid, state: JournalState, omega:
     return film_flows(bearing, grid, state, omega, viscosity, film, model, feed)[0]
 
 
+def side_outflow(bearing: JournalBearing, grid: Grid, state: JournalState, omega: float,
+                 viscosity: float, film: BearingFilm, feed="none",
+                 model: BearingModel = "finite") -> float:
+    """Side leakage through both edges [m³/s], outward positive: conserved by the
+    discrete balance and second order (:func:`film_flows`)."""
+    return film_flows(bearing, grid, state, omega, viscosity, film, model, feed)[1]
+
+
 def cavitated_fraction(film: BearingFilm) -> float:
     """Share of the film area that is cavitated [-] (interior cells; the edges run full)."""
     cav = film.solution.cavitated
     return float(cav.sum() / (cav.shape[0] * (cav.shape[1] + 1)))
-
-
-def side_outflow(bearing: JournalBearing, grid: Grid, state: JournalState, omega: float,
-                 viscosity: float, film: BearingFilm, feed="none") -> float:
-    """Side leakage as the finite volumes conserve it [m³/s], finite model
-    (:func:`film_flows`)."""
-    return film_flows(bearing, grid, state, omega, viscosity, film, "finite", feed)[1]
 
 
 @dataclass(frozen=True, eq=False)

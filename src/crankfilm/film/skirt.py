@@ -30,6 +30,7 @@ from crankfilm.film import _skirt_kernels as _k
 from crankfilm.film import jfo, reynolds, skirt_jfo, skirt_rough
 from crankfilm.film.jfo import JFOTerms
 from crankfilm.film.journal import Grid
+from crankfilm.film.leakage import sliding_edge_flows
 from crankfilm.film.reynolds import FilmFactor, FilmProblem, FilmSolution
 from crankfilm.film.rough.profile import SkirtProfile
 from crankfilm.film.rough.surface import Roughness, is_rough
@@ -132,7 +133,7 @@ class PistonFilm:
     friction_v : ndarray, shape (2,)
         ∂F_f,X/∂(ė_t, ė_b) [N s/m].
     q_top, q_bottom : float
-        Flows along +x′ at x′ = 0 and x′ = l_p [m³/s].
+        Flows along +x′ at x′ = 0 and x′ = l_p [m³/s] (:func:`edge_flows`).
     min_film : float
         Smallest film over the engaged length [m].
     min_film_at : float
@@ -280,6 +281,21 @@ def skirt_film(par: PistonParams, q: np.ndarray, v: np.ndarray, v_p: float, l_p:
                         contact=contact, velocity=v, factor=factor)
 
 
+def edge_flows(sol: FilmSolution, geo: _Geometry, v_p: float, width: float, viscosity: float,
+               terms: JFOTerms | None, problem: FilmProblem) -> tuple[float, float]:
+    """Flows along +x′ through the top and bottom edges [m³/s]: under jfo the balance's
+    own through the first and last rings of faces; else the edge faces' flow plus the
+    edge half cells' source (:func:`crankfilm.film.leakage.sliding_edge_flows`: second
+    order)."""
+    if terms is not None:
+        q = skirt_jfo.face_flows(viscosity, sol, terms, geo.h_af, geo.dx, v_p, width,
+                                 geo.rough)
+        return float(q[0]), float(q[-1])
+    gap = geo.h[:, [0, -1]] if geo.rough is None else geo.rough.edge_gap
+    return sliding_edge_flows(problem, sol.p, sol.cavitated, gap, v_p, width, geo.dx,
+                              viscosity)
+
+
 class Penetration(SolverError):
     """A rough skirt pressed through the bore (h ≤ 0): a Newton trial to cut back."""
 
@@ -355,8 +371,8 @@ def _skirt_loads(par: PistonParams, sol: FilmSolution, geo: _Geometry, fields: n
                  contact: ContactLoads | None = None, **extra) -> PistonFilm:
     """Loads of field 0 and their velocity derivatives from the unit fields.
 
-    Under jfo the Couette shear acts on the oil present, θ μ V_p / h, and the edge flows
-    are the discrete balance's through the first and last rings of faces. ``contact``'s
+    Under jfo the Couette shear acts on the oil present, θ μ V_p / h; the edge flows are
+    :func:`edge_flows` (``extra["problem"]``, the film's problem). ``contact``'s
     friction is added to the film's; ``extra`` goes to the :class:`PistonFilm` as is.
     Compiled integrals (:func:`crankfilm.film._skirt_kernels.film_loads`; the numpy twin
     :func:`crankfilm.film._skirt_twin.skirt_loads_reference`).
@@ -365,25 +381,16 @@ def _skirt_loads(par: PistonParams, sol: FilmSolution, geo: _Geometry, fields: n
     dth = par.grid.dtheta
     h, rg = geo.h, geo.rough
     couette = mu * v_p / h if rg is None else mu * v_p * rg.shear
-    gap = cond = _NO_EDGES
     if terms is None:
-        edges = 1 if rg is None else 2
-        if rg is not None:
-            gap, cond = rg.edge_gap, rg.edge_cond
         share = sol.cavitated.sum() / (sol.cavitated.shape[0] * par.grid.n_axial)
     else:
         couette = couette * sol.theta
-        edges = 0
         share = skirt_jfo.cavitated_share(sol, par.grid.n_axial)
     ints, out = _k.film_loads(np.ascontiguousarray(fields), np.ascontiguousarray(geo.lever),
                               couette, h, geo.x, float(geo.dx), float(par.com), float(R),
-                              float(dth), cosines(par.grid), edges, gap, cond, float(mu),
-                              float(v_p))
-    q_top, q_bottom = out[2], out[3]
-    if terms is not None:
-        q_edges = skirt_jfo.face_flows(mu, sol, terms, geo.h_af, geo.dx, v_p, R * dth,
-                                       geo.rough)
-        q_top, q_bottom = q_edges[0], q_edges[-1]
+                              float(dth), cosines(par.grid), 0, _NO_EDGES, _NO_EDGES,
+                              float(mu), float(v_p))
+    q_top, q_bottom = edge_flows(sol, geo, v_p, R * dth, mu, terms, extra.get("problem"))
     friction = float(out[0] + ints[2, 0])
     if contact is not None:
         friction = friction + contact.friction

@@ -4,7 +4,9 @@ Definitions (Theory, "Loads, friction and leakage"): ε = e/C; attitude angle be
 load line and the line of centres; Sommerfeld number ``S = (R/C)² μ N / P`` with N [rev/s]
 and ``P = W/(2RL)``; friction variable ``(R/C) f`` with ``f = (T_f / R) / W``; flow
 variable ``Q/(R C N L)`` with Q the circumferential flow entering the film just past the
-line of maximum film; side-flow ratio ``Q_s/Q``; ``P/p_max``.
+line of maximum film; side-flow ratio ``Q_s/Q`` with Q_s the side leakage as the film
+reports it (conserved and second order, :func:`crankfilm.film.bearing.film_flows`);
+``P/p_max``.
 """
 
 from __future__ import annotations
@@ -14,7 +16,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from crankfilm.errors import InputError, SolverError
-from crankfilm.film.bearing import BearingFilm, solve_bearing
+from crankfilm.film.bearing import BearingFilm, film_flows, solve_bearing
 from crankfilm.film.journal import (
     VELOCITIES,
     Grid,
@@ -78,11 +80,13 @@ def dimensionless(l_over_d: float, eps: float, model: str = "finite",
     R, C, mu, N = 0.01, 1e-5, 0.01, 50.0
     bearing = JournalBearing(R, 2 * R * l_over_d, C)
     omega = 2 * np.pi * N
-    _, bf = _steady(bearing, grid, eps, 0.0, omega, mu, model, cavitation, feed)
-    return _numbers(bf, bearing, grid, eps, 0.0, omega, mu, model, l_over_d)
+    st, bf = _steady(bearing, grid, eps, 0.0, omega, mu, model, cavitation, feed)
+    Q_s = film_flows(bearing, grid, st, omega, mu, bf, model, feed)[1]
+    return _numbers(bf, bearing, grid, eps, 0.0, omega, mu, model, l_over_d, Q_s)
 
 
-def _numbers(bf: BearingFilm, bearing, grid, eps, angle, omega, mu, model, l_over_d):
+def _numbers(bf: BearingFilm, bearing, grid, eps, angle, omega, mu, model, l_over_d, Q_s):
+    # Q_s [m³/s]: the side leakage (crankfilm.film.bearing.film_flows).
     R, L, C = bearing.radius, bearing.length, bearing.clearance
     N = omega / (2 * np.pi)
     F = bf.loads.force
@@ -100,7 +104,7 @@ def _numbers(bf: BearingFilm, bearing, grid, eps, angle, omega, mu, model, l_ove
         "attitude_deg": att,
         "friction_variable": float((R / C) * (bf.loads.friction_torque / R) / W),
         "flow_variable": float(Q / (R * C * N * L)),
-        "side_flow_ratio": float(bf.loads.leakage / Q),
+        "side_flow_ratio": float(Q_s / Q),
         "p_over_pmax": float(P / bf.loads.max_pressure),
         "min_film_ratio": float(bf.loads.min_film / C),
     }

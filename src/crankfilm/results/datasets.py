@@ -215,15 +215,17 @@ def bearing_variables(shaft: CrankshaftRun) -> dict[str, tuple]:
                                                      "long_name": "radial clearance C"}),
     }
     for key, unit, text, arr in (("power", "W", "friction power", cyc.power),
-                                 ("leakage", "m^3/s", "side leakage, outward positive",
-                                  cyc.leakage),
+                                 ("leakage", "m^3/s", "side leakage, outward positive "
+                                  "(face flow next to the edges plus the edge half cells: "
+                                  "conserved, second order)", cyc.leakage),
                                  ("min_film", "m", "minimum film", cyc.min_film),
                                  ("max_pressure", "Pa", "peak film pressure (gauge)",
                                   cyc.max_pressure),
                                  ("supply", "m^3/s", "oil flow into the film through the feed "
                                   "(the short model: its side leakage)", cyc.supply),
-                                 ("side_flow", "m^3/s", "side leakage as the finite volumes "
-                                  "conserve it (faces next to the edges)", cyc.side_flow),
+                                 ("leakage_edge_gradient", "m^3/s", "diagnostic: side "
+                                  "leakage from the one-sided edge pressure gradients",
+                                  cyc.leakage_edge_gradient),
                                  ("cavitated", "1", "cavitated share of the film area",
                                   cyc.cavitated)):
         data[f"bearing_{key}"] = (per, arr, {"units": unit, "long_name": text})

@@ -43,7 +43,7 @@ PISTON_KEYS = ("power_W", "leakage_cm3_per_h", "max_eccentricity_ratio", "min_fi
                *CONTACT_KEYS)
 #: Keys of each bearing section.
 BEARING_KEYS = ("power_W", "leakage_cm3_per_h", "max_eccentricity_ratio", "min_film_um",
-                "max_pressure_MPa", "supply_cm3_per_h", "side_flow_cm3_per_h",
+                "max_pressure_MPa", "supply_cm3_per_h", "leakage_edge_gradient_cm3_per_h",
                 "cavitated_fraction", *CONTACT_KEYS)
 
 
@@ -62,13 +62,14 @@ def piston_summary(run: PistonRun) -> dict[str, float | None]:
 
 def bearing_summary(shaft: CrankshaftRun | None, i: int) -> dict[str, float | None]:
     """Bearing ``i``'s section (all None, ``null``, without a shaft run): cycle-mean power [W] and
-    leakage [cm³/h], the largest centre eccentricity ratio, the smallest film [µm], the
-    peak pressure [MPa], the cycle-mean flow in through the feed [cm³/h] (the short model:
-    its leakage), the cycle-mean side flow as the finite volumes conserve it [cm³/h]
-    (under jfo it equals the feed flow over the cycle; ``leakage_cm3_per_h`` takes the edge
-    gradient to second order instead, and differs from it by the discretisation error)
-    the cycle-mean cavitated share of the film area [-] and the mixed-lubrication numbers
-    (:data:`CONTACT_KEYS`)."""
+    side leakage [cm³/h] (conserved and second order,
+    :func:`crankfilm.film.bearing.film_flows`: under jfo it equals the feed flow over the
+    cycle), the largest centre eccentricity ratio, the smallest film [µm], the peak
+    pressure [MPa], the cycle-mean flow in through the feed [cm³/h] (the short model: its
+    leakage), the diagnostic ``leakage_edge_gradient_cm3_per_h`` (the same leakage from
+    the one-sided edge pressure gradients [cm³/h]; it differs by the discretisation
+    error and is not conserved), the cycle-mean cavitated share of the film area [-] and
+    the mixed-lubrication numbers (:data:`CONTACT_KEYS`)."""
     if shaft is None:
         return dict.fromkeys(BEARING_KEYS, None)
     cyc = shaft.cycle
@@ -83,7 +84,8 @@ def bearing_summary(shaft: CrankshaftRun | None, i: int) -> dict[str, float | No
             "min_film_um": to_um(cyc.min_film[:, i].min()),
             "max_pressure_MPa": to_mpa(cyc.max_pressure[:, i].max()),
             "supply_cm3_per_h": to_cm3_per_h(cyc.supply[:, i].mean()),
-            "side_flow_cm3_per_h": to_cm3_per_h(cyc.side_flow[:, i].mean()),
+            "leakage_edge_gradient_cm3_per_h": to_cm3_per_h(
+                cyc.leakage_edge_gradient[:, i].mean()),
             "cavitated_fraction": float(cyc.cavitated[:, i].mean()), **contact}
 
 
