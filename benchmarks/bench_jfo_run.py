@@ -38,8 +38,8 @@ def main() -> None:
               f"revolutions ({sim.shaft.revolutions} of the shaft), converged {s['converged']}")
         for b in ("main_bearing", "sub_bearing"):
             d = s[b]
-            print(f"    {b}: feed {d['supply_cm3_per_h']:8.3f} cm³/h, side flow "
-                  f"{d['side_flow_cm3_per_h']:8.3f} cm³/h, cavitated "
+            print(f"    {b}: feed {d['supply_cm3_per_h']:8.3f} cm³/h, leakage "
+                  f"{d['leakage_cm3_per_h']:8.3f} cm³/h, cavitated "
                   f"{d['cavitated_fraction']:.3f}, power {d['power_W']:.4f} W")
     print(f"jfo / reynolds: {medians['jfo'] / medians['reynolds']:.2f} (target <= 2)")
 

@@ -64,8 +64,8 @@ def content_memory() -> None:
             pins, steps=90, tol=1e-5, coarsen=False, max_cycles=16))):
         c = r.cycle
         print(f"   on the same orbit under {name}: main bearing feed "
-              f"{c.mean_supply[0] * M3S_TO_CM3H:.3f}, side flow "
-              f"{c.mean_side_flow[0] * M3S_TO_CM3H:.3f} cm³/h")
+              f"{c.mean_supply[0] * M3S_TO_CM3H:.3f}, leakage "
+              f"{c.mean_leakage[0] * M3S_TO_CM3H:.3f} cm³/h")
 
 
 def hmax_line() -> None:

@@ -19,7 +19,7 @@ CONTACT_KEYS = {"contact_power_W", "max_contact_force_N", "contact_fraction",
 PISTON_KEYS = {"power_W", "leakage_cm3_per_h", "max_eccentricity_ratio", "min_film_um",
                *CONTACT_KEYS}
 BEARING_KEYS = {"power_W", "leakage_cm3_per_h", "max_eccentricity_ratio", "min_film_um",
-                "max_pressure_MPa", "supply_cm3_per_h", "side_flow_cm3_per_h",
+                "max_pressure_MPa", "supply_cm3_per_h", "leakage_edge_gradient_cm3_per_h",
                 "cavitated_fraction", *CONTACT_KEYS}
 SIGMA_UM = 0.3  # the case's default roughness of every film
 

@@ -53,7 +53,7 @@ def test_mass_conserving_shaft_orbit_supplies_what_its_sides_leak(rotating):
     cyc = run.cycle
     assert cyc.theta_change < 1e-3  # θ periodic too, not only the mechanical state
     assert np.all(cyc.mean_cavitated > 0.2)  # the films do rupture and re-form
-    rel = np.abs(cyc.mean_supply - cyc.mean_side_flow) / cyc.mean_side_flow
+    rel = np.abs(cyc.mean_supply - cyc.mean_leakage) / cyc.mean_leakage
     assert np.all(rel < 1e-3), rel
     assert cyc.theta.shape == (STEPS, 2, 36, 13)
     assert np.all((cyc.theta >= 0.0) & (cyc.theta <= 1.0))
@@ -63,7 +63,7 @@ def test_reynolds_film_is_not_mass_conserving_on_the_same_orbit(rotating):
     """The contrast that makes JFO worth it: under the Reynolds condition the feed line
     takes oil out of the film on balance while the sides leak."""
     cyc = rotating["reynolds"].cycle
-    assert np.all(cyc.mean_supply < 0.0) and np.all(cyc.mean_side_flow > 0.0)
+    assert np.all(cyc.mean_supply < 0.0) and np.all(cyc.mean_leakage > 0.0)
 
 
 def test_mass_conserving_orbit_stays_near_the_reynolds_one_when_fed_at_hmax(rotating):
@@ -109,7 +109,7 @@ def test_constant_load_under_jfo_settles_where_the_reynolds_film_does():
     assert runs["jfo"].converged
     assert np.max(np.abs(a - b)) < 1e-6
     cyc = runs["jfo"].cycle
-    rel = np.abs(cyc.mean_supply - cyc.mean_side_flow) / cyc.mean_side_flow
+    rel = np.abs(cyc.mean_supply - cyc.mean_leakage) / cyc.mean_leakage
     assert np.all(rel < 1e-6), rel
 
 
@@ -211,5 +211,5 @@ def test_coupled_run_under_jfo_feeds_each_bearing_what_it_leaks():
     for name in ("main_bearing", "sub_bearing"):
         b = s[name]
         assert b["cavitated_fraction"] > 0.2
-        rel = abs(b["supply_cm3_per_h"] - b["side_flow_cm3_per_h"]) / b["side_flow_cm3_per_h"]
+        rel = abs(b["supply_cm3_per_h"] - b["leakage_cm3_per_h"]) / b["leakage_cm3_per_h"]
         assert rel < 1e-3, (name, rel)
