@@ -17,8 +17,10 @@ Sign conventions of the outputs:
   crankcase) through the top edge and through the skirt boundary x′ = l_p. The leakage
   reported is the cycle mean of ``q_top``: oil carried past the piston top from the
   cylinder side towards the crankcase (positive), equal to minus the flow *into the
-  cylinder*. Under jfo both are the balance's own flows through the first and last
-  rings of faces, half a cell inside the edges.
+  cylinder*. Under reynolds and gumbel each is the flow through the ring of faces next to
+  its edge plus the source of the half cells between (conserved, second order:
+  :func:`crankfilm.film.skirt.edge_flows`); under jfo the balance's own flows through
+  the first and last rings of faces, half a cell inside the edges.
 """
 
 from __future__ import annotations

@@ -35,7 +35,10 @@ def raimondi_boyd_table() -> list[dict[str, float]]:
 
 def raimondi_boyd(row: dict[str, float] | None = None) -> list[Comparison]:
     """The finite model (Reynolds cavitation, oil fed on the line of maximum film, default
-    grid) against one row of the Raimondi–Boyd table, or every row when ``row`` is None."""
+    grid) against one row of the Raimondi–Boyd table, or every row when ``row`` is None.
+
+    Q_s of the side-flow ratio is the leakage the film reports (conserved and second
+    order, :func:`crankfilm.film.bearing.film_flows`)."""
     from crankfilm.film.steady import dimensionless
 
     rows = raimondi_boyd_table() if row is None else [row]
