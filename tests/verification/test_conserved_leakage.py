@@ -10,6 +10,7 @@ extrapolated one-sided edge flow.
 
 from __future__ import annotations
 
+import dataclasses
 import json
 
 import numpy as np
@@ -161,23 +162,29 @@ def test_raimondi_boyd_side_flow_ratio_from_the_reported_leakage(row):
     assert got["side_flow_ratio"] == pytest.approx(q_s / q, rel=1e-12)
 
 
-def test_skirt_flow_past_the_top_is_second_order():
-    """A squeezed, tilted skirt on a Swift–Stieber film (cylinder at crankcase pressure):
-    the reported flow past the top on 36x20 within 0.5 % of the Richardson limit of the
-    one-sided edge flow (first order, 36x20 to 144x80), and itself converging at about
-    second order (measured 0.26 %, where the one-sided flow is 13 % off)."""
+@pytest.mark.parametrize("rough", [False, True], ids=["smooth", "rough"])
+def test_skirt_flow_past_the_top_is_second_order(rough):
+    """A squeezed, tilted skirt on a Swift–Stieber film (cylinder at crankcase pressure),
+    smooth and with the case's rough surfaces: the reported flow past the top on 36x20
+    within 0.5 % of the Richardson limit of the one-sided edge flow (first order, 36x20 to
+    144x80), and itself converging at about second order (measured 0.26 %, where the
+    one-sided flow is 13 % off, smooth)."""
+    from crankfilm import adapters
+    from crankfilm.config import load_case
     from crankfilm.film import _skirt_twin as twin
     from crankfilm.film.skirt import skirt_film
     from crankfilm.validation.films import _piston_params
 
+    surface = adapters.piston_params(load_case(None, [])).surface if rough else None
     reported, one_sided = [], []
     for k in (1, 2, 4):
-        par = _piston_params(Grid(36 * k, 20 * k), "reynolds")
+        par = dataclasses.replace(_piston_params(Grid(36 * k, 20 * k), "reynolds"),
+                                  surface=surface)
         C = par.clearance
         q, v = np.array([0.3 * C, 0.3 * C]), np.array([0.05, -0.05])
-        f = skirt_film(par, q, v, 0.0, 0.95 * par.skirt_length, 0.0)
+        f = skirt_film(par, q, v, 3.0, 0.95 * par.skirt_length, 0.0)
         fields = np.concatenate([f.solution.p[None], f.solution.dp])
-        ref = twin.skirt_loads_reference(par, f.solution, f.geometry, fields, 0.0,
+        ref = twin.skirt_loads_reference(par, f.solution, f.geometry, fields, 3.0,
                                          f.min_film, None)
         reported.append(f.q_top)
         one_sided.append(ref.q_top)
@@ -188,3 +195,24 @@ def test_skirt_flow_past_the_top_is_second_order():
     order, _ = _richardson(reported)
     assert order > 1.4, order
 
+
+
+def test_rough_skirt_in_the_smooth_limit_reports_the_smooth_edge_flows():
+    """A rough film's source has no wedge on its edge rows (face-gap differences, interior
+    only): the edge half cells take theirs from the edge node's and the face's gaps. At
+    σ = 1 nm (h/σ in the thousands) the rough film is the smooth one, edge flows included
+    (without the half cells' wedge they are 3e-4 apart on a tilted, sliding skirt)."""
+    from crankfilm import adapters
+    from crankfilm.config import load_case
+    from crankfilm.film.skirt import skirt_film
+    from crankfilm.validation.films import _piston_params
+
+    surface = adapters.piston_params(load_case(None, ["piston.roughness=1 nm"])).surface
+    flows = []
+    for s in (None, surface):
+        par = dataclasses.replace(_piston_params(Grid(36, 20), "reynolds"), surface=s)
+        C = par.clearance
+        f = skirt_film(par, np.array([0.4 * C, 0.1 * C]), np.array([0.05, -0.05]), 3.0,
+                       0.95 * par.skirt_length, 0.0)
+        flows.append((f.q_top, f.q_bottom))
+    np.testing.assert_allclose(flows[1], flows[0], rtol=1e-9)

@@ -131,7 +131,8 @@ def edge_outflows(problem: FilmProblem, p: np.ndarray, sources: np.ndarray,
 
 def sliding_edge_flows(problem: FilmProblem, p: np.ndarray, cavitated: np.ndarray,
                        edge_gap: np.ndarray, v_p: float, width: float, dx: float,
-                       viscosity: float) -> tuple[float, float]:
+                       viscosity: float, face_gap: np.ndarray | None = None
+                       ) -> tuple[float, float]:
     """Flows along +j through both edges of a sliding (skirt) Swift–Stieber or Gümbel film
     [m³/s]: the Couette flow of the wall at each edge node plus the pressure flow of
     :func:`edge_outflows` (conserved, second order).
@@ -151,6 +152,11 @@ def sliding_edge_flows(problem: FilmProblem, p: np.ndarray, cavitated: np.ndarra
         Axial spacing [m].
     viscosity : float
         μ [Pa s].
+    face_gap : ndarray, shape (n_t, n_a) or None
+        Couette gap at the axial faces [m], where the problem's edge rows carry no wedge
+        term (a rough film's source is a difference of face gaps, interior nodes only):
+        the half cells' wedge is then the difference between the edge node's gap and its
+        face's. None: ``f`` has it at the edges (a smooth film's ``6 μ V_p ∂h/∂x′``).
 
     Returns
     -------
@@ -158,6 +164,12 @@ def sliding_edge_flows(problem: FilmProblem, p: np.ndarray, cavitated: np.ndarra
         Flow along +j through ``j = 0`` and through ``j = n_a`` [m³/s].
     """
     scale = width * dx / (12.0 * viscosity)
-    out_lo, out_hi = edge_outflows(problem, p, edge_sources(problem, cavitated), scale)
+    sources = edge_sources(problem, cavitated)
+    if face_gap is not None:  # the half cell's wedge, 6 μ V_p (face - edge) / (Δx/2)
+        wedge = 12.0 * viscosity * v_p / dx * np.stack(
+            [face_gap[:, 0] - edge_gap[:, 0], edge_gap[:, 1] - face_gap[:, -1]], axis=1)
+        full = ~np.stack([cavitated[:, 0], cavitated[:, -1]], axis=1)
+        sources = sources + np.where(full, wedge, 0.0)
+    out_lo, out_hi = edge_outflows(problem, p, sources, scale)
     couette = 0.5 * v_p * width * np.asarray(edge_gap).sum(axis=0)
     return float(couette[0] - out_lo), float(couette[1] + out_hi)

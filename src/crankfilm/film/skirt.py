@@ -291,9 +291,11 @@ def edge_flows(sol: FilmSolution, geo: _Geometry, v_p: float, width: float, visc
         q = skirt_jfo.face_flows(viscosity, sol, terms, geo.h_af, geo.dx, v_p, width,
                                  geo.rough)
         return float(q[0]), float(q[-1])
-    gap = geo.h[:, [0, -1]] if geo.rough is None else geo.rough.edge_gap
-    return sliding_edge_flows(problem, sol.p, sol.cavitated, gap, v_p, width, geo.dx,
-                              viscosity)
+    if geo.rough is None:
+        return sliding_edge_flows(problem, sol.p, sol.cavitated, geo.h[:, [0, -1]], v_p,
+                                  width, geo.dx, viscosity)
+    return sliding_edge_flows(problem, sol.p, sol.cavitated, geo.rough.edge_gap, v_p, width,
+                              geo.dx, viscosity, geo.rough.gap_a)
 
 
 class Penetration(SolverError):
