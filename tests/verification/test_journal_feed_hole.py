@@ -21,6 +21,7 @@ from crankfilm.film.journal import (
     zeta_nodes,
 )
 from crankfilm.film.journal_jfo import journal_jfo_step_terms, journal_jfo_terms
+from crankfilm.film.leakage import edge_outflows, jfo_edge_sources
 from tests.conftest import MU, OMEGA
 
 HOLE = JournalHole(angle=0.0, position=0.0, width=3e-3, length=3e-3)
@@ -53,7 +54,8 @@ def test_hole_turns_with_the_journal_and_grooves_stay(main_bearing):
 
 def _revolutions(bearing, grid, state, feeds, steps, revolutions):
     """Implicit JFO steps of a journal held at ``state`` while its feeds turn at ω; per
-    revolution the mean feed flow, side flow (problem units) and content change."""
+    revolution the mean feed flow, the leakage as reported (problem units) and the
+    content change."""
     z = zeta_nodes(bearing, grid)
     dt = 2 * np.pi / OMEGA / steps
     prob, _ = journal_problem(bearing, grid, state, OMEGA, MU, feeds)
@@ -70,10 +72,8 @@ def _revolutions(bearing, grid, state, feeds, steps, revolutions):
             terms = journal_jfo_step_terms(bearing, grid, state, OMEGA, MU, h, th, dt,
                                            prob.p_held)
             sol = jfo.solve_jfo(prob, terms, sol)
-            p = sol.p
             supply += sol.supply.sum()
-            side += (prob.ga[:, 0] * (p[:, 1] - p[:, 0])
-                     + prob.ga[:, -1] * (p[:, -2] - p[:, -1])).sum()
+            side += sum(edge_outflows(prob, sol.p, jfo_edge_sources(terms, sol.theta), 1.0))
             th = sol.theta
         # content change in the problem's units: 12 μ / Δt per unit of h θ summed
         out.append((supply / steps, side / steps,
@@ -83,7 +83,7 @@ def _revolutions(bearing, grid, state, feeds, steps, revolutions):
 
 def test_film_fed_through_a_turning_hole_conserves_mass_and_settles(main_bearing):
     """Under a constant load (the journal held still) the hole carries its oil around:
-    every revolution feed = side flow + content change, and once the content repeats the
+    every revolution feed = leakage + content change, and once the content repeats the
     revolution's mean feed equals its mean leakage within 1e-6."""
     C = main_bearing.clearance
     revs = _revolutions(main_bearing, Grid(48, 12), JournalState(x=0.6 * C, y=-0.2 * C),
