@@ -25,9 +25,14 @@ from crankfilm import validation as v
 #: (title, what it checks, the function returning its rows), in page order.
 SECTIONS: list[tuple[str, str, Callable[[], list[v.Comparison]]]] = [
     ("Raimondi–Boyd", "The finite model against Raimondi & Boyd's table: every row of the "
-     "table shipped in `crankfilm/data/raimondi_boyd.csv` (L/D = 1 and 1/2), Reynolds "
+     "table shipped in `crankfilm/config/data/raimondi_boyd.csv` (L/D = 1 and 1/2), Reynolds "
      "cavitation, oil fed at zero pressure on the line of maximum film, default grid 72x24 "
      "(`validation.raimondi_boyd`).", v.raimondi_boyd),
+    ("Lund–Thomsen", "The finite model with two 20° axial grooves at the horizontal "
+     "split (160° pads, ambient supply, Reynolds cavitation), grid 144x48, against Lund & "
+     "Thomsen's table of the equilibrium and the dimensionless stiffness and damping "
+     "(`crankfilm/config/data/lund_thomsen_1978.csv`, L/D = 1/2 and 1; "
+     "`validation.lund_thomsen`).", v.lund_thomsen),
     ("Ocvirk", "The short-bearing model against Ocvirk's closed forms "
      "(`validation.ocvirk_all`).", v.ocvirk_all),
     ("Finite model in the short limit", "The finite model's load capacity approaches the "

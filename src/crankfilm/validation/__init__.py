@@ -9,6 +9,8 @@ shows the numbers the tests check, with the tolerances they use.
 The references:
 
 * Raimondi & Boyd (1958): the finite journal bearing table (L/D = 1 and 1/2);
+* Lund & Thomsen (1978): the two-axial-groove bearing's equilibrium and dynamic
+  coefficients (L/D = 1/2 and 1);
 * Ocvirk's short-bearing closed forms, and the finite model's limit as L/D → 0;
 * closed-form squeeze and sliding films of a concentric piston sleeve;
 * Petroff's friction of a concentric journal;
@@ -47,6 +49,7 @@ from crankfilm.validation.films import (
     squeeze_film_full,
     squeeze_film_half,
 )
+from crankfilm.validation.grooves import lund_thomsen, lund_thomsen_table
 from crankfilm.validation.jfo_cases import ausas_squeeze
 
 __all__ = [
@@ -60,6 +63,8 @@ __all__ = [
     "finite_to_short_ratios",
     "gyroscopic_precession",
     "long_plain_march",
+    "lund_thomsen",
+    "lund_thomsen_table",
     "ocvirk_all",
     "ocvirk_short_bearing",
     "petroff_friction",
