@@ -61,9 +61,11 @@ def two_groove_numbers(l_over_d: float, sommerfeld: float, feed=None,
             "applied_load": load, **co.dimensionless(C, omega)}
 
 
-def lund_thomsen(row: dict[str, float] | None = None) -> list[Comparison]:
+def lund_thomsen(row: dict[str, float] | None = None, feed=None,
+                 grid: tuple[int, int] = GRID) -> list[Comparison]:
     """The finite model with two 20° axial grooves at the horizontal split (Reynolds
-    cavitation, ambient supply) against one row of Lund & Thomsen's table, or every row.
+    cavitation, ambient supply) against one row of Lund & Thomsen's table, or every row
+    (``feed`` and ``grid`` as :func:`two_groove_numbers` takes them).
 
     The table prints one off-diagonal damping; the film's damping is symmetric, so both
     of ours are compared with it. A coefficient's tolerance is ``0.06 + 0.06 |ref|``.
@@ -71,7 +73,7 @@ def lund_thomsen(row: dict[str, float] | None = None) -> list[Comparison]:
     rows = lund_thomsen_table() if row is None else [row]
     out = []
     for r in rows:
-        got = two_groove_numbers(r["l_over_d"], r["sommerfeld"])
+        got = two_groove_numbers(r["l_over_d"], r["sommerfeld"], feed, grid)
         case = f"L/D = {r['l_over_d']:g}, S = {r['sommerfeld']:g}"
         out.append(Comparison("Lund–Thomsen", case, "eccentricity ratio ε", got["eps"],
                               r["eps"], EPS_TOL, "abs", LUND_THOMSEN))
