@@ -25,7 +25,8 @@ from crankfilm.dynamics.film_content import FilmCarry
 from crankfilm.dynamics.shooting import attracting_orbit
 from crankfilm.dynamics.shooting_result import ShootingResult
 
-__all__ = ["CarriedContent", "MarchResult", "anderson_march", "shoot_after_march"]
+__all__ = ["CarriedContent", "ContentDrift", "DriftWatch", "MarchResult", "anderson_march",
+           "shoot_after_march"]
 
 #: Revolutions the acceleration remembers.
 MEMORY = 5
@@ -63,6 +64,47 @@ class CarriedContent:
             out.append(FilmCarry(c.solution, th, prev))
             k += 2 * n
         self.ref[0] = tuple(out)
+
+
+class ContentDrift(Exception):
+    """Newton's residual falls only linearly: the carried film content is still settling."""
+
+
+#: Newton revolutions in a row whose residual falls by less than ``DRIFT_RATIO`` that mark
+#: a drifting content (Newton on a smooth map converges quadratically; with a content
+#: that settles within a revolution, by a few hundredths per revolution).
+DRIFT_RUN, DRIFT_RATIO = 3, 0.5
+
+
+class DriftWatch:
+    """A cycle map that remembers its best revolution and stops Newton shooting
+    (:class:`ContentDrift`) once its residual falls by less than ``DRIFT_RATIO`` over
+    ``DRIFT_RUN`` revolutions with the tangent in a row."""
+
+    def __init__(self, cycle: Callable) -> None:
+        self.cycle = cycle
+        self.best = None
+        self.count = 0
+        self._newton: list[float] = []
+
+    def __call__(self, x: np.ndarray, tangent: bool):
+        ev = self.cycle(x, tangent)
+        self.count += 1
+        if self.best is None or ev.residual < self.best.residual:
+            self.best = ev
+        if tangent:
+            r = self._newton
+            r.append(ev.residual)
+            if len(r) > DRIFT_RUN and all(b > DRIFT_RATIO * a for a, b in
+                                          zip(r[-DRIFT_RUN - 1:-1], r[-DRIFT_RUN:], strict=True)):
+                raise ContentDrift(f"{r[-1] / r[-2]:.2f}")
+        return ev
+
+    def stopped(self, drift: ContentDrift) -> ShootingResult:
+        """The search's result when :class:`ContentDrift` stopped it."""
+        return ShootingResult(None, (), self.count, False, self.best.residual, (
+            f"Newton's residual fell only by about {drift} per revolution (the film "
+            "content still settling)"))
 
 
 def _prev(c: FilmCarry) -> np.ndarray:

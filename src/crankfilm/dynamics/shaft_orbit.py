@@ -25,7 +25,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from crankfilm.dynamics import crankshaft as cs
-from crankfilm.dynamics.content_march import CarriedContent, shoot_after_march
+from crankfilm.dynamics.content_march import (
+    CarriedContent,
+    ContentDrift,
+    DriftWatch,
+    shoot_after_march,
+)
 from crankfilm.dynamics.film_content import FilmCarry
 from crankfilm.dynamics.journal import BodyState
 from crankfilm.dynamics.shaft_tangent import film_stiffness, local_state
@@ -179,19 +184,19 @@ def _settled(cycle, x0, tol, budget, progress, content, rounds: int = 3) -> Shoo
     (:func:`~crankfilm.dynamics.content_march.shoot_after_march`).
     """
     jfo = content is not None
-    best: list[CycleEval | None] = [None]
-
-    def tracked(x, tangent):
-        ev = cycle(x, tangent)
-        if best[0] is None or ev.residual < best[0].residual:
-            best[0] = ev
-        return ev
-
-    result = attracting_orbit(tracked, x0, tol=tol, on_cycle=progress, max_step=1.0,
-                              max_total=budget // 2 if jfo else budget)
-    if jfo and not result.converged and best[0] is not None:
-        result = shoot_after_march(tracked, content, best[0].end, result, tol,
-                                   budget - result.cycles, progress)
+    if jfo:
+        watch = DriftWatch(cycle)
+        try:
+            result = attracting_orbit(watch, x0, tol=tol, on_cycle=progress, max_step=1.0,
+                                      max_total=budget)
+        except ContentDrift as drift:
+            result = watch.stopped(drift)
+        if not result.converged and watch.best is not None:
+            result = shoot_after_march(cycle, content, watch.best.end, result, tol,
+                                       budget - result.cycles, progress)
+    else:
+        result = attracting_orbit(cycle, x0, tol=tol, on_cycle=progress, max_step=1.0,
+                                  max_total=budget)
     for k in range(rounds):
         if not (jfo and result.converged):
             return result
