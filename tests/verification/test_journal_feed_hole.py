@@ -118,19 +118,16 @@ def test_cycle_map_with_turning_holes_is_smooth_monodromy_equals_differences():
     within 1e-4 of the largest."""
     sp = _holed_shaft()
     body = sp.body
-    dt = 2.0 * np.pi / (sp.omega * STEPS)
     carry = (so.quasi_static_start(sp, PIN[-1]), None)
     for _ in range(2):  # near the orbit, with a ruptured, carried film content
         (st, warm), *_ = cs.shaft_cycle(sp, PIN, carry)
         carry = (dataclasses.replace(st, t=0.0), warm)
     x0 = so.to_vector(body, carry[0])
-    sc = so.state_scale(body)
 
-    def cycle(x, tangent=False):
-        (st, _), _, _, mono = cs.shaft_cycle(sp, PIN, (so.from_vector(body, x, dt), warm),
-                                             tangent)
-        end = so.to_vector(body, dataclasses.replace(st, t=0.0))
-        return end, (None if mono is None else (mono * sc[None, :]) / sc[:, None])
+    def cycle(x, tangent=False):  # each revolution from the same carried content
+        one, _ = so.shaft_cycle_map(sp, PIN, lambda c, t: cs.shaft_cycle(sp, PIN, c, t), warm)
+        ev = one(x, tangent)
+        return ev.end, ev.monodromy
 
     _, m = cycle(x0, True)
     # Along a few random directions (every column would take 2n revolutions).
