@@ -28,12 +28,12 @@ from crankfilm.constants import FEEDS
 from crankfilm.errors import InputError
 
 __all__ = ["AxialGroove", "CircumferentialGroove", "Feed", "FeedSet", "HmaxLine",
-           "JournalHole", "as_feed", "feed_line_mask"]
+           "JournalHole", "as_feed"]
 
 _TINY = 1e-12
 
 
-def _check_pressure(pressure: float, what: str) -> None:
+def _check_pressure(pressure: float) -> None:
     if not np.isfinite(pressure) or pressure < 0.0:
         raise InputError("supply pressure", pressure,
                          "must be a gauge pressure >= 0 (the crankcase is 0)")
@@ -71,7 +71,7 @@ class AxialGroove:
         _check_angle(self.angle, "groove")
         if not np.isfinite(self.width) or not 0.0 <= self.width < 2 * np.pi:
             raise InputError("groove width", self.width, "must be in [0, 2π)")
-        _check_pressure(self.pressure, "groove")
+        _check_pressure(self.pressure)
 
     def cover(self, theta: np.ndarray, zeta: np.ndarray, radius: float,
               state) -> np.ndarray:
@@ -107,7 +107,7 @@ class CircumferentialGroove:
                              "must be finite")
         if not np.isfinite(self.width) or self.width < 0.0:
             raise InputError("circumferential groove width", self.width, "must be >= 0")
-        _check_pressure(self.pressure, "circumferential groove")
+        _check_pressure(self.pressure)
 
     def cover(self, theta: np.ndarray, zeta: np.ndarray, radius: float,
               state) -> np.ndarray:
@@ -154,7 +154,7 @@ class JournalHole:
             if not np.isfinite(v) or (name != "position" and v < 0.0):
                 raise InputError(f"journal hole {name}", v,
                                  "must be finite" + ("" if name == "position" else " and >= 0"))
-        _check_pressure(self.pressure, "journal hole")
+        _check_pressure(self.pressure)
 
     def cover(self, theta: np.ndarray, zeta: np.ndarray, radius: float,
               state) -> np.ndarray:
@@ -186,7 +186,7 @@ class HmaxLine:
     pressure: float = 0.0
 
     def __post_init__(self) -> None:
-        _check_pressure(self.pressure, "hmax line")
+        _check_pressure(self.pressure)
 
     def angle_at(self, state) -> float:
         """Film angle of the largest film at the bearing centre [rad]."""
@@ -309,9 +309,6 @@ class FeedSet:
         return FeedSet(tuple(replace(it, angle=it.angle + turn)
                              if isinstance(it, JournalHole) else it for it in self.items))
 
-    def with_pressure(self, pressure: float) -> FeedSet:
-        """Every feed at the supply pressure ``pressure`` [Pa]."""
-        return FeedSet(tuple(replace(it, pressure=pressure) for it in self.items))
 
 
 def _describe(it) -> str:
@@ -363,12 +360,6 @@ class Feed:
         if self.kind == "hmax":
             return FeedSet((HmaxLine(self.pressure),))
         return FeedSet((AxialGroove(self.angle, self.width, self.pressure),))
-
-
-def feed_line_mask(grid, state) -> np.ndarray:
-    """Interior nodes on the line of maximum film thickness (Raimondi & Boyd's oil feed)."""
-    zeta = np.linspace(-0.5, 0.5, grid.n_axial + 1)
-    return HmaxLine().cover(grid.theta, zeta[1:-1], 1.0, state)
 
 
 def as_feed(feed) -> FeedSet:

@@ -57,9 +57,7 @@ class FilmProblem:
 
     def held_pressures(self) -> np.ndarray:
         """Supply pressure of the held nodes, in the order of ``p[:, 1:-1][held]`` [Pa]."""
-        p = self.p_held
-        return np.broadcast_to(p, self.held.shape)[self.held] if np.ndim(p) else \
-            np.full(int(self.held.sum()), float(p))
+        return np.broadcast_to(self.p_held, self.held.shape)[self.held]
 
 
 @dataclass(frozen=True)
