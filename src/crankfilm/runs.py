@@ -5,7 +5,13 @@ One coupled time step (Theory, "Periodic orbit and stability") advances the pist
 the crankshaft under the crank-pin force that this friction changed; the shaft's micron
 motion does not act back on the piston (Theory, "Mechanism loads"), so this order is the
 exact coupling, not a splitting.
-Whole cycles are marched from rest until the orbits of both repeat.
+Each orbit is found by Newton shooting on the cycle map (the state after one revolution),
+first on coarse numerics and then on the case's own, the monodromy matrix coming from the
+tangents of the implicit steps: the piston's first, then the shaft's under the pin-force
+history of the piston's orbit. The Floquet multipliers (the monodromy matrix's
+eigenvalues) say whether an orbit attracts; a repelling one is left and deflated, and a
+search that finds no attracting orbit within ``numerics.max_cycles`` revolutions is
+reported as not converged (:mod:`crankfilm.dynamics.shooting`).
 """
 
 from __future__ import annotations

@@ -64,8 +64,8 @@ CONTACT_ROWS = (
     ("boundary friction power", "boundary_power_W", ".4g", "W"),
     ("smallest film parameter h/σ", "min_film_parameter", ".3f", ""),
 )
-#: Representative surfaces (DESIGN.md §10): composite E′ of nodular cast iron (170 GPa,
-#: ν 0.28) on grey cast iron (110 GPa, ν 0.26).
+#: Representative surfaces, the case file's default journal and bushing: composite E′ of
+#: nodular cast iron (170 GPa, ν 0.28) on grey cast iron (110 GPa, ν 0.26).
 _MODULI = (170e9, 0.28, 110e9, 0.26)
 
 
