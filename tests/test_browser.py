@@ -19,6 +19,7 @@ import re
 import subprocess
 import sys
 import threading
+from collections.abc import Sequence
 from http.server import SimpleHTTPRequestHandler, ThreadingHTTPServer
 from pathlib import Path
 from urllib.parse import unquote, urldefrag, urljoin, urlsplit
@@ -168,6 +169,143 @@ def check_pages(browser, root: Path, start: list[str],
     return problems, seen
 
 
+# -- layout: nothing clipped, nothing wider than the page, a one-row header, an unsqueezed
+# article and section jumps that clear the sticky header.
+
+#: Widths [px] the layout is checked at: a laptop and a full-HD screen.
+LAYOUT_WIDTHS = (1400, 1920)
+
+# One line per box that sticks out of the box that shows it: the nearest ancestor inside
+# the article that scrolls or clips it sideways, else the article (or the viewport). A
+# box shown by a scrolling ancestor is fine; one clipped, or outside the article, is not.
+# Display equations (MathJax's mjx-container) are checked on their rendered width.
+_LAYOUT_JS = """(o) => {
+  const vw = document.documentElement.clientWidth, out = [];
+  const article = o.article.map(s => document.querySelector(s)).find(e => e) || document.body;
+  const ar = article.getBoundingClientRect();
+  const edge = {left: Math.max(0, ar.left), right: Math.min(vw, ar.right)};
+  const ox = e => getComputedStyle(e).overflowX;
+  const scrolls = e => ['auto', 'scroll'].includes(ox(e));
+  const name = e => e.tagName.toLowerCase() + (e.id ? '#' + e.id : '')
+    + (typeof e.className === 'string' && e.className
+       ? '.' + e.className.trim().split(/\\s+/)[0] : '')
+    + ' "' + (e.textContent || '').trim().replace(/\\s+/g, ' ').slice(0, 40) + '"';
+  const shownBy = (start) => {
+    for (let a = start; a && a !== article; a = a.parentElement)
+      if (ox(a) !== 'visible') return a;
+    return null;
+  };
+  const sticksOut = (box, from, what, mustFit) => {
+    const r = box.getBoundingClientRect();
+    if (!r.width || !r.height) return false;
+    const by = shownBy(from);
+    if (by && scrolls(by) && !mustFit) return false;
+    if (by && getComputedStyle(by).textOverflow === 'ellipsis') return false;  // meant to
+    const b = by ? by.getBoundingClientRect() : edge;
+    const over = Math.max(r.right - b.right, b.left - r.left);
+    if (over <= 1) return false;
+    out.push(`${what} ${name(box)} is ${Math.round(r.width)} px wide, ${Math.round(over)} px `
+      + (by && scrolls(by) ? `too wide for ${name(by)}, which scrolls`
+         : by ? `clipped by ${name(by)}` : 'beyond the article\\'s edge'));
+    return true;
+  };
+  for (const m of article.querySelectorAll('mjx-container[display="true"]')) {
+    sticksOut(m.querySelector('mjx-math') || m, m, 'display equation', o.equationsFit);
+  }
+  const flagged = new Set();
+  for (const e of article.querySelectorAll('*')) {
+    if (e.closest('mjx-container') || flagged.has(e.parentElement)) {
+      if (flagged.has(e.parentElement)) flagged.add(e);
+      continue;
+    }
+    const pos = getComputedStyle(e).position;
+    if (pos === 'fixed' || pos === 'absolute') continue;
+    if (sticksOut(e, e.parentElement, 'element')) flagged.add(e);
+  }
+  if (document.documentElement.scrollWidth > vw + 1)
+    out.push(`the page is ${document.documentElement.scrollWidth} px wide in a ${vw} px window`);
+  const header = document.querySelector(o.header);
+  const hb = header ? header.getBoundingClientRect() : null;
+  if (hb && hb.height > o.maxHeader)
+    out.push(`the header is ${Math.round(hb.height)} px high`
+      + ` (over ${o.maxHeader} px: more than one row)`);
+  const side = document.querySelector(o.sidebar);
+  const hasNav = side && Array.from(side.querySelectorAll('nav a[href]'))
+    .some(a => a.getBoundingClientRect().width > 0);
+  const minArticle = Math.min(o.minArticleShare * vw, o.minArticlePx);
+  if (!hasNav && ar.width < minArticle)
+    out.push(`the article is ${Math.round(ar.width)} px wide with no section navigation`
+      + ` (under ${Math.round(minArticle)} px)`);
+  return {problems: out, headerBottom: hb ? hb.bottom : 0};
+}"""
+
+# The section heading furthest down that the page can still scroll to the top of the
+# window: the one a fragment jump moves most.
+_HEADING_JS = """(article) => {
+  const root = article.map(s => document.querySelector(s)).find(e => e) || document.body;
+  const room = document.documentElement.scrollHeight - window.innerHeight;
+  let best = null;
+  for (const h of root.querySelectorAll('section[id] > h2, section[id] > h3')) {
+    const y = h.getBoundingClientRect().top + window.scrollY;
+    if (y > 200 && y <= room) best = h.parentElement.id;
+  }
+  return best;
+}"""
+
+
+def layout_problems(page, *, article: Sequence[str] = ("article.bd-article", "article", "main"),
+                    header: str = "header", sidebar: str = ".bd-sidebar-primary",
+                    max_header_px: float = 80.0, min_article_share: float = 0.6,
+                    min_article_px: float = 880.0, equations_fit: bool = False) -> list[str]:
+    """The layout problems of the page open in ``page`` at its current viewport.
+
+    Parameters
+    ----------
+    page : playwright.sync_api.Page
+        A loaded page; it is left at the fragment it last jumped to.
+    article : sequence of str
+        CSS selectors of the article, tried in turn (none matching: the body).
+    header, sidebar : str
+        CSS selectors of the sticky header and the section-navigation sidebar (absent
+        ones are not checked).
+    max_header_px : float
+        Highest header [px] that is still one row.
+    min_article_share, min_article_px : float
+        Where the sidebar holds no navigation, the article must be at least
+        ``min(min_article_share * viewport, min_article_px)`` wide [px].
+    equations_fit : bool
+        Whether a display equation must fit its box outright; otherwise one wider than
+        its box is fine while that box scrolls.
+
+    Returns
+    -------
+    list of str
+        One line per problem, prefixed with the page's path and viewport width; empty:
+        nothing clipped, nothing wider than the article, a one-row header, an unsqueezed
+        article, and a jump to a section leaves its heading below the header.
+    """
+    where = f"{urlsplit(page.url).path} at {page.viewport_size['width']} px"
+    opts = {"article": list(article), "header": header, "sidebar": sidebar,
+            "maxHeader": max_header_px, "minArticleShare": min_article_share,
+            "minArticlePx": min_article_px, "equationsFit": equations_fit}
+    # MathJax typesets after the load event, and its fonts change the widths
+    page.evaluate("async () => { await document.fonts.ready;"
+                  " if (window.MathJax?.startup?.promise) await MathJax.startup.promise; }")
+    found = page.evaluate(_LAYOUT_JS, opts)
+    problems = [f"{where}: {p}" for p in found["problems"]]
+    target = page.evaluate(_HEADING_JS, list(article))
+    if target:
+        page.goto(urldefrag(page.url)[0] + "#" + target, wait_until="load")
+        page.wait_for_timeout(300)  # let the scroll (smooth or not) come to rest
+        top = page.evaluate("(id) => document.getElementById(id).firstElementChild"
+                            ".getBoundingClientRect().top", target)
+        bottom = page.evaluate(_LAYOUT_JS, opts)["headerBottom"]
+        if top < bottom - 1:
+            problems.append(f"{where}: after a jump to #{target} its heading's top is at "
+                            f"{top:.0f} px, under the header (bottom {bottom:.0f} px)")
+    return problems
+
+
 @pytest.fixture(scope="module")
 def site(tmp_path_factory) -> Path:
     """The built site: ``docs/_build/html`` (or ``$CRANKFILM_DOCS_HTML``), built now if absent."""
@@ -204,4 +342,94 @@ def test_every_page_of_the_site_loads_its_images_and_links_without_console_error
 def test_reproduce_report_loads_its_images_and_links_without_console_errors(browser,
                                                                           quick_reproduce):
     problems, _ = check_pages(browser, quick_reproduce, ["report.html"], follow=False)
+    assert not problems, "\n".join(problems)
+
+
+# A page with a sticky header, an article, a display equation in the structure MathJax
+# gives it (mjx-container > mjx-math) and a wide table; STYLE decides how each is boxed.
+_LAYOUT_PAGE = """<!DOCTYPE html><html><head><meta charset="utf-8"><style>
+body {{ margin: 0; font: 16px sans-serif; }}
+header {{ position: sticky; top: 0; height: {header}px; background: #ddd; }}
+article {{ width: {article}px; margin: 0 auto; }}
+mjx-math {{ display: inline-block; width: 700px; white-space: nowrap; }}
+.spacer {{ height: 1500px; }}
+{style}
+</style></head><body><header>crankfilm</header><article>
+<div class="spacer"></div>
+<section id="loads"><h2>Loads</h2>
+<div class="math"><mjx-container display="true"><mjx-math>F = m a + c v + k x</mjx-math>
+</mjx-container></div>
+<div class="wrap"><table><tr><td>comparison</td><td>worst error</td><td>holds</td></tr>
+</table></div></section><div class="spacer"></div>
+</article></body></html>"""
+
+_CLIPPED = """div.math {{ width: 400px; overflow: hidden; }}
+table {{ width: {table}px; }}"""
+_SCROLLED = """html {{ scroll-padding-top: 70px; }}
+div.math {{ width: 400px; overflow-x: auto; }}
+.wrap {{ overflow-x: auto; }} table {{ width: {table}px; }}"""
+
+
+def _layout_of(browser, tmp_path: Path, width: int = 1400, fit: bool = False,
+               **page) -> list[str]:
+    (tmp_path / "page.html").write_text(_LAYOUT_PAGE.format(**page), encoding="utf-8")
+    server, base = _serve(tmp_path)
+    view = browser.new_page(viewport={"width": width, "height": 900})
+    try:
+        view.goto(base + "page.html", wait_until="load")
+        return layout_problems(view, equations_fit=fit)
+    finally:
+        view.close()
+        server.shutdown()
+
+
+def test_layout_problems_reports_a_clipped_equation_and_a_table_wider_than_the_article(
+        browser, tmp_path):
+    problems = _layout_of(browser, tmp_path, header=60, article=1000,
+                          style=_CLIPPED.format(table=1300))
+    assert any("display equation" in p and "clipped by div.math" in p for p in problems), \
+        problems
+    assert any("element table" in p and "beyond the article's edge" in p for p in problems), \
+        problems
+
+
+def test_layout_problems_accepts_a_wide_equation_and_table_that_scroll_in_their_box(
+        browser, tmp_path):
+    problems = _layout_of(browser, tmp_path, header=60, article=1000,
+                          style=_SCROLLED.format(table=1300))
+    assert problems == []
+
+
+def test_layout_problems_reports_a_two_row_header_a_squeezed_article_and_a_hidden_heading(
+        browser, tmp_path):
+    problems = _layout_of(browser, tmp_path, width=1920, header=110, article=700,
+                          style=_SCROLLED.format(table=600))
+    assert any("the header is 110 px high" in p for p in problems), problems
+    assert any("the article is 700 px wide" in p for p in problems), problems
+    assert any("after a jump to #loads" in p for p in problems), problems
+
+
+def test_layout_problems_demands_equations_that_fit_when_asked(browser, tmp_path):
+    problems = _layout_of(browser, tmp_path, fit=True, header=60, article=1000,
+                          style=_SCROLLED.format(table=600))
+    assert any("display equation" in p and "which scrolls" in p for p in problems), problems
+
+
+def test_every_page_of_the_site_fits_its_layout_at_desktop_widths(browser, site):
+    # nothing clipped or wider than the article, every display equation fits outright,
+    # a one-row header, no empty sidebar squeezing the article, jumps clear the header
+    pages = sorted(p.relative_to(site).as_posix() for p in site.rglob("*.html")
+                   if not p.relative_to(site).parts[0].startswith("_"))
+    server, base = _serve(site)
+    problems: list[str] = []
+    try:
+        for width in LAYOUT_WIDTHS:
+            view = browser.new_page(viewport={"width": width, "height": 900})
+            for rel in pages:
+                view.goto(base + rel, wait_until="load")
+                view.wait_for_load_state("networkidle")
+                problems += layout_problems(view, equations_fit=True)
+            view.close()
+    finally:
+        server.shutdown()
     assert not problems, "\n".join(problems)
