@@ -56,12 +56,17 @@ html_theme_options = {
     "navigation_with_keys": False,
     "show_toc_level": 2,
     "navbar_end": ["theme-switcher", "navbar-icon-links"],
+    # one header row down to a 1400 px window: four pages in the bar, the rest under
+    # "More", and the search as an icon (its field needs a second row)
+    "header_links_before_dropdown": 4,
+    "navbar_persistent": ["search-button"],
     "icon_links": [],
 }
 html_context = {"default_mode": "auto"}  # an empty mode makes the theme log an error
 html_favicon = "_static/crankfilm.svg"
 html_logo = "_static/crankfilm.svg"
 html_static_path = ["_static"]
+html_css_files = ["crankfilm.css"]  # wide equations, tables and help text scroll in their box
 html_show_sourcelink = False
 
 sphinx_gallery_conf = {
@@ -78,3 +83,30 @@ sphinx_gallery_conf = {
     # the timing pages load jQuery and DataTables from CDNs: the site must work offline
     "write_computation_times": False,
 }
+
+
+def _top_section(env, docname: str) -> str | None:
+    """The page of the root's toctree that ``docname`` lies under (itself, if there)."""
+    parents: dict[str, str] = {}
+    for parent, children in env.toctree_includes.items():
+        for child in children:
+            parents.setdefault(child, parent)
+    seen = {docname}
+    while parents.get(docname) not in (None, env.config.root_doc):
+        docname = parents[docname]
+        if docname in seen:  # a toctree cycle: no section to speak of
+            return None
+        seen.add(docname)
+    return docname if parents.get(docname) == env.config.root_doc else None
+
+
+def _drop_empty_section_nav(app, pagename, templatename, context, doctree) -> None:
+    """No primary sidebar where the page's section has no sub-pages: the theme would show
+    an empty "Section Navigation" column and squeeze the article beside it."""
+    top = _top_section(app.env, pagename)
+    if top is None or not app.env.toctree_includes.get(top):
+        context["sidebars"] = []
+
+
+def setup(app):
+    app.connect("html-page-context", _drop_empty_section_nav)
