@@ -200,7 +200,7 @@ _LAYOUT_JS = """(o) => {
     if (!r.width || !r.height) return false;
     const by = shownBy(from);
     if (by && scrolls(by) && !mustFit) return false;
-    if (by && getComputedStyle(by).textOverflow === 'ellipsis') return false;  // meant to
+    if (by && getComputedStyle(by).textOverflow === 'ellipsis') return false;  // cut on purpose
     const b = by ? by.getBoundingClientRect() : edge;
     const over = Math.max(r.right - b.right, b.left - r.left);
     if (over <= 1) return false;
@@ -210,14 +210,14 @@ _LAYOUT_JS = """(o) => {
     return true;
   };
   for (const m of article.querySelectorAll('mjx-container[display="true"]')) {
-    sticksOut(m.querySelector('mjx-math') || m, m, 'display equation', o.equationsFit);
+    // the equation within its box, and that box (MathJax's own, if it scrolls) within its
+    sticksOut(m.querySelector('mjx-math') || m, m, 'display equation', o.equationsFit)
+      || sticksOut(m, m.parentElement, 'display equation box');
   }
   const flagged = new Set();
   for (const e of article.querySelectorAll('*')) {
-    if (e.closest('mjx-container') || flagged.has(e.parentElement)) {
-      if (flagged.has(e.parentElement)) flagged.add(e);
-      continue;
-    }
+    if (flagged.has(e.parentElement)) { flagged.add(e); continue; }  // in a reported box
+    if (e.closest('mjx-container')) continue;  // checked above, as equations
     const pos = getComputedStyle(e).position;
     if (pos === 'fixed' || pos === 'absolute') continue;
     if (sticksOut(e, e.parentElement, 'element')) flagged.add(e);
