@@ -5,7 +5,11 @@ Playwright. Each page is served over HTTP from 127.0.0.1 and checked for three t
 every image loads (``naturalWidth > 0``), every internal link resolves (the file exists
 and so does its ``#fragment``), and nothing goes to the browser console as an error (nor
 fails to load). The site check follows every internal link from the index page, so every
-page of the site is opened.
+page of the site is opened. Every page of the site is also laid out at 1400 and 1920 px
+and checked by :func:`layout_problems` (reusable on any page, the report's included):
+nothing clipped or wider than the article unless it scrolls in its own box, display
+equations that fit, a one-row header, no empty sidebar squeezing the article, and a jump
+to a section that leaves its heading below the sticky header.
 
 Skipped when Chromium is absent; ``.ci/run`` installs it, so CI runs these tests.
 """
