@@ -30,9 +30,11 @@ def free_rotor(polar_inertia: float, omega: float = 373.85) -> cs.CrankshaftPara
                                films=FilmOptions(viscosity=5e-3))
 
 
-def test_spinning_rotor_given_a_tilt_rate_precesses_forward_at_omega_ip_over_it():
+def test_spinning_rotor_given_a_tilt_rate_precesses_forward_at_omega_ip_over_it(
+        validation_rows):
     """Free gyroscopic rotor: the tilt rate turns with the spin at Ω = ω I_p / I_t."""
     c = validation.gyroscopic_precession()  # the row of the validation page
+    validation_rows("gyroscopic", [c])
     assert c.computed > 0.0  # forward: the same sense as the spin about +Z
     assert (c.tolerance, c.kind) == (2e-3, "rel") and c.holds, c
     par = free_rotor(1.9e-4)

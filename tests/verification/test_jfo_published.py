@@ -70,9 +70,10 @@ def test_reference_front_has_the_published_rupture_time_and_the_paper_closed_for
     assert 0.5 < reference.t_close < 0.75
 
 
-def test_jfo_squeeze_front_follows_ausas_2009_over_the_life_of_the_cavity(paper_grid,
-                                                                          reference):
+def test_jfo_squeeze_front_follows_ausas_2009_over_the_life_of_the_cavity(
+        paper_grid, reference, validation_rows):
     rows = ausas_squeeze(N, DT, paper_grid)
+    validation_rows("ausas_squeeze", rows)
     for row in rows:
         assert row.holds, row
     # the closure separates mass conservation from a cavity without memory: under

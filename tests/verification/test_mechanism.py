@@ -73,7 +73,7 @@ def test_power_into_piston_and_rod_is_the_rate_of_their_kinetic_energy(case):
     np.testing.assert_allclose(power_in, de_dt, rtol=0, atol=1e-6 * scale)
 
 
-def test_gas_force_only_crank_torque_is_the_indicated_work(work):
+def test_gas_force_only_crank_torque_is_the_indicated_work(work, validation_rows):
     case = _massless(BASE)
     pressure = adapters.cylinder_pressure(case)
     n = 20000
@@ -82,6 +82,7 @@ def test_gas_force_only_crank_torque_is_the_indicated_work(work):
     torque = crank_torque(phi, f.S_x, f.S_y, case.crank.radius)
     # Independent: the area of the p–V loop (the row of the validation page).
     c = work["gas force only (massless piston and rod)"]
+    validation_rows("work_balance", [c])
     assert c.reference < 0  # a compressor: work is done on the gas
     assert (c.tolerance, c.kind) == (1e-5, "rel") and c.holds, c
     # Pointwise too: with no masses the torque is (p − p_case) dV/dφ.
@@ -93,9 +94,10 @@ def test_gas_force_only_crank_torque_is_the_indicated_work(work):
                                atol=2e-4 * np.max(np.abs(torque)))
 
 
-def test_inertia_does_no_net_work_over_a_cycle(work):
+def test_inertia_does_no_net_work_over_a_cycle(work, validation_rows):
     """With the real masses the cycle integral of the crank torque is still ∮ p dV."""
     c = work["baseline masses"]
+    validation_rows("work_balance", [c])
     assert (c.tolerance, c.kind) == (1e-5, "rel") and c.holds, c
     # ...while inertia alone reverses the torque within the cycle.
     n = 20000
@@ -106,9 +108,11 @@ def test_inertia_does_no_net_work_over_a_cycle(work):
     assert abs(np.trapezoid(t_inertia, phi)) < 1e-9
 
 
-def test_mean_gas_power_on_the_piston_is_minus_indicated_work_times_speed(work):
+def test_mean_gas_power_on_the_piston_is_minus_indicated_work_times_speed(work,
+                                                                         validation_rows):
     """Theory, "Mechanism loads": mean of −(p − p_case) A_p V_p = −W_ind N."""
     c = work["baseline"]
+    validation_rows("work_balance", [c])
     assert c.quantity == "mean gas power on the piston"
     assert (c.tolerance, c.kind) == (1e-5, "rel") and c.holds, c
 

@@ -30,10 +30,12 @@ rotating_load = validation.rotating_load  # a rotating part, a second harmonic, 
     ("short", "none", 0.0), ("finite", "none", 0.0), ("finite", "hmax", 0.0),
     ("finite", "none", 0.5),
 ])
-def test_constant_load_orbit_settles_at_the_steady_equilibrium(model, feed, mass):
+def test_constant_load_orbit_settles_at_the_steady_equilibrium(model, feed, mass,
+                                                               validation_rows):
     """Under a steady load the dynamic solution ends where the steady solver is: ε within
     1 %, attitude within 1° (the rows of the validation page)."""
     rows = validation.constant_load_orbit(model, feed, mass)  # raises if it did not settle
+    validation_rows("constant_load_orbits", rows)
     assert [(c.tolerance, c.kind) for c in rows] == [(0.01, "rel"), (1.0, "abs")]
     for c in rows:
         assert c.holds, c
@@ -43,9 +45,10 @@ def test_constant_load_orbit_settles_at_the_steady_equilibrium(model, feed, mass
     assert res.position[-1][0] > 0.0
 
 
-def test_mean_film_force_balances_the_mean_load_over_a_periodic_cycle():
+def test_mean_film_force_balances_the_mean_load_over_a_periodic_cycle(validation_rows):
     """Periodic motion: the cycle mean of m q̈ vanishes, so the film carries the mean load."""
     c = validation.rotating_load_balance()  # raises if the orbit is not periodic
+    validation_rows("rotating_load", [c])
     assert (c.reference, c.tolerance, c.kind) == (0.0, 0.01, "abs") and c.holds, c
     # ... while at each instant the journal's inertia takes part of the load.
     res = solve_orbit(BEARING, OMEGA, MU, rotating_load(), "finite", grid=GRID, steps=180,

@@ -48,13 +48,14 @@ def test_shaft_monodromy_equals_finite_differences_of_whole_cycles(model):
 
 
 @pytest.mark.slow
-def test_piston_orbit_equals_the_end_of_a_long_plain_march():
+def test_piston_orbit_equals_the_end_of_a_long_plain_march(validation_rows):
     """The orbit a real piston settles on: plain marching from concentric at rest.
 
     On a grid where the search starts on the coarse level (12x6, 90 steps), so the
     coarse-to-fine path is the one checked. The rows are the validation page's.
     """
     check = validation.long_plain_march("24x12", 180)
+    validation_rows("long_plain_march", check.rows)
     run = check.run
     assert run.converged and run.max_multiplier < 1.0
     assert "started from the attracting orbit on 12x6, 90 steps" in run.message

@@ -45,10 +45,11 @@ def _sleeve_squeeze(par, edot):
     return validation.sleeve_squeeze_force(par, edot)
 
 
-def test_squeeze_film_of_concentric_sleeve_matches_closed_form(baseline):
+def test_squeeze_film_of_concentric_sleeve_matches_closed_form(baseline, validation_rows):
     # Half-Sommerfeld keeps the positive half of p = P cos θ: half the full-film force
     # (the row of the validation page).
     c = validation.squeeze_film_half()
+    validation_rows("sleeve_films", [c])
     assert (c.tolerance, c.kind) == (0.01, "rel") and c.holds, c
     par = _params(baseline, Grid(96, 48), "gumbel")
     L, edot = par.skirt_length, 1e-4
@@ -63,10 +64,12 @@ def test_squeeze_film_of_concentric_sleeve_matches_closed_form(baseline):
 
 
 @pytest.mark.parametrize("cavitation", ["reynolds", "gumbel"])
-def test_uncavitated_squeeze_film_matches_the_full_film_closed_form(cavitation):
+def test_uncavitated_squeeze_film_matches_the_full_film_closed_form(cavitation,
+                                                                   validation_rows):
     # A top pressure far above the squeeze pressures keeps the whole film positive; the
     # problem is linear, so the lateral force is the full-film squeeze force.
     c = validation.squeeze_film_full(cavitation)  # raises if the film cavitated
+    validation_rows("sleeve_films", [c])
     assert (c.tolerance, c.kind) == (0.01, "rel") and c.holds, c
 
 
@@ -83,11 +86,12 @@ def test_reynolds_squeeze_film_carries_more_than_half_sommerfeld(baseline):
 
 
 @pytest.mark.parametrize("p_top", [0.0, 1.2e6])
-def test_concentric_piston_friction_is_couette_plus_pressure_shear(p_top):
+def test_concentric_piston_friction_is_couette_plus_pressure_shear(p_top, validation_rows):
     """τ = μ V_p / C - (C/2) ∂p/∂x′ with p falling linearly from p_top to 0 over l_p:
     F_f = -(μ V_p A / C + π R C p_top), A = 2 π R l_p; the flow past the top is Couette
     drag plus Poiseuille, h³ Δp / (12 μ l_p) per unit width."""
     rows = validation.concentric_sliding_film(p_top)
+    validation_rows("sleeve_films", rows)
     assert [c.quantity for c in rows] == ["friction force", "flow past the top"]
     assert {(c.tolerance, c.kind) for c in rows} == {(1e-9, "rel")}
     for c in rows:

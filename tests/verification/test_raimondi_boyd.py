@@ -11,10 +11,11 @@ ROWS = validation.raimondi_boyd_table()
 
 
 @pytest.mark.parametrize("row", ROWS, ids=[f"LD{r['l_over_d']:g}-eps{r['eps']:g}" for r in ROWS])
-def test_finite_bearing_matches_raimondi_boyd(row):
+def test_finite_bearing_matches_raimondi_boyd(row, validation_rows):
     # S, (R/C) f, Q/(RCNL) within 2 %, P/p_max within 4 %, attitude within 1.5°, Q_s/Q
     # within 0.02: the rows of the validation page.
     rows = validation.raimondi_boyd(row)
+    validation_rows("raimondi_boyd", rows)
     assert [(c.tolerance, c.kind) for c in rows] == [
         (0.02, "rel"), (1.5, "abs"), (0.02, "rel"), (0.02, "rel"), (0.02, "abs"), (0.04, "rel")]
     for c in rows:

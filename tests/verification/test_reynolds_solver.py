@@ -127,9 +127,10 @@ def test_tilted_journal_moment_follows_the_more_eccentric_end(main_bearing, mode
     assert ld.moment[0] < 0.0
 
 
-def test_petroff_friction_at_vanishing_eccentricity():
+def test_petroff_friction_at_vanishing_eccentricity(validation_rows):
     # torque and power within 1e-4 of Petroff's: the rows of the validation page
     rows = validation.petroff_friction()
+    validation_rows("petroff", rows)
     assert [c.quantity for c in rows] == ["friction torque", "friction power"]
     assert {(c.tolerance, c.kind) for c in rows} == {(1e-4, "rel")}
     for c in rows:

@@ -14,20 +14,22 @@ from crankfilm.film.steady import dimensionless
 
 @pytest.mark.parametrize("eps", [0.1, 0.3, 0.5, 0.7])
 @pytest.mark.parametrize("l_over_d", [0.25, 0.5, 1.0])
-def test_short_bearing_matches_ocvirk(l_over_d, eps):
+def test_short_bearing_matches_ocvirk(l_over_d, eps, validation_rows):
     # S, tan(attitude) and Q_s/Q within 0.5 %: the rows of the validation page.
     rows = validation.ocvirk_short_bearing(l_over_d, eps)
+    validation_rows("ocvirk", rows)
     assert len(rows) == 3 and {(c.tolerance, c.kind) for c in rows} == {(0.005, "rel")}
     for c in rows:
         assert c.holds, c
 
 
-def test_short_bearing_matches_ocvirk_at_high_eccentricity_on_a_fine_grid():
+def test_short_bearing_matches_ocvirk_at_high_eccentricity_on_a_fine_grid(validation_rows):
     # At ε = 0.9 the pressure peak is narrow; the θ quadrature needs more nodes.
     ld, eps, grid = validation.OCVIRK_FINE
     assert (ld, eps, grid) == (0.5, 0.9, (288, 24))
     rows = validation.ocvirk_short_bearing(ld, eps, grid, "reynolds",
                                            ("sommerfeld", "side_flow_ratio"))
+    validation_rows("ocvirk", rows)
     assert len(rows) == 2 and {(c.tolerance, c.kind) for c in rows} == {(0.005, "rel")}
     for c in rows:
         assert c.holds, c
@@ -99,9 +101,10 @@ def test_reynolds_and_gumbel_coincide_for_aligned_short_bearing():
 
 
 @pytest.mark.parametrize("eps", [0.3, 0.6])
-def test_finite_bearing_tends_to_short_bearing_as_l_over_d_vanishes(eps):
+def test_finite_bearing_tends_to_short_bearing_as_l_over_d_vanishes(eps, validation_rows):
     ratios = validation.finite_to_short_ratios(eps)  # load ratio finite / short, L/D 1/2..1/8
     c = validation.finite_to_short_limit(eps, ratios)
+    validation_rows("short_limit", [c])
     assert c.tolerance == 0.03 and c.holds, c
     # and the gap closes monotonically as the bearing gets shorter
     assert abs(ratios[0] - 1) > abs(ratios[1] - 1) > abs(ratios[2] - 1)

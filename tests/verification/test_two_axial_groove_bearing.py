@@ -45,8 +45,9 @@ def test_the_table_has_its_ten_rows_at_both_length_ratios():
 
 
 @pytest.mark.parametrize("row", ROWS, ids=IDS)
-def test_two_axial_groove_bearing_matches_lund_thomsen(row):
+def test_two_axial_groove_bearing_matches_lund_thomsen(row, validation_rows):
     rows = lund_thomsen(row)
+    validation_rows("lund_thomsen", rows)
     assert len(rows) == 10  # ε, attitude, four K, four B
     failed = [str(c) for c in rows if not c.holds]
     assert not failed, failed
