@@ -20,19 +20,25 @@ import statistics
 import time
 
 import numpy as np
+from _record import Record
 
 from crankfilm.film.bearing import solve_bearing
 from crankfilm.film.journal import Grid, JournalBearing, JournalState
 
 
-def median_ms(fn, repeat: int) -> float:
+def samples_ms(fn, repeat: int) -> list[float]:
+    """Wall time of each of ``repeat`` calls [ms], after one that fills the caches."""
     fn()  # compile / warm caches
     ts = []
     for _ in range(repeat):
         t = time.perf_counter()
         fn()
-        ts.append(time.perf_counter() - t)
-    return 1e3 * statistics.median(ts)
+        ts.append(1e3 * (time.perf_counter() - t))
+    return ts
+
+
+def median_ms(fn, repeat: int) -> float:
+    return statistics.median(samples_ms(fn, repeat))
 
 
 def main() -> None:
@@ -47,13 +53,17 @@ def main() -> None:
                       dx=0.01, dy=-0.02)
     st2 = JournalState(x=st.x + 1e-3 * b.clearance, y=st.y, dx=st.dx, dy=st.dy)
     rows = []
+    rec = Record("bench_bearing", f"One steady bearing solve, grid {args.grid}")
     for model in ("finite", "short"):
         for cav in ("reynolds", "gumbel"):
             ref = solve_bearing(b, grid, st, omega, mu, model, cav)
-            cold = median_ms(lambda m=model, c=cav: solve_bearing(b, grid, st, omega, mu, m, c),
-                              args.repeat)
-            warm = median_ms(lambda m=model, c=cav, r=ref: solve_bearing(
-                b, grid, st2, omega, mu, m, c, warm=r.solution), args.repeat)
+            meth = "direct" if model == "finite" else "closed form"
+            cold = rec.add(f"{model}, {meth}, {cav}, cold", samples_ms(
+                lambda m=model, c=cav: solve_bearing(b, grid, st, omega, mu, m, c), args.repeat),
+                "ms")
+            warm = rec.add(f"{model}, {meth}, {cav}, warm", samples_ms(
+                lambda m=model, c=cav, r=ref: solve_bearing(
+                    b, grid, st2, omega, mu, m, c, warm=r.solution), args.repeat), "ms")
             rows.append((model, "direct" if model == "finite" else "closed form", cav, cold, warm,
                          ref.solution.iterations))
     # SOR reference: the loosest tolerance at which its force and damping matrix agree
@@ -75,10 +85,12 @@ def main() -> None:
             break
         tol *= 0.3
     n = max(5, args.repeat // 20)
-    sor_c = median_ms(lambda: solve_bearing(b, grid, st, omega, mu, "finite", "reynolds",
-                                             method="sor", sor_tol=tol), n)
-    sor_w = median_ms(lambda: solve_bearing(b, grid, st2, omega, mu, "finite", "reynolds",
-                                             method="sor", sor_tol=tol, warm=s.solution), n)
+    sor_c = rec.add(f"finite, sor (tol {tol:.0e}), reynolds, cold", samples_ms(
+        lambda: solve_bearing(b, grid, st, omega, mu, "finite", "reynolds", method="sor",
+                              sor_tol=tol), n), "ms")
+    sor_w = rec.add(f"finite, sor (tol {tol:.0e}), reynolds, warm", samples_ms(
+        lambda: solve_bearing(b, grid, st2, omega, mu, "finite", "reynolds", method="sor",
+                              sor_tol=tol, warm=s.solution), n), "ms")
     rows.append(("finite", f"sor (tol {tol:.0e})", "reynolds", sor_c, sor_w, s.solution.iterations))
     print(f"grid {grid.n_theta}x{grid.n_axial}, median of {args.repeat} runs [ms]")
     print(f"{'model':8s} {'method':18s} {'cavitation':10s} {'cold':>8s} {'warm':>8s} {'iter':>6s}")
@@ -88,6 +100,7 @@ def main() -> None:
     d_warm = rows[0][4]
     print(f"speed-up of direct over SOR at equal accuracy (force and damping to 1e-4): "
           f"cold {sor_c / d_cold:.0f}x, warm {sor_w / d_warm:.0f}x")
+    rec.save()
 
 
 if __name__ == "__main__":

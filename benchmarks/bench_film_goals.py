@@ -16,7 +16,8 @@ from __future__ import annotations
 import argparse
 
 import numpy as np
-from bench_bearing import median_ms  # a sibling script: the same timing rule
+from _record import Record
+from bench_bearing import samples_ms  # a sibling script: the same timing rule
 
 from crankfilm.film import steady
 from crankfilm.film.bearing import solve_bearing
@@ -33,14 +34,22 @@ def main() -> None:
                       dx=0.01, dy=-0.02)
     g1, g2 = Grid(), Grid(144, 48)
     rows = []
+    rec = Record("bench_film_goals", "Film solves against the speed goals")
+
+    def median_ms(fn, repeat, what, goal):
+        return rec.add(what, samples_ms(fn, repeat), "ms", goal=goal)
+
     for feed in ("none", "hmax"):
         t1 = median_ms(lambda f=feed: solve_bearing(b, g1, st, omega, mu, "finite", "reynolds",
-                                                     f), n)
+                                                     f), n,
+                       f"reynolds cold 72x24, feed {feed}", "<= 1 ms")
         t2 = median_ms(lambda f=feed: solve_bearing(b, g2, st, omega, mu, "finite", "reynolds",
-                                                     f), max(5, n // 10))
+                                                     f), max(5, n // 10),
+                       f"reynolds cold 144x48, feed {feed}", "<= 6x the 72x24 solve")
         rows.append((f"reynolds cold 72x24, feed {feed}", t1, "<= 1 ms"))
         rows.append((f"reynolds cold 144x48, feed {feed} (ratio {t2 / t1:.1f}x)", t2, "<= 6x"))
-    te = median_ms(lambda: steady.equilibrium(b, omega, mu, 800.0), max(5, n // 4))
+    te = median_ms(lambda: steady.equilibrium(b, omega, mu, 800.0), max(5, n // 4),
+                   "equilibrium under 800 N, 72x24", "<= 4 ms")
     rows.append(("equilibrium under 800 N, 72x24", te, "<= 4 ms"))
     try:
         from crankfilm.constants import STEADY_CAVITATION_MODELS
@@ -50,14 +59,17 @@ def main() -> None:
     if "jfo" in STEADY_CAVITATION_MODELS:
         for feed in ("hmax",):
             tr = median_ms(lambda f=feed: solve_bearing(b, g1, st, omega, mu, "finite",
-                                                         "reynolds", f), n)
+                                                         "reynolds", f), n,
+                           f"reynolds cold 72x24, feed {feed} (beside jfo)", "")
             tj = median_ms(lambda f=feed: solve_bearing(b, g1, st, omega, mu, "finite", "jfo",
-                                                         f), n)
+                                                         f), n,
+                           f"jfo cold 72x24, feed {feed}", "<= 3x reynolds")
             rows.append((f"jfo cold 72x24, feed {feed} (ratio {tj / tr:.2f}x reynolds)", tj,
                          "<= 3x"))
     print(f"median of {n} runs (fewer for the slow ones) [ms]")
     for name, t, goal in rows:
         print(f"  {name:55s} {t:8.3f}   goal {goal}")
+    rec.save()
 
 
 if __name__ == "__main__":

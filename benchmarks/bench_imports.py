@@ -10,10 +10,11 @@ from __future__ import annotations
 
 import argparse
 import json
-import statistics
 import subprocess
 import sys
 import time
+
+from _record import Record
 
 HEAVY = ("pydantic", "pint", "pandas", "dask", "numba", "scipy.sparse", "xarray",
          "matplotlib", "CoolProp")
@@ -39,9 +40,10 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--repeat", type=int, default=5)
     args = ap.parse_args()
+    rec = Record("bench_imports", "Starting crankfilm: import time per entry point")
     for name, code in STATEMENTS.items():
         runs = [_probe(code) for _ in range(args.repeat)]
-        t = statistics.median(r[0] for r in runs)
+        t = rec.add(name, [r[0] for r in runs], "s", loads=runs[-1][1])
         print(f"{name:22s} {t:7.3f} s   loads: {', '.join(runs[-1][1]) or '-'}")
     walls = []
     for _ in range(args.repeat):
@@ -49,7 +51,9 @@ def main() -> None:
         subprocess.run([sys.executable, "-m", "crankfilm", "--help"], check=True,
                        capture_output=True)
         walls.append(time.perf_counter() - t0)
-    print(f"{'process --help':22s} {statistics.median(walls):7.3f} s   (start-up included)")
+    t = rec.add("process wall time of crankfilm --help (start-up included)", walls, "s")
+    print(f"{'process --help':22s} {t:7.3f} s   (start-up included)")
+    rec.save()
 
 
 if __name__ == "__main__":

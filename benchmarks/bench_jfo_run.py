@@ -10,14 +10,16 @@ attracting orbit), back to back, and prints the medians, their ratio (the issue'
 from __future__ import annotations
 
 import argparse
-import statistics
 import time
+
+from _record import Record
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--repeat", type=int, default=3)
     args = ap.parse_args()
+    rec = Record("bench_jfo_run", "The coupled run with the bearings under JFO and Reynolds")
     from crankfilm.config import load_case
     from crankfilm.runs import simulate
 
@@ -32,8 +34,9 @@ def main() -> None:
             t = time.perf_counter()
             sim = simulate(case)
             walls.append(time.perf_counter() - t)
-        medians[name] = statistics.median(walls)
         s = sim.summary
+        medians[name] = rec.add(f"simulate, bearings under {name}", walls, "s",
+                                revolutions=s["cycles"], converged=s["converged"])
         print(f"{name:8s}: median {medians[name]:6.2f} s over {args.repeat}, {s['cycles']} "
               f"revolutions ({sim.shaft.revolutions} of the shaft), converged {s['converged']}")
         for b in ("main_bearing", "sub_bearing"):
@@ -42,6 +45,7 @@ def main() -> None:
                   f"{d['leakage_cm3_per_h']:8.3f} cm³/h, cavitated "
                   f"{d['cavitated_fraction']:.3f}, power {d['power_W']:.4f} W")
     print(f"jfo / reynolds: {medians['jfo'] / medians['reynolds']:.2f} (target <= 2)")
+    rec.save()
 
 
 if __name__ == "__main__":

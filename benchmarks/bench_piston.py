@@ -8,16 +8,18 @@ from __future__ import annotations
 
 import argparse
 import json
-import statistics
 import subprocess
 import sys
 import time
+
+from _record import Record
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--repeat", type=int, default=3)
     args = ap.parse_args()
+    rec = Record("bench_piston", "crankfilm piston on the baseline")
     cmd = [sys.executable, "-m", "crankfilm", "piston", "--json"]
     subprocess.run(cmd, check=True, capture_output=True)  # compile caches
     walls, out = [], None
@@ -48,15 +50,21 @@ def main() -> None:
     g = case.numerics.piston_grid
     print(f"crankfilm piston (baseline, grid {g[0]}x{g[1]}, "
           f"{case.numerics.steps_per_cycle} steps/cycle)")
-    print(f"  command wall time, median of {args.repeat}: {statistics.median(walls):.2f} s")
-    print(f"  periodic run alone, median of {args.repeat}: {statistics.median(runs):.2f} s")
+    t_cmd = rec.add("`crankfilm piston --json`, the command's wall time", walls, "s",
+                    revolutions=out["cycles"], converged=out["converged"])
+    t_run = rec.add("the periodic run alone (run_piston)", runs, "s")
+    print(f"  command wall time, median of {args.repeat}: {t_cmd:.2f} s")
+    print(f"  periodic run alone, median of {args.repeat}: {t_run:.2f} s")
     if coarse:
         cg = level[0].grid
+        t_c = rec.add(f"of which the coarse level ({cg.n_theta}x{cg.n_axial}, "
+                      f"{level[1].phi.size} steps)", coarse, "s")
         print(f"    of which the coarse level ({cg.n_theta}x{cg.n_axial}, "
-              f"{level[1].phi.size} steps), median: {statistics.median(coarse):.2f} s")
+              f"{level[1].phi.size} steps), median: {t_c:.2f} s")
     print(f"  revolutions on the case's numerics: {out['cycles']} (converged: "
           f"{out['converged']}), largest multiplier {out['piston_max_multiplier']:.4f}")
     print(f"  how: {run.message}")
+    rec.save()
 
 
 if __name__ == "__main__":

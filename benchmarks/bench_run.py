@@ -19,12 +19,15 @@ import tempfile
 import time
 from pathlib import Path
 
+from _record import Record
+
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--profile", action="store_true")
     args = ap.parse_args()
+    rec = Record("bench_run", "crankfilm run on the baseline, per bearing model")
     from crankfilm.config import load_case
 
     case = load_case(None, [])
@@ -44,10 +47,14 @@ def main() -> None:
                 walls.append(time.perf_counter() - t)
             s = json.loads((Path(tmp) / "summary.json").read_text())
             st = s["stability"]
+            rec.add(f"`crankfilm run --bearing-model {model}`, the command's wall time",
+                    walls, "s", revolutions=s["cycles"], converged=s["converged"],
+                    run_alone_s=s["wall_time_s"])
             print(f"  {model:6s}: command median {statistics.median(walls):6.2f} s over "
                   f"{args.repeat} (run alone {s['wall_time_s']:.2f} s), {s['cycles']} "
                   f"revolutions, converged {s['converged']}, |λ|max piston "
                   f"{st['piston_max_multiplier']:.4f}, shaft {st['shaft_max_multiplier']:.4f}")
+    rec.save()
     if args.profile:
         from crankfilm.runs import simulate
 

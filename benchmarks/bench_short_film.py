@@ -23,10 +23,10 @@ import argparse
 import cProfile
 import dataclasses
 import pstats
-import statistics
 import time
 
 import numpy as np
+from _record import Record
 
 from crankfilm import adapters
 from crankfilm.config import load_case
@@ -37,8 +37,8 @@ from crankfilm.film.bearing import position_jacobian, solve_bearing
 from crankfilm.film.short_bearing import solve_short
 
 
-def _median_us(fn, calls, repeat: int) -> float:
-    """Median over ``repeat`` passes of the mean time per call [µs]."""
+def _samples_us(fn, calls, repeat: int) -> list[float]:
+    """The mean time per call [µs] of each of ``repeat`` passes."""
     for c in calls:
         fn(*c)  # compile / warm caches
     ts = []
@@ -46,8 +46,8 @@ def _median_us(fn, calls, repeat: int) -> float:
         t = time.process_time()
         for c in calls:
             fn(*c)
-        ts.append((time.process_time() - t) / len(calls))
-    return 1e6 * statistics.median(ts)
+        ts.append(1e6 * (time.process_time() - t) / len(calls))
+    return ts
 
 
 def main() -> None:
@@ -55,6 +55,7 @@ def main() -> None:
     ap.add_argument("--repeat", type=int, default=5)
     ap.add_argument("--profile", action="store_true")
     a = ap.parse_args()
+    rec = Record("bench_short_film", "The short-bearing film on the baseline shaft (CPU time)")
     case = load_case(None, [])
     n = case.numerics.steps_per_cycle
     par = adapters.shaft_params(case, model="short")
@@ -79,9 +80,12 @@ def main() -> None:
                            opt.cavitation))
             jacs.append((sup.bearing, g, st, body.omega, opt.viscosity, film, "short",
                          opt.cavitation))
-    t_short = _median_us(solve_short, [c[:5] for c in solves], a.repeat)
-    t_solve = _median_us(solve_bearing, solves, a.repeat)
-    t_jac = _median_us(position_jacobian, jacs, a.repeat)
+    t_short = rec.add("solve_short, per call", _samples_us(
+        solve_short, [c[:5] for c in solves], a.repeat), "µs")
+    t_solve = rec.add("solve_bearing(model='short'), per call",
+                      _samples_us(solve_bearing, solves, a.repeat), "µs")
+    t_jac = rec.add("position_jacobian(model='short'), per call",
+                    _samples_us(position_jacobian, jacs, a.repeat), "µs")
     print(f"  solve_short:                      {t_short:8.1f} µs per call "
           f"({len(solves)} states)")
     print(f"  solve_bearing(model='short'):     {t_solve:8.1f} µs per call")
@@ -91,8 +95,10 @@ def main() -> None:
         t = time.process_time()
         cs.shaft_cycle(par, pins, carry, tangent=True)
         walls.append(time.process_time() - t)
-    print(f"  one revolution with its tangent:  {statistics.median(walls):8.3f} s "
+    t_rev = rec.add("one revolution with its tangent", walls, "s")
+    print(f"  one revolution with its tangent:  {t_rev:8.3f} s "
           f"(median of {a.repeat})")
+    rec.save()
     if a.profile:
         prof = cProfile.Profile()
         prof.runcall(cs.shaft_cycle, par, pins, carry, True)

@@ -17,12 +17,13 @@ Run: ``python benchmarks/bench_speed.py [--repeat 3] [--skip-commands]``.
 from __future__ import annotations
 
 import argparse
-import statistics
 import subprocess
 import sys
 import tempfile
 import time
 from collections import defaultdict
+
+from _record import Record
 
 COMMANDS = {
     "crankfilm piston": ["piston"],
@@ -33,27 +34,29 @@ COMMANDS = {
 }
 
 
-def _wall(cmd: list[str], repeat: int) -> float:
+def _wall(cmd: list[str], repeat: int) -> list[float]:
     subprocess.run(cmd, check=True, capture_output=True)  # numba caches
     walls = []
     for _ in range(repeat):
         t = time.perf_counter()
         subprocess.run(cmd, check=True, capture_output=True)
         walls.append(time.perf_counter() - t)
-    return statistics.median(walls)
+    return walls
 
 
 def commands(repeat: int) -> None:
     """Median wall time of each command, in fresh processes."""
+    rec = Record("bench_speed", "The commands' wall times")
     print(f"{'command':48s} median of {repeat} [s]")
     with tempfile.TemporaryDirectory() as tmp:
         for name, args in COMMANDS.items():
             out = ["--out", tmp] if args[0] == "run" else []
             cmd = [sys.executable, "-m", "crankfilm", *args, *out]
-            print(f"{name:48s} {_wall(cmd, repeat):8.2f}", flush=True)
+            print(f"{name:48s} {rec.add(name, _wall(cmd, repeat), 's'):8.2f}", flush=True)
     cmd = [sys.executable, "-c", "import crankfilm.cli"]
     name = 'python -c "import crankfilm.cli"'
-    print(f"{name:48s} {_wall(cmd, repeat):8.2f}", flush=True)
+    print(f"{name:48s} {rec.add(name, _wall(cmd, repeat), 's'):8.2f}", flush=True)
+    rec.save()
 
 
 def parts(model: str, overrides: list[str]) -> None:

@@ -1,8 +1,10 @@
 """Sphinx extension of the crankfilm docs: writes the generated pages before the build.
 
-``_generated/validation.md`` comes from :mod:`crankfilm.validation` (the functions the
-verification tests call), ``_generated/case_fields.md`` from the case schema and
-``_generated/public_api.md`` from ``crankfilm.__all__``.
+Nothing here computes a result: ``_generated/validation.md`` renders the rows the
+verification tests stored (``_generated/validation.json``), ``_generated/perf_<name>.md``
+the stored benchmark runs (``benchmarks/results``), ``_generated/reproduce_findings.md``
+a stored full reproduction (``data/reproduce``); ``_generated/case_fields.md`` comes from
+the case schema and ``_generated/public_api.md`` from ``crankfilm.__all__``.
 """
 
 from __future__ import annotations
@@ -39,12 +41,17 @@ def public_api() -> str:
 
 def _generate(app) -> None:
     import case_reference
+    import gen_performance
+    import gen_reproduce
     import gen_validation
 
     out = Path(app.srcdir) / "_generated"
     _write_if_changed(out / "case_fields.md", case_reference.markdown())
     _write_if_changed(out / "public_api.md", public_api())
     _write_if_changed(out / "validation.md", gen_validation.markdown(out / "validation.json"))
+    _write_if_changed(out / "reproduce_findings.md", gen_reproduce.markdown())
+    for name in gen_performance.BENCHMARKS:
+        _write_if_changed(out / f"perf_{name}.md", gen_performance.markdown(name))
 
 
 def setup(app):

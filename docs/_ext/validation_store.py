@@ -24,6 +24,8 @@ import gen_validation
 ROUND_OFF = 1e-6
 #: ... or a change this small a share of the row's allowed error.
 TOLERANCE_SHARE = 1e-4
+#: The repository (its commit is stored with the rows).
+ROOT = gen_validation.STORE.parents[2]
 _TEXT_FIELDS = ("group", "case", "quantity", "tolerance", "kind", "source", "unit")
 
 
@@ -80,7 +82,8 @@ def _commit(root: Path) -> str:
     try:
         head = subprocess.run(["git", "rev-parse", "HEAD"], cwd=root, capture_output=True,
                               text=True, check=True).stdout.strip()
-        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"],
+        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no",
+                                "src", "tests"],
                                cwd=root, capture_output=True, text=True).stdout.strip()
     except (OSError, subprocess.CalledProcessError):
         return "unknown"
@@ -110,7 +113,7 @@ def finish(rec: Recorder, durations: dict[str, float], path: Path) -> list[str]:
             data["sections"][s.key] = {
                 "title": s.title, "rows": list(recorded.values()), "tests": tests,
                 "seconds": sum(durations.get(t, 0.0) for t in tests), "recorded": now,
-                "version": crankfilm.__version__, "commit": _commit(gen_validation.STORE.parents[2])}
+                "version": crankfilm.__version__, "commit": _commit(ROOT)}
             changed = True
     if changed:
         path.parent.mkdir(parents=True, exist_ok=True)
