@@ -163,7 +163,7 @@ def render(stored: dict) -> str:
         parts += [f"## {s.title}", "", s.text, "",
                   "Reference: " + "; ".join(sources) + ".", "", *_table(rows), ""]
     head = ["| comparison | rows | holding | worst error, share of its tolerance | "
-            "test time | recorded |", "|---|---|---|---|---|---|", *summary, ""]
+            "time to compute | recorded |", "|---|---|---|---|---|---|", *summary, ""]
     if missing:
         head = ["```{warning}", "No stored rows for: " + ", ".join(
             f"{s.title} (`{s.key}`)" for s in missing) + ". Run the verification tests "
