@@ -20,10 +20,12 @@ from pathlib import Path
 
 import gen_validation
 
-#: Relative change of a number taken as round-off (solvers converge far below this) ...
+#: A number is taken as unchanged when it moved by at most this relative amount (the
+#: page's six digits) ...
 ROUND_OFF = 1e-6
-#: ... or a change this small a share of the row's allowed error.
-TOLERANCE_SHARE = 1e-4
+#: ... or by at most this share of the row's allowed error: iterative solves stopped at
+#: their tolerances differ that little between machines, and the verdict cannot move.
+TOLERANCE_SHARE = 1e-3
 #: The repository (its commit is stored with the rows).
 ROOT = gen_validation.STORE.parents[2]
 _TEXT_FIELDS = ("group", "case", "quantity", "tolerance", "kind", "source", "unit")
