@@ -77,4 +77,6 @@ sphinx_gallery_conf = {
     "matplotlib_animations": False,
     # the timing pages load jQuery and DataTables from CDNs: the site must work offline
     "write_computation_times": False,
+    # each figure also at twice the resolution, served to high-density screens
+    "image_srcset": ["2x"],
 }
