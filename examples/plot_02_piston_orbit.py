@@ -11,8 +11,9 @@ concentric position at rest, then one per Newton iterate); they gather onto the 
 
 Between about 80° and 280° of crank angle the skirt runs out of the bore: the boundary and
 bottom positions branch apart there. The top runs close to the thrust side, the bottom
-near the axis, as Kim & Han describe. The run uses a coarse grid and 180 steps per
-revolution; ``crankfilm piston`` runs the same at the default numerics.
+near the axis, as Kim & Han describe. The run uses coarse numerics, a 24 x 10 skirt grid
+and 180 steps per revolution (the defaults are 36 x 20 and 360); ``crankfilm piston``
+runs the same at the default numerics.
 """
 
 import matplotlib.pyplot as plt

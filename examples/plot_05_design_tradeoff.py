@@ -7,8 +7,13 @@ point is the piston on its attracting periodic orbit at one C_p (3, 4, 5 µm) an
 viscosity μ (3, 5, 10 mPa·s): its cycle-mean friction power against its cycle-mean oil
 leakage past the piston top. Lines join equal C_p and equal μ, so the figure reads as a
 design chart: moving along a line of constant μ trades leakage for power at the rate the
-clearance sets. The piston runs alone (it does not feel the crankshaft's micron motion),
-on a coarse grid.
+clearance sets. The piston runs alone (it does not feel the crankshaft's micron motion).
+
+To keep the gallery quick each run uses coarse numerics: an 18 x 10 skirt grid and 90
+time steps per revolution (the defaults are 36 x 20 and 360). Against 180 steps they move
+power and leakage by under 1 %; the skirt grid cannot go coarser: with 8 axial nodes the
+point at C_p = 3 µm, μ = 5 mPa·s lands on 12.3 W and 1.1 cm³/h instead of 13.5 W and
+1.6 cm³/h.
 """
 
 import matplotlib.pyplot as plt
@@ -18,7 +23,7 @@ import crankfilm
 
 clearances_um = [3.0, 4.0, 5.0]
 viscosities = [3.0, 5.0, 10.0]
-coarse = ["numerics.piston_grid=18x10", "numerics.steps_per_cycle=180"]
+coarse = ["numerics.piston_grid=18x10", "numerics.steps_per_cycle=90"]
 power = np.zeros((len(clearances_um), len(viscosities)))
 leakage = np.zeros_like(power)
 for i, c in enumerate(clearances_um):

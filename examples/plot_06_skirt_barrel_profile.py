@@ -48,8 +48,10 @@ fig, (ax, bx) = plt.subplots(1, 2, figsize=(10, 4), layout="constrained")
 deg = np.degrees(inputs.phi)
 for crown, run in zip(crowns, runs, strict=True):
     ax.plot(deg, run.outputs["e_top"] / c_p, label=f"{crown * 1e6:.1f} µm")
-ax.set(xlabel="crank angle [deg]", ylabel="e_top / C_p (+: thrust side)", xlim=(0, 360),
-       title="Piston-top orbit by crown height")
+ax.axhline(1, color="k", lw=0.8)
+ax.text(2, 0.98, "bore wall (thrust side)", fontsize=7, va="top")
+ax.set(xlabel="crank angle φ [deg]", ylabel="piston-top offset e_top / C_p [-] (+: thrust side)",
+       xlim=(0, 360), title="Piston-top orbit by crown height")
 ax.legend(title="crown", fontsize=8)
 heights = np.array(crowns) * 1e6
 bx.plot(heights, [r.power for r in runs], "o-", color="C0")

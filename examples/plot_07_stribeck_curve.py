@@ -39,13 +39,17 @@ fig, axes = plt.subplots(1, 2, figsize=(10, 3.8), layout="constrained")
 hersey = mu * speeds / P
 axes[0].loglog(hersey, f, "-o", ms=4, label="rough (mixed lubrication)")
 axes[0].axhline(surface.boundary_friction, color="k", ls=":", lw=1, label="μ_b")
-axes[0].set(xlabel="Hersey number μN/P [-]", ylabel="friction coefficient f [-]")
+axes[0].set(xlabel="Hersey number μN/P [-]", ylabel="friction coefficient f [-]",
+            title="Stribeck curve")
 axes[0].legend()
 axes[1].semilogx(hersey, share, "-o", ms=4, label="share of the load on the asperities")
 ax2 = axes[1].twinx()
 ax2.semilogx(hersey, lam, "-s", ms=3, color="C1", label="h_min/σ")
 ax2.set_ylabel("film parameter h_min/σ [-]")
-axes[1].set(xlabel="Hersey number μN/P [-]", ylabel="contact load / load [-]")
+axes[1].set(xlabel="Hersey number μN/P [-]", ylabel="contact load / load [-]",
+            title="Asperity load share and film parameter")
+fig.suptitle("Rough journal bearing (R = 10 mm, L = 15 mm, C = 10 µm) under 150 N, "
+             "swept in speed")
 axes[1].legend(loc="center right")
 k = int(np.argmin(f))
 print(f"f at the slowest point: {f[0]:.4f} (μ_b = {surface.boundary_friction})")
