@@ -45,12 +45,13 @@ axes[0].legend()
 axes[1].semilogx(hersey, share, "-o", ms=4, label="share of the load on the asperities")
 ax2 = axes[1].twinx()
 ax2.semilogx(hersey, lam, "-s", ms=3, color="C1", label="h_min/σ")
-ax2.set_ylabel("film parameter h_min/σ [-]")
+ax2.set_ylabel("film parameter h_min/σ [-]", color="C1")
 axes[1].set(xlabel="Hersey number μN/P [-]", ylabel="contact load / load [-]",
             title="Asperity load share and film parameter")
 fig.suptitle("Rough journal bearing (R = 10 mm, L = 15 mm, C = 10 µm) under 150 N, "
              "swept in speed")
-axes[1].legend(loc="center right")
+handles = axes[1].get_legend_handles_labels()[0] + ax2.get_legend_handles_labels()[0]
+axes[1].legend(handles=handles, loc="center right", fontsize=8)
 k = int(np.argmin(f))
 print(f"f at the slowest point: {f[0]:.4f} (μ_b = {surface.boundary_friction})")
 print(f"minimum f = {f[k]:.5f} at μN/P = {hersey[k]:.3g} (h_min/σ = {lam[k]:.2f})")

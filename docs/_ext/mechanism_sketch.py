@@ -5,8 +5,8 @@ Run it from the repository root after a change to the figure::
     python docs/_ext/mechanism_sketch.py
 
 The sizes are the baseline case's [mm] (crank radius 9, rod 36, piston 22 x 20, pin 10
-below the top, bearings at 54 and 30 mm above the centre of mass O); the clearances are
-drawn about a hundred times too large, or they would not show.
+below the top, bearings at 54 and 30 mm above the centre of mass O); the clearances (4 and
+11 µm) are drawn 1.3 mm wide, 100 to 300 times too large, or they would not show.
 """
 
 from __future__ import annotations
@@ -180,7 +180,7 @@ def main(out: Path = OUT) -> Path:
     for ax in (a, b):
         ax.set_aspect("equal")
         ax.axis("off")
-    fig.text(0.5, 0.005, "Sizes of the baseline case; clearances drawn about 100 times too "
+    fig.text(0.5, 0.005, "Sizes of the baseline case; clearances drawn 100 to 300 times too "
              "large. Films in blue.", ha="center", fontsize=8.5, color="0.3")
     out.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(out, metadata={"Date": None})
