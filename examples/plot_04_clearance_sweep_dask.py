@@ -45,8 +45,10 @@ def run(out: Path):
                        "numerics.steps_per_cycle": 90})
     spec = parse_sweep(raw, base_dir=here, name="clearance_sweep")
     print(f"{len(spec.cases)} cases")
+    # no dashboard; the scheduler's small HTTP server on any free port, not on 8787
     with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                      dashboard_address=None) as cluster, Client(cluster) as client:
+                      dashboard_address=None, scheduler_kwargs={"dashboard_address": ":0"}
+                      ) as cluster, Client(cluster) as client:
         table = crankfilm.run_sweep(spec, out, run_case, executor=client).table
     failed = table[table["status"] != "ok"]
     if len(failed):  # a failed case is recorded, not raised: say so here
