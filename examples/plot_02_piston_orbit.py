@@ -7,7 +7,8 @@ position of the skirt axis at the piston top, at the pin, at the skirt boundary 
 of the wetted length) and at the bottom, over one revolution, as fractions of the
 clearance C_p = 4 µm. The thin grey lines are the top and bottom positions over each
 revolution the shooting solver integrated to find the orbit (the first from the
-concentric position at rest, then one per Newton iterate); they gather onto the orbit.
+concentric position at rest, then one per Newton iterate); the last ones lie under the
+orbit's own top and bottom lines.
 
 Between about 80° and 280° of crank angle the skirt runs out of the bore: the boundary and
 bottom positions branch apart there. The top runs close to the thrust side, the bottom
