@@ -150,32 +150,88 @@ def piston_orbits(ds, title: str = "") -> Figure:
     )
 
 
-def bearing_orbits(datasets: dict, title: str = "") -> Figure:
-    """Crankshaft orbits at the main and sub-bearing centres inside their clearance circles
-    (paper Fig. 4 style), one curve per labelled result dataset of the converged cycle."""
-    fig = new_figure(12.0, 4.8)
+def bearing_orbits(datasets: dict, title: str = "", zoom: bool = True) -> Figure:
+    """Crankshaft orbits at the main and sub-bearing centres (paper Fig. 4 style), one curve
+    per labelled result dataset of the converged cycle, as journal-centre offsets [µm].
+
+    Parameters
+    ----------
+    datasets
+        Label -> result dataset; labels starting with ``short`` are drawn dashed.
+    title
+        Figure title.
+    zoom
+        Zoom each panel to its orbits, the whole clearance circle in an inset (a box marks
+        the zoomed view); otherwise the panel spans the largest clearance circle.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Two panels, main and sub bearing; each clearance circle (one per clearance) dashed.
+    """
+    from matplotlib.patches import Rectangle
+
+    fig = new_figure(12.0, 5.2)
     axes = fig.subplots(1, 2)
-    t = np.linspace(0, 2 * np.pi, 200)
     for ax, name in zip(axes, ("main", "sub"), strict=True):
-        ax.plot(np.cos(t), np.sin(t), color="0.5", lw=0.8, label="clearance circle")
-        for label, ds in datasets.items():
-            c = float(ds["bearing_clearance"].sel(bearing=name))
-            centre = ds["eccentricity"].sel(bearing=name, location="centre")
-            x = centre.sel(axis="x").values / c
-            y = centre.sel(axis="y").values / c
-            # Short-model results dashed, so the two models stay apart when overlaid.
-            ls = "--" if str(label).startswith("short") else "-"
-            line, = ax.plot(np.r_[x, x[:1]], np.r_[y, y[:1]], ls=ls, label=label)
-            ax.plot(x[-1], y[-1], "o", color=line.get_color(), ms=3)
+        orbits = [(label, *_centre_um(ds, name)) for label, ds in datasets.items()]
+        inset = ax.inset_axes((0.7, 0.7, 0.29, 0.29)) if zoom else None
+        for a in (ax, inset):
+            if a is not None:
+                _draw_orbits(a, orbits, marker=a is ax)
+        half = max(c for *_, c in orbits)
+        if zoom:
+            lo, hi = _zoom_window(orbits)
+            ax.set(xlim=(lo[0], hi[0]), ylim=(lo[1], hi[1]))
+            # where the zoomed panel lies inside the whole clearance
+            inset.add_patch(Rectangle(lo, hi[0] - lo[0], hi[1] - lo[1], fill=False,
+                                      edgecolor="0.2", lw=0.8))
+            lim = (-1.05 * half, 1.05 * half)
+            inset.set(xlim=lim, ylim=lim, xticks=[], yticks=[], aspect="equal")
+            inset.set_title("whole clearance", fontsize="x-small")
+        else:
+            ax.set(xlim=(-1.05 * half, 1.05 * half), ylim=(-1.05 * half, 1.05 * half))
+        radii = ", ".join(f"{c:g}" for c in sorted({round(c, 3) for *_, c in orbits}))
         ax.set_aspect("equal")
-        ax.set(xlabel="X / C [-]", ylabel="Y / C [-]", xlim=(-1.05, 1.05), ylim=(-1.05, 1.05),
-               title=f"{name} bearing centre")
-        ax.axhline(0, color="0.85", lw=0.5)
-        ax.axvline(0, color="0.85", lw=0.5)
+        ax.set(xlabel="journal-centre offset x [µm]", ylabel="journal-centre offset y [µm]",
+               title=f"{name} bearing centre (clearance circle C = {radii} µm, dashed)")
+        ax.grid(alpha=0.3)
     axes[1].legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize="x-small")
     if title:
         fig.suptitle(title)
     return fig
+
+
+def _centre_um(ds, name: str) -> tuple[np.ndarray, np.ndarray, float]:
+    """x, y of one bearing's journal centre over the orbit, and its clearance [µm]."""
+    c = float(ds["bearing_clearance"].sel(bearing=name)) * 1e6
+    centre = ds["eccentricity"].sel(bearing=name, location="centre")
+    return centre.sel(axis="x").values * 1e6, centre.sel(axis="y").values * 1e6, c
+
+
+def _draw_orbits(ax, orbits, marker: bool) -> None:
+    """Each orbit closed on itself (short-model labels dashed, so that overlaid models stay
+    apart), its clearance circle dashed grey, the bearing centre as a cross."""
+    t = np.linspace(0, 2 * np.pi, 361)
+    for c in sorted({round(c, 3) for *_, c in orbits}):
+        ax.plot(c * np.cos(t), c * np.sin(t), color="0.5", lw=0.8, ls=(0, (4, 3)))
+    for label, x, y, _ in orbits:
+        ls = "--" if str(label).startswith("short") else "-"
+        line, = ax.plot(np.r_[x, x[:1]], np.r_[y, y[:1]], ls=ls, lw=1.2 if marker else 0.8,
+                        label=label if marker else None)
+        if marker:  # where the revolution ends (and starts again)
+            ax.plot(x[-1], y[-1], "o", color=line.get_color(), ms=3)
+    ax.plot(0, 0, "+", color="0.3", ms=6)
+
+
+def _zoom_window(orbits) -> tuple[tuple[float, float], tuple[float, float]]:
+    """A square window around every orbit, with a margin [µm] (where the orbits lie in the
+    clearance is the inset's to show)."""
+    xs = np.concatenate([x for _, x, _, _ in orbits])
+    ys = np.concatenate([y for _, _, y, _ in orbits])
+    mid = np.array([xs.max() + xs.min(), ys.max() + ys.min()]) / 2
+    half = 0.6 * max(np.ptp(xs), np.ptp(ys), 1e-3)
+    return (mid[0] - half, mid[1] - half), (mid[0] + half, mid[1] + half)
 
 
 def run_loads(ds, title: str = "") -> Figure:

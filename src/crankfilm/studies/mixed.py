@@ -59,7 +59,8 @@ def power_split_table(results: Mapping[str, Any]) -> pd.DataFrame:
     rows = []
     for key, res in results.items():
         for _, r in res.table.iterrows():
-            row = {"study": key, "case": r["case_id"], "status": r["status"]}
+            row = {"study": key, "point": _point(res, r), "case": r["case_id"],
+                   "status": r["status"]}
             for sec, name in FILMS:
                 total = r.get(f"{sec}.power_W", np.nan)
                 boundary = r.get(f"{sec}.contact_power_W", np.nan)
@@ -81,7 +82,7 @@ def _study_rows(res: Any) -> str:
         lam_p = r.get("stability.piston_max_multiplier", np.nan)
         lam_s = r.get("stability.shaft_max_multiplier", np.nan)
         attracts = bool(r["converged"]) and lam_p < 1 and lam_s < 1
-        point = ", ".join(f"{k} = {_fmt(r.get(k))}" for k in _varied(res)) or "baseline"
+        point = _point(res, r)
         h = r.get("piston.min_film_parameter", np.nan)
         out.append(
             f"<tr><td>{html.escape(point)}</td>"
@@ -93,6 +94,15 @@ def _study_rows(res: Any) -> str:
             f"<td class='{'ok' if attracts else 'no'}'>"
             f"{'attracts' if attracts else 'no attracting orbit'}</td></tr>")
     return "\n".join(out)
+
+
+def _point(res: Any, row: pd.Series) -> str:
+    """A run's study point: ``res.point(row)`` (``σ = 0.3 µm``) where the study result
+    names it, else its varied fields in SI."""
+    point = getattr(res, "point", None)
+    if callable(point):
+        return point(row)
+    return ", ".join(f"{k} = {_fmt(row.get(k))}" for k in _varied(res)) or "baseline"
 
 
 def _varied(res: Any) -> list[str]:
@@ -112,11 +122,12 @@ def mixed_html(results: Mapping[str, Any]) -> str:
         if not res.study.mixed:
             continue
         parts.append(
-            f"<h3>{html.escape(res.study.title)}</h3>\n<table><tr><th>point (SI)</th>"
+            f"<h3>{html.escape(res.study.title)}</h3>\n<div style='overflow-x:auto'>"
+            "<table><tr><th>point</th>"
             "<th>piston power [W]</th><th>of which boundary [W]</th>"
             "<th>smallest h/σ</th><th>share of the cycle in contact</th>"
             "<th>|λ|max piston / shaft</th><th></th></tr>\n"
-            f"{_study_rows(res)}\n</table>")
+            f"{_study_rows(res)}\n</table></div>")
     if not parts:
         return ""
     return ("<h2>Mixed lubrication (beyond the paper)</h2>\n<p>The paper's films are smooth. "

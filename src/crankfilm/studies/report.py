@@ -5,6 +5,7 @@ power split and its stability."""
 from __future__ import annotations
 
 import html
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -17,8 +18,9 @@ from crankfilm.results.files import write_atomic
 from crankfilm.studies.cavitation import Comparison, comparison_html
 from crankfilm.studies.findings import Finding, stability_table
 from crankfilm.studies.mixed import mixed_html, power_split_table
+from crankfilm.studies.report_tables import findings_html, scroll, stability_html, table2_html
 
-__all__ = ["SCOPES", "RunTally", "tally", "write_report"]
+__all__ = ["PARAMETERS_NOTE", "SCOPES", "RunTally", "run_summary", "tally", "write_report"]
 
 
 #: What the report's first line says of each scope of the run.
@@ -31,67 +33,87 @@ SCOPES = {
 }
 
 
+#: Said once, at the top: what the baseline's numbers rest on.
+PARAMETERS_NOTE = (
+    "<p class='note'><b>The paper's parameters.</b> The paper's Table 1 (the design "
+    "parameters of its compressor) is lost from the copy this reproduction works from; its "
+    "text gives the speed (3570 rpm), the suction and discharge pressures (0.132 and 1.352 "
+    "MPa), the oil viscosity (5 mPa·s), the piston clearance (4 µm) and the bearing "
+    "clearances (7 to 13 µm, 11 µm at the baseline). The rest of the baseline is "
+    "representative of such a compressor, not the paper's. A finding that does not hold "
+    "may therefore fail for the parameters rather than for the model.</p>")
+
+
 def write_report(out_dir: Path, figs: dict, table: pd.DataFrame, found: list[Finding],
                  scope: str, results: dict[str, Any],
                  comp: Comparison | None = None,
-                 decomposition: pd.DataFrame | None = None) -> Path:
+                 decomposition: pd.DataFrame | None = None,
+                 captions: Mapping[str, str] | None = None) -> Path:
     """``report.html``: figures, Table 2 and the findings, side by side with the paper, and
     (with ``comp``) the bearing findings under every cavitation model. ``scope``: a key
     of :data:`SCOPES`. ``decomposition``: the finite/short film and orbit factors
-    (``decomposition.csv``), shown under the findings."""
-    n_conv = sum(int(r.table["converged"].eq(True).sum())
-                 for r in results.values())
-    rows = "\n".join(
-        f"<tr><td>{html.escape(f.text)}</td><td>{html.escape(f.ours)}</td>"
-        f"<td class='{'ok' if f.holds else 'no'}'>{'holds' if f.holds else 'does not hold'}"
-        "</td></tr>" for f in found)
-    stab = stability_table(results)
+    (``decomposition.csv``), shown under the findings. ``captions``: fig key -> caption
+    (``reproduce.figure_captions``); a figure without one is captioned by its key."""
     t = tally(results)
-    lost_html = _lost_runs(t)
     base = _baseline_cavitation()
     cav_html = ("" if comp is None else "<h2>The bearing findings under each cavitation "
                 "model</h2>\n" + comparison_html(comp, html.escape))
-    figs_html = "\n".join(f"<figure><img src='{k}.png' alt='{k}'><figcaption>{k}</figcaption>"
-                          "</figure>" for k in sorted(figs))
+    caps = captions or {}
+    figs_html = "\n".join(
+        f"<figure id='{k}'><img src='{k}.png' alt='{html.escape(caps.get(k, k), quote=True)}'>"
+        f"<figcaption>{html.escape(caps.get(k, k))}</figcaption></figure>" for k in sorted(figs))
     page = f"""<!doctype html>
 <html lang="en"><head><meta charset="utf-8"><title>crankfilm: Kim &amp; Han (2004) reproduced
 </title><style>
-body {{ font-family: sans-serif; max-width: 1100px; margin: 2em auto; }}
+body {{ font-family: sans-serif; max-width: 1100px; margin: 2em auto; padding: 0 1em; }}
 table {{ border-collapse: collapse; font-size: 0.9em; }}
 td, th {{ border: 1px solid #ccc; padding: 4px 8px; vertical-align: top; }}
+td.num {{ text-align: right; font-variant-numeric: tabular-nums; }}
 .ok {{ background: #d8f5d0; }} .no {{ background: #f8d4d4; }} .na {{ background: #eee; }}
-img {{ max-width: 100%; }}
+.scroll {{ max-width: 100%; margin: 0.5em 0 1em; }}
+.note {{ background: #fff7d6; padding: 0.5em 1em; border-left: 4px solid #e0b400; }}
+figure {{ margin: 1.5em 0; }} figcaption {{ font-size: 0.9em; color: #333; }}
+img {{ max-width: 100%; height: auto; }}
 </style></head><body>
 <h1>Kim &amp; Han (2004) reproduced with crankfilm</h1>
-<p>{SCOPES[scope]} {t.total} runs, {len(t.failed) + len(t.collapsed)} failed, {n_conv} converged
-to the periodic orbit within the revolution limit, {t.attracting} on attracting orbits of both
-the piston and the shaft.</p>
-{lost_html}
+<p>{SCOPES[scope]}</p>
+{run_summary(t)}
+{_lost_runs(t)}
+{PARAMETERS_NOTE}
 <h2>What the paper found, and what we find</h2>
-<table><tr><th>paper</th><th>crankfilm</th><th></th></tr>
-{rows}
-</table>
+{findings_html(found)}
 {_decomposition_html(decomposition)}
 {cav_html}
 <h2>Table 2: bearing friction power and side leakage, finite vs short</h2>
-<p>Under {html.escape(base)} cavitation; the columns <code>…@gumbel</code>, <code>…@jfo</code>
-give the finite model's values under the other conditions where they were run.</p>
-{table.to_html(index=False, float_format=lambda v: f"{v:.4g}", na_rep="")}
+{table2_html(table, results, base)}
 <h2>Figures</h2>
 {figs_html}
 {mixed_html(results)}
 <h2>Friction power of every run: hydrodynamic and boundary</h2>
 <p>Cycle means per film; the boundary part is the asperities' (μ_b p_c), the rest the
 oil's shear. h/σ is the smallest film parameter over the orbit (empty for smooth films).</p>
-{power_split_table(results).to_html(index=False, float_format=lambda v: f"{v:.4g}",
-                                    na_rep="")}
+{scroll(power_split_table(results).to_html(index=False, float_format=lambda v: f"{v:.4g}",
+                                           na_rep=""))}
 <h2>Stability of every run: largest Floquet multipliers</h2>
-{stab.to_html(index=False, float_format=lambda v: f"{v:.4f}", na_rep="")}
+{stability_html(stability_table(results), results)}
 </body></html>
 """
     path = out_dir / "report.html"
     write_atomic(path, lambda p: p.write_text(page, encoding="utf-8"))
     return path
+
+
+def run_summary(t: RunTally) -> str:
+    """One sentence on how every run ended; its counts add up to the number of runs."""
+    parts = [f"{t.attracting} on attracting periodic orbits of both the piston and the shaft",
+             f"{len(t.collapsed)} collapsed films (no lubricated periodic orbit: a finding "
+             "of the model, not a failure)",
+             f"{len(t.failed)} failed"]
+    if t.lost:
+        parts.append(f"{len(t.lost)} with no periodic orbit within the revolution limit")
+    if t.loose:
+        parts.append(f"{len(t.loose)} on a periodic orbit not shown to attract")
+    return f"<p class='summary'><b>{t.total} runs</b>: " + "; ".join(parts) + ".</p>"
 
 
 def _decomposition_html(dec: pd.DataFrame | None) -> str:
@@ -107,7 +129,8 @@ def _decomposition_html(dec: pd.DataFrame | None) -> str:
             "film on the finite orbit / on the short orbit. net = finite run / short run = "
             "film factor (finite orbit) × orbit factor (short film) (also written to "
             "<code>decomposition.csv</code>).</p>\n"
-            + dec[cols].to_html(index=False, float_format=lambda v: f"{v:.4g}", na_rep=""))
+            + scroll(dec[cols].to_html(index=False, float_format=lambda v: f"{v:.4g}",
+                                       na_rep="")))
 
 
 def _attracts(row: pd.Series) -> bool:

@@ -2,12 +2,12 @@
 
 Each study is a sweep (:mod:`crankfilm.studies.sweeps`) of coupled runs under both bearing
 models, written under ``DIR/studies/<study>/`` (so a rerun resumes). From the results
-come ``fig03.png`` … ``fig12.png``, ``table2.csv`` and ``report.html``, which sets each
-finding listed in BASELINE.md ("What the paper found") beside our numbers, marked
-*holds* or *does not hold*. The bearing side is run again under the other cavitation
-models (:mod:`crankfilm.studies.cavitation`, studies ``<study>@<model>``): Table 2 gains
-their columns, and ``report.html``, ``findings.json`` and ``findings.csv`` say under which
-models each bearing finding holds.
+come ``fig03.png`` … ``fig12.png`` (captions: :func:`figure_captions`), ``table2.csv`` and
+``report.html``, which sets each finding of the paper's results and conclusions beside our
+numbers, marked *holds* or *does not hold*, with the test and its margin. The bearing
+side is run again under the other cavitation models (:mod:`crankfilm.studies.cavitation`,
+studies ``<study>@<model>``): Table 2 gains their columns, and ``report.html``,
+``findings.json`` and ``findings.csv`` say under which models each bearing finding holds.
 """
 
 from __future__ import annotations
@@ -49,6 +49,8 @@ QUICK_NUMERICS = {"numerics.bearing_grid": "36x12", "numerics.piston_grid": "18x
                   "numerics.steps_per_cycle": 90, "numerics.max_cycles": 30}
 #: Factors of the mass study on the baseline's piston and rod masses and inertias.
 MASS_SCALES = (0.7, 1.0, 1.3)
+#: Resolution of the saved figures [dots per inch]: twice the screen's, sharp on HiDPI.
+FIGURE_DPI = 200
 #: The fields the mass study scales together, with their SI units.
 MASS_FIELDS = (("piston.mass", "kg"), ("piston.inertia", "kg*m^2"), ("rod.mass", "kg"),
                ("rod.inertia", "kg*m^2"))
@@ -82,7 +84,7 @@ def _scaled(key: str, unit: str) -> list[str]:
 
 
 def studies(quick: bool = False) -> list[Study]:
-    """The paper's studies (BASELINE.md), with fewer points when ``quick``."""
+    """The paper's studies (its Figs. 3–12), with fewer points when ``quick``."""
     cp = [3, 4, 5] if quick else [3, 3.5, 4, 4.5, 5]
     mu = [3, 5, 10] if quick else [3, 4, 5, 6.5, 8, 10]
     cb = [7, 11, 13] if quick else [7, 9, 11, 13]
@@ -145,6 +147,18 @@ class StudyResult:
         """The result dataset of one case."""
         return self.datasets[case_id]
 
+    def point(self, row: pd.Series) -> str:
+        """The study point of one run (failed or not) by its varied values:
+        ``C₁ = C₂ = 11 µm``, ``μ = 8 mPa·s``, ``masses ×0.7``; ``baseline`` if none."""
+        f = self.field()
+        if f is None or f not in row or pd.isna(row[f]):
+            return "baseline"
+        keys = [*self.study.vary, *(self.study.vary_together or {})]
+        if f == "piston.mass":
+            return f"masses {_label(row[f], f)}"
+        names = " = ".join(dict.fromkeys(SYMBOLS.get(k, k) for k in keys))
+        return f"{names} = {_label(row[f], f)}"
+
     def labels(self, model: str) -> list[str]:
         """How the figures label the ok points of one model (``11 µm``, ``×0.7``)."""
         f = self.field()
@@ -200,12 +214,18 @@ def run_studies(out_dir: Path, quick: bool = False, workers: int = 2,
 # figures
 
 
+#: The paper's symbol of each varied field.
+SYMBOLS = {"piston.clearance": "C_p", "main_bearing.clearance": "C₁",
+           "sub_bearing.clearance": "C₂", "oil.viscosity": "μ",
+           "piston.roughness": "σ", "main_bearing.roughness": "σ", "sub_bearing.roughness": "σ"}
+
+
 def _factors() -> str:
     return ", ".join(f"×{s:g}" for s in MASS_SCALES)
 
 
 def _label(value: float, field: str) -> str:
-    if field.endswith("clearance"):
+    if field.endswith(("clearance", "roughness")):
         return f"{value * M_TO_UM:g} µm"
     if field.endswith("viscosity"):
         return f"{value * PAS_TO_MPAS:g} mPa·s"
@@ -220,6 +240,68 @@ def _by_point(res: StudyResult, model: str) -> dict[str, xr.Dataset]:
     f = res.field()
     return {(_label(r[f], f) if f else model): res.dataset(r["case_id"])
             for _, r in res.rows(model).iterrows()}
+
+
+#: The piston's columns of a run's summary, which the bearing model should not change.
+PISTON_COLUMNS = ("piston.power_W", "piston.leakage_cm3_per_h")
+
+
+def piston_difference(res: StudyResult, field: str) -> float:
+    """Largest relative difference of the piston's power and leakage between the bearing
+    models over a study's points [-] (0: the same numbers; NaN: a point is missing)."""
+    fin = res.rows("finite").set_index(field)
+    sho = res.rows("short").set_index(field)
+    if len(fin) != len(sho) or not fin.index.equals(sho.index):
+        return float("nan")
+    cols = list(PISTON_COLUMNS)
+    rel = (fin[cols] - sho[cols]).abs() / fin[cols].abs()
+    return float(rel.to_numpy().max()) if rel.size else float("nan")
+
+
+def piston_line_label(res: StudyResult, field: str) -> str:
+    """The legend of the piston's one trend line, saying how far the models agree."""
+    d = piston_difference(res, field)
+    if d == 0.0:
+        return "piston (the same under the finite and the short bearing model)"
+    if d == d:  # not NaN
+        return f"piston, finite bearings (short bearings within {d:.1%})"
+    return "piston, finite bearings"
+
+
+@cache
+def figure_captions() -> dict[str, str]:
+    """Each figure's caption (fig key -> text): what is plotted, with its units; the
+    report's, and any other user's."""
+    orbit = ("journal-centre orbits of the main and sub bearings over one revolution of the "
+             "periodic orbit, x and y offsets in µm, finite bearing model solid and short "
+             "dashed; each panel is zoomed to its orbits (+: the bearing centre), the inset "
+             "shows them inside the whole clearance circle (dashed), the box the zoomed view")
+    trend = ("cycle-mean {b} friction power [W] and side leakage [cm³/h] against the "
+             "{b} clearance {s} [µm], finite and short bearing models, the other bearing "
+             "at the baseline")
+    piston = ("cycle-mean piston friction power [W] and oil leakage past the skirt [cm³/h] "
+              "against {x}, one line: the piston's numbers do not depend on the bearing "
+              "model (the legend says whether the two models' are identical)")
+    return {
+        "fig03": "Fig. 3: piston secondary motion on its periodic orbit at the baseline "
+                 f"(C_p = {_um_of('piston.clearance')} µm): skirt-axis offset e/C_p [-] at "
+                 "the top, the pin, the skirt boundary and the bottom against crank angle "
+                 "φ [deg]; grey: the top's earlier revolutions integrated by the solver",
+        "fig04": f"Fig. 4: {orbit}; the baseline (C₁ = {_um_of('main_bearing.clearance')} "
+                 f"µm, C₂ = {_um_of('sub_bearing.clearance')} µm)",
+        "fig05": "Fig. 5: piston offset e/C_p [-] at the top, the pin, the skirt boundary "
+                 "and the bottom against crank angle φ [deg], one curve per piston "
+                 "clearance C_p [µm]",
+        "fig06": "Fig. 6: " + piston.format(x="the piston clearance C_p [µm]"),
+        "fig07": "Fig. 7: " + piston.format(x="the oil viscosity μ [mPa·s]"),
+        "fig08": f"Fig. 8: {orbit}; one curve per bearing clearance C₁ = C₂ [µm]",
+        "fig09": "Fig. 9: " + trend.format(b="main-bearing", s="C₁"),
+        "fig10": "Fig. 10: " + trend.format(b="sub-bearing", s="C₂"),
+        "fig11": f"Fig. 11: {orbit}; one curve per oil viscosity μ [mPa·s], "
+                 f"C₁ = {_um_of('main_bearing.clearance')} µm",
+        "fig12": f"Fig. 12: {orbit}; one curve per factor on the baseline's piston and rod "
+                 f"mass [g] and inertia [kg·m²] ({_factors()})",
+    }
 
 
 def figures(results: dict[str, StudyResult]) -> dict[str, object]:
@@ -243,8 +325,9 @@ def figures(results: dict[str, StudyResult]) -> dict[str, object]:
     for fig, res, field, scale, axis, sym in (
             ("fig06", pc, "piston.clearance", M_TO_UM, "piston clearance C_p [µm]", "C_p"),
             ("fig07", vi, "oil.viscosity", PAS_TO_MPAS, "oil viscosity μ [mPa·s]", "μ")):
+        # One line: the skirt sees the same pin-force history under either bearing model.
         figs[fig] = plots.trend_figure(
-            {m: res.rows(m) for m in BEARING_MODELS}, field, scale, axis,
+            {piston_line_label(res, field): res.rows("finite")}, field, scale, axis,
             [("piston.power_W", "piston friction power [W]"),
              ("piston.leakage_cm3_per_h", "piston oil leakage [cm³/h]")],
             title=f"Fig. {int(fig[3:])}: piston friction power and leakage against {sym}")
@@ -331,7 +414,7 @@ def reproduce(out_dir: str | Path, quick: bool = False, workers: int = 2,
     figs = figures(main)
     # Each file written beside its name and renamed: an interrupted run leaves the old one.
     for k, fig in figs.items():
-        write_atomic(out / f"{k}.png", lambda p, fig=fig: fig.savefig(p, dpi=110))
+        write_atomic(out / f"{k}.png", lambda p, fig=fig: fig.savefig(p, dpi=FIGURE_DPI))
     tab = table2_columns(table2(main), results, table2, base)
     write_atomic(out / "table2.csv", lambda p: tab.to_csv(p, index=False))
     # The film and orbit factors of every finite/short pair (two film evaluations of a
@@ -343,7 +426,8 @@ def reproduce(out_dir: str | Path, quick: bool = False, workers: int = 2,
     comp = compare(results, quick, base)
     write_findings(out, found, comp)
     scope = "quick" if quick else "full-check" if full_check else "full"
-    report = write_report(out, figs, tab, found, scope, results, comp, decomposition=dtab)
+    report = write_report(out, figs, tab, found, scope, results, comp, decomposition=dtab,
+                          captions=figure_captions())
     return {"report": report, "findings": found, "cavitation": comp, "table2": tab,
             "decomposition": dtab,
             "figures": [out / f"{k}.png" for k in sorted(figs)], "runs": tally(results)}
