@@ -7,7 +7,6 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass
-from types import SimpleNamespace
 
 import numpy as np
 import pandas as pd
@@ -196,7 +195,7 @@ def test_a_small_orbit_fills_its_panel_and_the_whole_clearance_is_in_an_inset():
         x = line.get_xdata()
         assert np.ptp(x) / np.ptp(ax.get_xlim()) > 0.4  # readable, not a speck
     insets = [a for ax in fig.axes for a in ax.child_axes
-              if a.get_title() == "whole clearance"]
+              if a.get_label() == "whole clearance"]
     assert len(insets) == 2
     assert np.ptp(insets[0].get_xlim()) >= 2 * 11.0  # the clearance circle, in µm
 

@@ -32,7 +32,7 @@ def _reproduce(out: Path, *extra: str) -> subprocess.CompletedProcess:
 
 def _verdicts(page: str) -> dict[str, bool]:
     """Each finding of the report, and whether it is marked as holding."""
-    rows = re.findall(r"<tr><td>(.*?)</td><td>.*?</td><td class='(ok|no)'>", page, re.S)
+    rows = re.findall(r"<tr data-finding='(.*?)'>.*?<td class='(ok|no)'><b>", page, re.S)
     return {html.unescape(text): mark == "ok" for text, mark in rows}
 
 
@@ -64,9 +64,11 @@ def _check_mixed_runs_reported(out: Path, page: str) -> None:
     assert all(set(runs[k]["bearing_model"]) == {"finite"} for k in MIXED)
     table = pd.concat(runs.values())
     n_failed = int((table["status"] != "ok").sum())
-    n_conv = int(table["converged"].eq(True).sum())
-    headline = re.sub(r"\s+", " ", page)
-    assert f"{len(table)} runs, {n_failed} failed, {n_conv} converged" in headline
+    headline = re.sub(r"<[^>]+>", "", re.sub(r"\s+", " ", page))
+    counts = re.search(r"(\d+) runs: (\d+) on attracting periodic orbits.*?; (\d+) collapsed "
+                       r"films.*?; (\d+) failed", headline)
+    assert counts and int(counts[1]) == len(table), headline[:600]
+    assert int(counts[3]) + int(counts[4]) == n_failed
     lost = [f"{k} {r['case_id']} ({r['cycles']} revolutions)" for k, t in runs.items()
             for _, r in t.iterrows() if r["status"] == "ok" and not bool(r["converged"])]
     for k in MIXED:
@@ -95,7 +97,7 @@ def test_reproduce_quick_writes_every_figure_table_and_the_report(quick_reproduc
     for k in range(3, 13):
         assert f"fig{k:02d}.png" in page
     # every finding of BASELINE.md is judged, one way or the other
-    assert page.count("holds</td>") + page.count("does not hold</td>") >= 15
+    assert len(_verdicts(page)) >= 15
     assert "Finite model: larger crankshaft orbits" in page
     assert "Fig. 3: the piston top runs close to the thrust side" in page
     # every run's multipliers are listed; the report names each run that failed or found

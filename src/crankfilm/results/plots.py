@@ -171,30 +171,36 @@ def bearing_orbits(datasets: dict, title: str = "", zoom: bool = True) -> Figure
     """
     from matplotlib.patches import Rectangle
 
-    fig = new_figure(12.0, 5.2)
+    fig = new_figure(12.0, 6.4 if zoom else 5.2)
     axes = fig.subplots(1, 2)
     for ax, name in zip(axes, ("main", "sub"), strict=True):
         orbits = [(label, *_centre_um(ds, name)) for label, ds in datasets.items()]
-        inset = ax.inset_axes((0.7, 0.7, 0.29, 0.29)) if zoom else None
-        for a in (ax, inset):
-            if a is not None:
-                _draw_orbits(a, orbits, marker=a is ax)
-        half = max(c for *_, c in orbits)
+        _draw_orbits(ax, orbits, marker=True)
+        half = 1.05 * max(c for *_, c in orbits)
+        radii = ", ".join(f"{c:g}" for c in sorted({round(c, 3) for *_, c in orbits}))
         if zoom:
             lo, hi = _zoom_window(orbits)
-            ax.set(xlim=(lo[0], hi[0]), ylim=(lo[1], hi[1]))
+            # a free strip above the orbits (a third of the panel) for the inset and notes
+            top = hi[1] + 0.5 * (hi[1] - lo[1])
+            ax.set(xlim=(lo[0], hi[0]), ylim=(lo[1], top))
+            inset = ax.inset_axes((0.66, 0.665, 0.33, 0.33))
+            inset.set_label("whole clearance")
+            _draw_orbits(inset, orbits, marker=False)
             # where the zoomed panel lies inside the whole clearance
-            inset.add_patch(Rectangle(lo, hi[0] - lo[0], hi[1] - lo[1], fill=False,
+            inset.add_patch(Rectangle(lo, hi[0] - lo[0], top - lo[1], fill=False,
                                       edgecolor="0.2", lw=0.8))
-            lim = (-1.05 * half, 1.05 * half)
-            inset.set(xlim=lim, ylim=lim, xticks=[], yticks=[], aspect="equal")
-            inset.set_title("whole clearance", fontsize="x-small")
+            inset.set(xlim=(-half, half), ylim=(-half, half), xticks=[], yticks=[],
+                      aspect="equal")
+            note = "\ninset: the whole clearance,\nthe box: this view"
         else:
-            ax.set(xlim=(-1.05 * half, 1.05 * half), ylim=(-1.05 * half, 1.05 * half))
-        radii = ", ".join(f"{c:g}" for c in sorted({round(c, 3) for *_, c in orbits}))
+            ax.set(xlim=(-half, half), ylim=(-half, half))
+            note = ""
+        ax.text(0.02, 0.98, f"clearance circle{'s' if ',' in radii else ''} (dashed):\n"
+                f"C = {radii} µm\n+: bearing centre{note}", transform=ax.transAxes,
+                va="top", fontsize="x-small")
         ax.set_aspect("equal")
         ax.set(xlabel="journal-centre offset x [µm]", ylabel="journal-centre offset y [µm]",
-               title=f"{name} bearing centre (clearance circle C = {radii} µm, dashed)")
+               title=f"{name} bearing centre")
         ax.grid(alpha=0.3)
     axes[1].legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize="x-small")
     if title:
@@ -210,23 +216,33 @@ def _centre_um(ds, name: str) -> tuple[np.ndarray, np.ndarray, float]:
 
 
 def _draw_orbits(ax, orbits, marker: bool) -> None:
-    """Each orbit closed on itself (short-model labels dashed, so that overlaid models stay
-    apart), its clearance circle dashed grey, the bearing centre as a cross."""
+    """Each orbit closed on itself, its clearance circle dashed grey, the bearing centre as
+    a cross. One colour per study point, the short model dashed (labels ``<model>, <point>``
+    or ``<model>``), so that the two models of a point stay together yet apart."""
     t = np.linspace(0, 2 * np.pi, 361)
     for c in sorted({round(c, 3) for *_, c in orbits}):
         ax.plot(c * np.cos(t), c * np.sin(t), color="0.5", lw=0.8, ls=(0, (4, 3)))
-    for label, x, y, _ in orbits:
+    points = [_point_of(label) for label, *_ in orbits]
+    colour = {p: f"C{i}" for i, p in enumerate(dict.fromkeys(points))}
+    for (label, x, y, _), point in zip(orbits, points, strict=True):
         ls = "--" if str(label).startswith("short") else "-"
+        col = colour[point] if any(points) else None
         line, = ax.plot(np.r_[x, x[:1]], np.r_[y, y[:1]], ls=ls, lw=1.2 if marker else 0.8,
-                        label=label if marker else None)
+                        color=col, label=label if marker else None)
         if marker:  # where the revolution ends (and starts again)
             ax.plot(x[-1], y[-1], "o", color=line.get_color(), ms=3)
     ax.plot(0, 0, "+", color="0.3", ms=6)
 
 
+def _point_of(label: str) -> str:
+    """The study point of an orbit's label ``<model>, <point>`` (``""``: none)."""
+    head, _, rest = str(label).partition(", ")
+    return rest if head in ("finite", "short") else str(label)
+
+
 def _zoom_window(orbits) -> tuple[tuple[float, float], tuple[float, float]]:
     """A square window around every orbit, with a margin [µm] (where the orbits lie in the
-    clearance is the inset's to show)."""
+    clearance is the inset's to show): lower left and upper right corners."""
     xs = np.concatenate([x for _, x, _, _ in orbits])
     ys = np.concatenate([y for _, _, y, _ in orbits])
     mid = np.array([xs.max() + xs.min(), ys.max() + ys.min()]) / 2

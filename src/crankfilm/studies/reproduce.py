@@ -281,7 +281,7 @@ def figure_captions() -> dict[str, str]:
              "at the baseline")
     piston = ("cycle-mean piston friction power [W] and oil leakage past the skirt [cm³/h] "
               "against {x}, one line: the piston's numbers do not depend on the bearing "
-              "model (the legend says whether the two models' are identical)")
+              "model (the legend says whether the two models' numbers are identical)")
     return {
         "fig03": "Fig. 3: piston secondary motion on its periodic orbit at the baseline "
                  f"(C_p = {_um_of('piston.clearance')} µm): skirt-axis offset e/C_p [-] at "
