@@ -143,6 +143,16 @@ def test_table2_has_unit_headers_human_names_and_scrolls_in_its_own_box(page):
     assert re.search(r"<td>jfo</td><td class='num'>4\.343</td>", part)
 
 
+def test_table2_names_a_run_that_found_no_periodic_orbit(tmp_path):
+    results = _results()
+    table = rp.table2(results)
+    table.loc[0, "converged"] = False
+    page = write_report(tmp_path, {}, table, [], "quick", results).read_text("utf-8")
+    part = _section(page, "<h2>Table 2")
+    assert "no periodic orbit within the revolution limit" in part
+    assert "both bearing clearances C₁ = C₂ 11 µm (finite)" in part
+
+
 def test_every_figure_has_a_caption_that_says_what_is_plotted_with_units(page):
     caps = rp.figure_captions()
     assert set(caps) == {f for s in rp.studies() for f in s.figures}

@@ -89,8 +89,13 @@ def table2_html(table: pd.DataFrame, results: Mapping[str, Any], base: str) -> s
             for q, _ in TABLE2_QUANTITIES for b, _ in _BEARINGS for m in models)
         rows.append(f"<tr><td>{html.escape(_title(results, study))}</td>"
                     f"<td>{html.escape(str(point))}</td>{cells}</tr>")
+    lost = ([f"{_title(results, r['study'])} {r['point']} ({r['bearing_model']})"
+             for _, r in table.iterrows() if not bool(r["converged"])]
+            if "converged" in table else [])
+    note = (" Runs with no periodic orbit within the revolution limit (their last "
+            f"revolution is shown): {html.escape('; '.join(lost))}." if lost else "")
     out = [f"<p>Cycle means under {html.escape(base)} cavitation, the finite and the short "
-           "bearing model side by side.</p>",
+           f"bearing model side by side.{note}</p>",
            scroll("<table class='table2'>" + head + "\n" + "\n".join(rows) + "\n</table>")]
     extra = _conditions_html(table, results, base)
     return "\n".join([*out, extra] if extra else out)
