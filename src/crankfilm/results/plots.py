@@ -150,32 +150,104 @@ def piston_orbits(ds, title: str = "") -> Figure:
     )
 
 
-def bearing_orbits(datasets: dict, title: str = "") -> Figure:
-    """Crankshaft orbits at the main and sub-bearing centres inside their clearance circles
-    (paper Fig. 4 style), one curve per labelled result dataset of the converged cycle."""
-    fig = new_figure(12.0, 4.8)
+def bearing_orbits(datasets: dict, title: str = "", zoom: bool = True) -> Figure:
+    """Crankshaft orbits at the main and sub-bearing centres (paper Fig. 4 style), one curve
+    per labelled result dataset of the converged cycle, as journal-centre offsets [µm].
+
+    Parameters
+    ----------
+    datasets
+        Label -> result dataset; labels starting with ``short`` are drawn dashed.
+    title
+        Figure title.
+    zoom
+        Zoom each panel to its orbits, the whole clearance circle in an inset (a box marks
+        the zoomed view); otherwise the panel spans the largest clearance circle.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Two panels, main and sub bearing; each clearance circle (one per clearance) dashed.
+    """
+    from matplotlib.patches import Rectangle
+
+    fig = new_figure(12.0, 6.4 if zoom else 5.2)
     axes = fig.subplots(1, 2)
-    t = np.linspace(0, 2 * np.pi, 200)
     for ax, name in zip(axes, ("main", "sub"), strict=True):
-        ax.plot(np.cos(t), np.sin(t), color="0.5", lw=0.8, label="clearance circle")
-        for label, ds in datasets.items():
-            c = float(ds["bearing_clearance"].sel(bearing=name))
-            centre = ds["eccentricity"].sel(bearing=name, location="centre")
-            x = centre.sel(axis="x").values / c
-            y = centre.sel(axis="y").values / c
-            # Short-model results dashed, so the two models stay apart when overlaid.
-            ls = "--" if str(label).startswith("short") else "-"
-            line, = ax.plot(np.r_[x, x[:1]], np.r_[y, y[:1]], ls=ls, label=label)
-            ax.plot(x[-1], y[-1], "o", color=line.get_color(), ms=3)
+        orbits = [(label, *_centre_um(ds, name)) for label, ds in datasets.items()]
+        _draw_orbits(ax, orbits, marker=True)
+        half = 1.05 * max(c for *_, c in orbits)
+        radii = ", ".join(f"{c:g}" for c in sorted({round(c, 3) for *_, c in orbits}))
+        if zoom:
+            lo, hi = _zoom_window(orbits)
+            # a free strip above the orbits (a third of the panel) for the inset and notes
+            top = hi[1] + 0.5 * (hi[1] - lo[1])
+            ax.set(xlim=(lo[0], hi[0]), ylim=(lo[1], top))
+            inset = ax.inset_axes((0.66, 0.665, 0.33, 0.33))
+            inset.set_label("whole clearance")
+            _draw_orbits(inset, orbits, marker=False)
+            # where the zoomed panel lies inside the whole clearance
+            inset.add_patch(Rectangle(lo, hi[0] - lo[0], top - lo[1], fill=False,
+                                      edgecolor="0.2", lw=0.8))
+            inset.set(xlim=(-half, half), ylim=(-half, half), xticks=[], yticks=[],
+                      aspect="equal")
+            note = "\ninset: the whole clearance,\nthe box: this view"
+        else:
+            ax.set(xlim=(-half, half), ylim=(-half, half))
+            note = ""
+        ax.text(0.02, 0.98, f"clearance circle{'s' if ',' in radii else ''} (dashed):\n"
+                f"C = {radii} µm\n+: bearing centre{note}", transform=ax.transAxes,
+                va="top", fontsize="x-small")
         ax.set_aspect("equal")
-        ax.set(xlabel="X / C [-]", ylabel="Y / C [-]", xlim=(-1.05, 1.05), ylim=(-1.05, 1.05),
+        ax.set(xlabel="journal-centre offset x [µm]", ylabel="journal-centre offset y [µm]",
                title=f"{name} bearing centre")
-        ax.axhline(0, color="0.85", lw=0.5)
-        ax.axvline(0, color="0.85", lw=0.5)
+        ax.grid(alpha=0.3)
     axes[1].legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize="x-small")
     if title:
         fig.suptitle(title)
     return fig
+
+
+def _centre_um(ds, name: str) -> tuple[np.ndarray, np.ndarray, float]:
+    """x, y of one bearing's journal centre over the orbit, and its clearance [µm]."""
+    c = float(ds["bearing_clearance"].sel(bearing=name)) * 1e6
+    centre = ds["eccentricity"].sel(bearing=name, location="centre")
+    return centre.sel(axis="x").values * 1e6, centre.sel(axis="y").values * 1e6, c
+
+
+def _draw_orbits(ax, orbits, marker: bool) -> None:
+    """Each orbit closed on itself, its clearance circle dashed grey, the bearing centre as
+    a cross. One colour per study point, the short model dashed (labels ``<model>, <point>``
+    or ``<model>``), so that the two models of a point stay together yet apart."""
+    t = np.linspace(0, 2 * np.pi, 361)
+    for c in sorted({round(c, 3) for *_, c in orbits}):
+        ax.plot(c * np.cos(t), c * np.sin(t), color="0.5", lw=0.8, ls=(0, (4, 3)))
+    points = [_point_of(label) for label, *_ in orbits]
+    colour = {p: f"C{i}" for i, p in enumerate(dict.fromkeys(points))}
+    for (label, x, y, _), point in zip(orbits, points, strict=True):
+        ls = "--" if str(label).startswith("short") else "-"
+        col = colour[point] if any(points) else None
+        line, = ax.plot(np.r_[x, x[:1]], np.r_[y, y[:1]], ls=ls, lw=1.2 if marker else 0.8,
+                        color=col, label=label if marker else None)
+        if marker:  # where the revolution ends (and starts again)
+            ax.plot(x[-1], y[-1], "o", color=line.get_color(), ms=3)
+    ax.plot(0, 0, "+", color="0.3", ms=6)
+
+
+def _point_of(label: str) -> str:
+    """The study point of an orbit's label ``<model>, <point>`` (``""``: none)."""
+    head, _, rest = str(label).partition(", ")
+    return rest if head in ("finite", "short") else str(label)
+
+
+def _zoom_window(orbits) -> tuple[tuple[float, float], tuple[float, float]]:
+    """A square window around every orbit, with a margin [µm] (where the orbits lie in the
+    clearance is the inset's to show): lower left and upper right corners."""
+    xs = np.concatenate([x for _, x, _, _ in orbits])
+    ys = np.concatenate([y for _, _, y, _ in orbits])
+    mid = np.array([xs.max() + xs.min(), ys.max() + ys.min()]) / 2
+    half = 0.6 * max(np.ptp(xs), np.ptp(ys), 1e-3)
+    return (mid[0] - half, mid[1] - half), (mid[0] + half, mid[1] + half)
 
 
 def run_loads(ds, title: str = "") -> Figure:
