@@ -42,8 +42,9 @@ def test_leakage_finding_gives_the_baseline_film_factor_as_its_reason(quick_repr
     dec = pd.read_csv(quick_reproduce / "decomposition.csv")
     base = dec[(dec["study"] == "baseline") & (dec["quantity"] == "leakage")]
     film = "/".join(f"{v:.3g}" for v in base["film_on_finite_orbit"])
-    assert f"film factor, finite over short film on the same journal motion, {film}" in (
-        leak["ours"])
-    assert "the paper's argument" in leak["ours"]
+    # the reason of a finding that fails, else part of what our runs give
+    why = leak["ours"] if leak["holds"] else leak["reason"]
+    assert f"film factor, finite over short film on the same journal motion, {film}" in why
+    assert "the paper's argument" in why
     assert "film factor" in found["Finite model: higher bearing friction power than the "
                                   "short model."]["ours"]

@@ -202,10 +202,14 @@ def table2_columns(table: pd.DataFrame, results: dict[str, StudyResult],
 
 
 def _rows(found: list[Finding], comp: Comparison) -> list[dict[str, Any]]:
+    # what each finding gives beside its verdict: the paper's words, the test, the margin
+    # and (when it fails) why; a finding only some conditions judged has none of them
+    explained = ("quote", "criterion", "margin", "reason")
     rows = []
     for f in found:
         per = comp.verdicts.get(f.text)
         rows.append({"finding": f.text, "holds": bool(f.holds), "ours": f.ours,
+                     **{k: getattr(f, k) for k in explained},
                      "holds_under": (comp.holds_under(f.text) if per else
                                      ([comp.models[0]] if f.holds else [])),
                      "cavitation": ({m: {"verdict": v.word, "ours": v.ours}
@@ -217,6 +221,7 @@ def _rows(found: list[Finding], comp: Comparison) -> list[dict[str, Any]]:
     for text, per in comp.verdicts.items():
         if text not in listed:
             rows.append({"finding": text, "holds": None, "ours": "",
+                         **dict.fromkeys(explained, ""),
                          "holds_under": comp.holds_under(text),
                          "cavitation": {m: {"verdict": v.word, "ours": v.ours}
                                         for m, v in per.items()}})
@@ -225,16 +230,19 @@ def _rows(found: list[Finding], comp: Comparison) -> list[dict[str, Any]]:
 
 def write_findings(out_dir: Path, found: list[Finding], comp: Comparison) -> tuple[Path, Path]:
     """``findings.json`` and ``findings.csv``: every finding, its verdict on the whole
-    study plan (``holds``, ``ours``), and under which cavitation models it holds
-    (``holds_under``, with each model's verdict): a bearing finding judged under every
-    model on the compared studies, like with like; any other finding under the base
-    condition only, on the whole plan."""
+    study plan (``holds``, ``ours``), the paper's words for it (``quote``), the test it is
+    judged by (``criterion``), the measured value against the test's threshold
+    (``margin``) and, when it does not hold, why (``reason``); and under which cavitation
+    models it holds (``holds_under``, with each model's verdict): a bearing finding judged
+    under every model on the compared studies, like with like; any other finding under the
+    base condition only, on the whole plan."""
     rows = _rows(found, comp)
     jpath, cpath = out_dir / "findings.json", out_dir / "findings.csv"
     write_json(jpath, {"cavitation_models": list(comp.models),
                        "compared_studies": list(comp.studies), "not_judged": comp.missing,
                        "findings": rows})
     flat = [{"finding": r["finding"], "holds": r["holds"], "ours": r["ours"],
+             **{k: r[k] for k in ("quote", "criterion", "margin", "reason")},
              "holds_under": ";".join(r["holds_under"]),
              **{m: r["cavitation"].get(m, {}).get("verdict", "not compared")
                 for m in comp.models}} for r in rows]

@@ -1,101 +1,56 @@
-"""The paper's findings (BASELINE.md "What the paper found"), judged on our results.
+"""The paper's findings, judged on our results.
 
-Each finding is a :class:`Finding`: the paper's statement, what our runs give (with the
-numbers), and whether it holds. They are judged on attracting periodic orbits only: the
-report lists every run's largest Floquet multipliers beside them.
+Each finding is a :class:`Finding`: the paper's statement and its own words, the test it
+is judged by (in words and numbers), what our runs give, the margin by which the test is
+passed or missed, and (when it does not hold) the reason the data show. They are judged
+on attracting periodic orbits only: the report lists every run's largest Floquet
+multipliers beside them. The tests themselves are in :mod:`crankfilm.studies.criteria`.
+
+How the paper's words are read: "larger", "lower", "damps", "stabilized", "shrink",
+"increases", "decreases" as a trend with a step the same way between every pair of
+neighbouring study points (strictly); a smaller orbit or piston swing is a "stabilized"
+trajectory; "almost linearly" as a small departure from the least-squares straight line
+(intercept free: linear, not proportional) and "nonlinearly" as a departure beyond it;
+"in inverse proportion" as a product (leakage·μ) constant within a stated spread.
 """
 
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass
-from typing import Protocol
 
 import numpy as np
 import pandas as pd
-import xarray as xr
 
-from crankfilm.constants import BEARING_MODELS
-from crankfilm.studies.decomposition import Decomposition, explain, finite_short_pairs
-from crankfilm.units import M_TO_UM, PAS_TO_MPAS, to_um
+from crankfilm.studies.criteria import LINE_TOLERANCE, SPREAD_TOLERANCE, spread, straight_line
+from crankfilm.studies.criteria import fmt as _fmt
+from crankfilm.studies.criteria import trend as _trend
+from crankfilm.studies.criteria import trends as _trends
+from crankfilm.studies.decomposition import Decomposition
+from crankfilm.studies.judged import Finding, StudyResult
+from crankfilm.studies.judged import piston_swing as _piston_swing
+from crankfilm.studies.quotes import QUOTES
+from crankfilm.studies.shaft_findings import (
+    bearing_trend_findings,
+    finite_short_findings,
+    mass_shaft_findings,
+)
+from crankfilm.units import M_TO_UM, PAS_TO_MPAS
 
-
-class StudyResult(Protocol):
-    """What a finding reads of a finished study
-    (:class:`crankfilm.studies.reproduce.StudyResult` provides it)."""
-
-    table: pd.DataFrame
-
-    def rows(self, model: str) -> pd.DataFrame:
-        """Ok rows of one model, sorted along the varied field."""
-
-    def dataset(self, case_id: str) -> xr.Dataset:
-        """The result dataset of one case."""
-
-    def labels(self, model: str) -> list[str]:
-        """The figures' labels of the ok points of one model."""
-
-
-@dataclass(frozen=True)
-class Finding:
-    """One finding of the paper beside our result.
-
-    Attributes
-    ----------
-    text : str
-        The paper's statement (the same text under every cavitation model).
-    ours : str
-        What our runs give, with the numbers.
-    holds : bool
-    models : tuple of str
-        The bearing models whose runs it reads.
-    """
-
-    text: str
-    ours: str
-    holds: bool
-    models: tuple[str, ...] = BEARING_MODELS
-
-
-def _orbit_size(ds: xr.Dataset, name: str) -> float:
-    """Largest journal-centre offset of bearing ``name`` (``main_bearing``, ``sub_bearing``)
-    over the cycle [fraction of clearance]."""
-    b = name.removesuffix("_bearing")
-    c = float(ds["bearing_clearance"].sel(bearing=b))
-    centre = ds["eccentricity"].sel(bearing=b, location="centre")
-    return float(np.hypot(centre.sel(axis="x").values, centre.sel(axis="y").values).max() / c)
-
-
-def _piston_swing(ds: xr.Dataset) -> float:
-    """Peak-to-peak lateral motion of the piston top and bottom over the cycle [µm]."""
-    off = ds["piston_offset"]
-    return to_um(max(float(np.ptp(off.sel(skirt_point="top").values)),
-                     float(np.ptp(off.sel(skirt_point="bottom").values))))
-
-
-def _monotone(values, sign: int) -> bool:
-    d = np.diff(np.asarray(values, dtype=float))
-    return bool(np.all(sign * d > 0))
-
-
-def _fmt(values, unit="") -> str:
-    """``values`` as text for a finding (its ``ours`` in findings.json); a value that is not
-    a finite number (a run without the result) is ``no result``, never ``nan``."""
-    return ", ".join(f"{v:.4g}" if np.isfinite(v) else "no result" for v in values) + (
-        f" {unit}" if unit else "")
+__all__ = ["Finding", "StudyResult", "bearing_findings", "finite_short_findings", "findings",
+           "stability_table"]
 
 
 def findings(results: dict[str, StudyResult],
              decompositions: Mapping[tuple[str, str], Decomposition] | None = None,
              ) -> list[Finding]:
-    """Each finding of BASELINE.md "What the paper found", judged on our results.
+    """Each of the paper's findings, judged on our results.
 
     ``decompositions``: the film and orbit factors of finite/short pairs
     (:func:`finite_short_findings`), which the leakage and power findings give as their
     reason."""
     return [*finite_short_findings(results, decompositions), *_piston_findings(results),
-            *_bearing_findings(results), *_mass_piston_findings(results),
-            *_mass_shaft_findings(results)]
+            *bearing_trend_findings(results), *_mass_piston_findings(results),
+            *mass_shaft_findings(results)]
 
 
 def bearing_findings(results: dict[str, StudyResult]) -> list[Finding]:
@@ -103,170 +58,112 @@ def bearing_findings(results: dict[str, StudyResult]) -> list[Finding]:
     ``results`` it reads (a finding whose studies are absent is left out): finite against
     short at every study point, the bearings against clearance and μ, and the crankshaft
     orbit against the piston and rod masses."""
-    return [*finite_short_findings(results), *_bearing_findings(results),
-            *_mass_shaft_findings(results)]
-
-
-def finite_short_findings(results: dict[str, StudyResult],
-                          decompositions: Mapping[tuple[str, str], Decomposition] | None = None,
-                          ) -> list[Finding]:
-    """Finite against short at every study point of ``results`` (none without a pair).
-
-    Each is judged on what the runs report (the net ratio). With ``decompositions``
-    (keyed by study and the finite run's case id, :mod:`crankfilm.studies.decomposition`),
-    the leakage and power findings also say why: the film factor (the two films on the
-    same motion, the paper's argument), the orbit factor, and which decides."""
-    out: list[Finding] = []
-    bearings = ("main_bearing", "sub_bearing")
-    pairs = finite_short_pairs(results)
-    if not pairs:
-        return out
-    decs = decompositions or {}
-    for what, col, sign, word in (
-        ("larger crankshaft orbits", "max_eccentricity_ratio", 1, "orbit"),
-        ("higher bearing friction power", "power_W", 1, "power"),
-        ("lower side leakage", "leakage_cm3_per_h", -1, "leakage"),
-    ):
-        ok = [all(sign * (f[f"{b}.{col}"] - s[f"{b}.{col}"]) > 0 for b in bearings)
-              for _, f, s in pairs]
-        key0, base_f, base_s = pairs[0]
-        ours = (f"finite {what.split()[0]} at {sum(ok)} of {len(ok)} study points (both "
-                f"bearings); baseline main/sub {word}: finite "
-                f"{base_f['main_bearing.' + col]:.4g}/{base_f['sub_bearing.' + col]:.4g}, short "
-                f"{base_s['main_bearing.' + col]:.4g}/{base_s['sub_bearing.' + col]:.4g}")
-        dec = decs.get((key0, str(base_f["case_id"])))
-        if word in ("power", "leakage") and dec is not None:
-            ours += "; " + explain(dec, word, what.split()[0], argument=word == "leakage")
-            ours += _film_tally(pairs, decs, word, sign)
-        out.append(Finding(f"Finite model: {what} than the short model.", ours, all(ok)))
-    return out
-
-
-def _film_tally(pairs, decs, word: str, sign: int) -> str:
-    """How many decomposed study points have the film factor on the paper's side (both
-    bearings, both orbits), when more than the baseline was decomposed."""
-    done = [decs[k, str(f["case_id"])] for k, f, _ in pairs if (k, str(f["case_id"])) in decs]
-    if len(done) < 2:
-        return ""
-    side = sum(all(np.all(sign * np.log(x) > 0) for x in (
-        getattr(d, word).film_on_finite_orbit, getattr(d, word).film_on_short_orbit))
-        for d in done)
-    return (f"; the film factor is on the paper's side at {side} of {len(done)} decomposed "
-            "study points")
+    return [*finite_short_findings(results), *bearing_trend_findings(results),
+            *mass_shaft_findings(results)]
 
 
 def _piston_findings(results: dict[str, StudyResult]) -> list[Finding]:
     """Fig. 3, and the piston against C_p and μ (finite-model runs)."""
-    out: list[Finding] = []
-    out.append(_fig3_finding(results["baseline"]))
+    out: list[Finding] = [_fig3_finding(results["baseline"])]
     pc = results["piston_clearance"].rows("finite")
     cps = pc["piston.clearance"].to_numpy() * M_TO_UM
+    at = [f"C_p = {v:g} µm" for v in cps]
     swing = [_piston_swing(results["piston_clearance"].dataset(c)) for c in pc["case_id"]]
+    holds, margin, reason = _trend("swing", at, swing, "µm", 1)
     out.append(Finding("Piston: a smaller C_p damps the orbit.",
                        f"piston swing at C_p = {_fmt(cps, 'µm')}: {_fmt(swing, 'µm')}",
-                       _monotone(swing, 1)))
+                       holds, quote=QUOTES["piston_clearance_orbit"],
+                       criterion="the piston's swing (peak-to-peak lateral motion of its top "
+                                 "and bottom) grows at every step of C_p",
+                       margin=margin, reason=reason))
     p, q = pc["piston.power_W"].to_numpy(), pc["piston.leakage_cm3_per_h"].to_numpy()
+    holds, margin, reason = _trends([("power", at, p, "W", -1),
+                                     ("leakage", at, q, "cm³/h", 1)])
+    line = straight_line(cps, p)
+    curved = bool(line.departure > LINE_TOLERANCE)
+    margin += (f"; power departs from a straight line in C_p by up to {line.departure:.1%} of "
+               f"its range (nonlinear beyond {LINE_TOLERANCE:.0%})")
+    if not curved:
+        reason = "; ".join(x for x in (reason, f"power within {line.departure:.1%} of its range "
+                                       "of a straight line in C_p: linear, not nonlinear") if x)
     out.append(Finding("Piston: friction power falls and leakage rises as C_p grows.",
                        f"power {_fmt(p, 'W')}; leakage {_fmt(q, 'cm³/h')}",
-                       _monotone(p, -1) and _monotone(q, 1)))
-    vi = results["viscosity"].rows("finite")
-    mu = vi["oil.viscosity"].to_numpy()
+                       holds and curved, quote=QUOTES["piston_clearance_power"],
+                       criterion=("power falls and leakage rises at every step of C_p, and the "
+                                  "power departs from its least-squares straight line in C_p "
+                                  f"by more than {LINE_TOLERANCE:.0%} of its range somewhere "
+                                  "(\"nonlinearly\")"),
+                       margin=margin, reason=reason))
+    out.extend(_viscosity_piston(results["viscosity"]))
+    return out
+
+
+def _viscosity_piston(vres: StudyResult) -> list[Finding]:
+    """The piston's power ("almost linearly") and leakage ("in inverse proportion")
+    against μ.
+
+    "Almost linearly" is judged by the largest departure from the least-squares straight
+    line in μ (intercept free: a linear rise need not pass through 0, which a test of
+    power/μ constant would demand), within :data:`~crankfilm.studies.criteria.LINE_TOLERANCE`
+    of the power's range over the study: the range is what Fig. 7 spans, and unlike the
+    mean it does not grow with an offset of the power. "In inverse proportion" is a
+    proportionality: leakage·μ constant within
+    :data:`~crankfilm.studies.criteria.SPREAD_TOLERANCE` (max − min over mean).
+    """
+    vi = vres.rows("finite")
+    mu = vi["oil.viscosity"].to_numpy() * PAS_TO_MPAS
+    at = [f"μ = {v:g} mPa·s" for v in mu]
     p, q = vi["piston.power_W"].to_numpy(), vi["piston.leakage_cm3_per_h"].to_numpy()
-    lin = p / mu
-    inv = q * mu
-    out.append(Finding("Piston: power rises about linearly with μ.",
-                       f"power {_fmt(p, 'W')} at μ = {_fmt(mu * PAS_TO_MPAS, 'mPa·s')}; "
-                       f"power/μ varies by {np.ptp(lin) / lin.mean():.1%}",
-                       _monotone(p, 1) and np.ptp(lin) / lin.mean() < 0.15))
-    out.append(Finding("Piston: leakage falls about as 1/μ.",
-                       f"leakage {_fmt(q, 'cm³/h')}; leakage·μ varies by "
-                       f"{np.ptp(inv) / inv.mean():.1%}",
-                       _monotone(q, -1) and np.ptp(inv) / inv.mean() < 0.15))
-
-    return out
-
-
-def _bearing_findings(results: dict[str, StudyResult]) -> list[Finding]:
-    """The bearings against clearance and μ, and the finite-short gaps."""
-    out: list[Finding] = []
-    bearings = ("main_bearing", "sub_bearing")
-    bc = results.get("bearing_clearance")
-    for model in BEARING_MODELS if bc is not None else ():
-        r = bc.rows(model)
-        c = r["main_bearing.clearance"].to_numpy() * M_TO_UM
-        size = [[_orbit_size(bc.dataset(cid), b) * C for cid, C in zip(
-            r["case_id"], r[f"{b}.clearance"].to_numpy() * M_TO_UM, strict=True)] for b in bearings]
-        pw = [r[f"{b}.power_W"].to_numpy() for b in bearings]
-        lk = [r[f"{b}.leakage_cm3_per_h"].to_numpy() for b in bearings]
-        holds = (all(_monotone(s, 1) for s in size) and all(_monotone(x, -1) for x in pw)
-                 and all(_monotone(x, 1) for x in lk))
-        out.append(Finding(
-            f"Bearings ({model} model): a larger clearance gives a larger orbit, lower power, "
-            "more leakage.",
-            f"C = {_fmt(c, 'µm')}: main orbit {_fmt(size[0], 'µm')}, power {_fmt(pw[0], 'W')}, "
-            f"leakage {_fmt(lk[0], 'cm³/h')}; sub orbit {_fmt(size[1], 'µm')}, power "
-            f"{_fmt(pw[1], 'W')}, leakage {_fmt(lk[1], 'cm³/h')}", holds, (model,)))
-    vres = results.get("viscosity")
-    for model in BEARING_MODELS if vres is not None else ():
-        r = vres.rows(model)
-        size = [[_orbit_size(vres.dataset(cid), b) for cid in r["case_id"]] for b in bearings]
-        pw = [r[f"{b}.power_W"].to_numpy() for b in bearings]
-        lk = [r[f"{b}.leakage_cm3_per_h"].to_numpy() for b in bearings]
-        holds = (all(_monotone(s, -1) for s in size) and all(_monotone(x, 1) for x in pw)
-                 and all(_monotone(x, -1) for x in lk))
-        out.append(Finding(
-            f"Bearings ({model} model): a higher μ gives a smaller orbit, more power, less "
-            "leakage.",
-            f"μ = {_fmt(r['oil.viscosity'].to_numpy() * PAS_TO_MPAS, 'mPa·s')}: main ε_max "
-            f"{_fmt(size[0])}, power {_fmt(pw[0], 'W')}, leakage {_fmt(lk[0], 'cm³/h')}; sub "
-            f"ε_max {_fmt(size[1])}, power {_fmt(pw[1], 'W')}, leakage {_fmt(lk[1], 'cm³/h')}",
-            holds, (model,)))
-    if bc is None:
-        return out
-    # Finite–short gaps along the clearance: power and leakage relative, orbit in µm.
-    f, s = bc.rows("finite"), bc.rows("short")
-    c = f["main_bearing.clearance"].to_numpy() * M_TO_UM
-    gaps, parts = [], []
-    for b in bearings:
-        for col, name in (("power_W", "power"), ("leakage_cm3_per_h", "leakage")):
-            a, z = f[f"{b}.{col}"].to_numpy(), s[f"{b}.{col}"].to_numpy()
-            gaps.append(100 * np.abs(a - z) / np.abs(z))
-            parts.append(f"{b.split('_')[0]} {name} {_fmt(gaps[-1], '%')}")
-        orb = [abs(_orbit_size(bc.dataset(i), b) - _orbit_size(bc.dataset(j), b)) * cc
-               for i, j, cc in zip(f["case_id"], s["case_id"], c, strict=True)]
-        gaps.append(np.asarray(orb))
-        parts.append(f"{b.split('_')[0]} orbit {_fmt(orb, 'µm')}")
-    out.append(Finding("Bearings: the finite–short differences shrink as the clearance "
-                       "shrinks.",
-                       f"finite–short gap at C = {_fmt(c, 'µm')}: " + "; ".join(parts),
-                       all(_monotone(g, 1) for g in gaps)))
-    return out
+    rise, m_rise, r_rise = _trend("power", at, p, "W", 1)
+    line = straight_line(mu, p)
+    straight = bool(line.departure <= LINE_TOLERANCE)
+    w = line.worst
+    off = (f"largest departure from the straight line {line.departure:.1%} of the power's "
+           f"range, at {at[w]} ({line.residuals[w]:+.3g} W; limit {LINE_TOLERANCE:.0%})"
+           if w >= 0 else "no straight line: a point has no result")
+    lin = Finding("Piston: power rises about linearly with μ.",
+                  f"power {_fmt(p, 'W')} at μ = {_fmt(mu, 'mPa·s')}; least-squares line "
+                  f"{line.slope:.4g} W per mPa·s × μ + {line.intercept:.4g} W",
+                  rise and straight, quote=QUOTES["piston_viscosity_power"],
+                  criterion=("power rises at every step of μ, and no point departs from its "
+                             "least-squares straight line in μ (intercept free) by more than "
+                             f"{LINE_TOLERANCE:.0%} of the power's range"),
+                  margin=f"{off}; {m_rise}",
+                  reason="; ".join(x for x in (r_rise, "" if straight else off) if x))
+    fall, m_fall, r_fall = _trend("leakage", at, q, "cm³/h", -1)
+    sp = spread(q * mu)
+    flat = bool(sp.relative <= SPREAD_TOLERANCE)
+    k = sp.outlier
+    worst = (f"leakage·μ at {at[k]} is {sp.values[k]:.4g} cm³/h·mPa·s, {abs(sp.off):.0%} "
+             f"{'below' if sp.off < 0 else 'above'} the median of the other points"
+             if k >= 0 else "a point has no result")
+    inv = Finding("Piston: leakage falls about as 1/μ.",
+                  f"leakage {_fmt(q, 'cm³/h')}; leakage·μ {_fmt(sp.values, 'cm³/h·mPa·s')}",
+                  fall and flat, quote=QUOTES["piston_viscosity_leakage"],
+                  criterion=("leakage falls at every step of μ, and leakage·μ stays constant: "
+                             f"its spread (max − min over mean) at most {SPREAD_TOLERANCE:.0%}"),
+                  margin=(f"leakage·μ varies by {sp.relative:.1%} of its mean (limit "
+                          f"{SPREAD_TOLERANCE:.0%}); {m_fall}"),
+                  reason="; ".join(x for x in (r_fall, "" if flat else worst) if x))
+    return [lin, inv]
 
 
 def _mass_piston_findings(results: dict[str, StudyResult]) -> list[Finding]:
     """Lighter piston and rod: the piston orbit (finite-model runs)."""
     ms = results["masses"]
     r = ms.rows("finite")
+    at = [f"mass {x}" for x in ms.labels("finite")]
     swing = [_piston_swing(ms.dataset(c)) for c in r["case_id"]]
+    holds, margin, reason = _trend("swing", at, swing, "µm", 1)
+    if reason:
+        reason += " (a lighter piston and rod swinging more)"
     return [Finding("Lighter piston and rod: the piston orbit is calmer.",
                     f"piston swing at mass {', '.join(ms.labels('finite'))}: "
-                    f"{_fmt(swing, 'µm')}", _monotone(swing, 1), ("finite",))]
-
-
-def _mass_shaft_findings(results: dict[str, StudyResult]) -> list[Finding]:
-    """Lighter piston and rod: the crankshaft orbits, each model and bearing."""
-    out: list[Finding] = []
-    ms = results.get("masses")
-    for model in BEARING_MODELS if ms is not None else ():
-        r = ms.rows(model)
-        for b in ("main_bearing", "sub_bearing"):
-            size = [_orbit_size(ms.dataset(c), b) for c in r["case_id"]]
-            out.append(Finding(
-                f"Lighter piston and rod: the crankshaft orbit is larger ({model} model, "
-                f"{b.replace('_', ' ')}).",
-                f"ε_max at mass {', '.join(ms.labels(model))}: {_fmt(size)}",
-                _monotone(size, -1), (model,)))
-    return out
+                    f"{_fmt(swing, 'µm')}", holds, ("finite",), quote=QUOTES["mass_piston"],
+                    criterion=("the piston's swing (peak-to-peak lateral motion of its top "
+                               "and bottom) grows at every step up in the piston and rod "
+                               "masses and inertias"),
+                    margin=margin, reason=reason)]
 
 
 def _fig3_finding(base: StudyResult) -> Finding:
@@ -282,12 +179,24 @@ def _fig3_finding(base: StudyResult) -> Finding:
     side = float(np.sign(t_y[np.argmax(np.abs(t_y))]))
     top = side * ds["piston_offset"].sel(skirt_point="top").values / c
     bottom = np.abs(ds["piston_offset"].sel(skirt_point="bottom").values) / c
+    angle = ds["crank_angle"].values
+    near_top, near_bottom = bool(top.min() > 0.5), bool(bottom.max() < 1.0 / 3.0)
+    reason = "; ".join(x for x, ok in (
+        (f"the top comes to {top.min():.2f} C_p of the thrust side at crank angle "
+         f"{angle[np.argmin(top)]:g}° (must stay beyond 0.50)", near_top),
+        (f"the bottom strays {bottom.max():.2f} C_p from the axis at crank angle "
+         f"{angle[np.argmax(bottom)]:g}° (must stay within 0.33)", near_bottom)) if not ok)
     return Finding(
         "Fig. 3: the piston top runs close to the thrust side of the bore, the bottom near "
         "the bore axis.",
         f"top {top.min():.2f}…{top.max():.2f} C_p towards the thrust side "
         f"({'+' if side > 0 else '-'}Y); bottom within {bottom.max():.2f} C_p of the axis",
-        bool(top.min() > 0.5 and bottom.max() < 1.0 / 3.0))
+        near_top and near_bottom, quote=QUOTES["fig3"],
+        criterion=("all cycle, the piston top beyond half the clearance (0.50 C_p) on the "
+                   "thrust side, and the bottom within a third of it (0.33 C_p) of the axis"),
+        margin=(f"top at least {top.min():.2f} C_p on the thrust side (limit above 0.50); "
+                f"bottom at most {bottom.max():.2f} C_p from the axis (limit below 0.33)"),
+        reason=reason)
 
 
 def stability_table(results: dict[str, StudyResult]) -> pd.DataFrame:
