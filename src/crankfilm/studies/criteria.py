@@ -2,7 +2,8 @@
 
 Each returns what a verdict needs and what its margin says: a trend's steps
 (:func:`steps`), the departure from a least-squares straight line (:func:`straight_line`)
-and the spread of a quantity that should stay constant (:func:`spread`).
+and the spread of a quantity that should stay constant (:func:`spread`); :func:`trend`
+puts a trend's verdict, margin and reason into words.
 """
 
 from __future__ import annotations
@@ -11,8 +12,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["LINE_TOLERANCE", "SPREAD_TOLERANCE", "LineFit", "Spread", "Steps", "spread",
-           "steps", "straight_line"]
+__all__ = ["LINE_TOLERANCE", "SPREAD_TOLERANCE", "LineFit", "Spread", "Steps", "fmt",
+           "spread", "steps", "straight_line", "trend", "trends"]
 
 #: Largest departure from the least-squares straight line, as a fraction of the
 #: quantity's range over the study, that still reads as "almost linear" (and beyond which
@@ -189,8 +190,28 @@ def fmt(values, unit="") -> str:
 
 
 def trend(name: str, at: list[str], values, unit: str, sign: int) -> tuple[bool, str, str]:
-    """A trend judged step by step: (holds, margin, reason) of ``values`` at the study
-    points ``at``, expected to rise (``sign`` +1) or fall (-1) at every step."""
+    """A trend judged step by step, in words.
+
+    Parameters
+    ----------
+    name : str
+        What the values are (``"main power"``).
+    at : list of str
+        The study points, labelled (``"C = 7 µm"``), in order.
+    values : array_like, shape (len(at),)
+        The quantity at each point, in ``unit``.
+    unit : str
+    sign : int
+        +1: expected to rise at every step; -1: to fall.
+
+    Returns
+    -------
+    holds : bool
+    margin : str
+        How many steps go the expected way, and the weakest step with its points.
+    reason : str
+        Each step that does not, with its size ("" when every step does).
+    """
     st = steps(values, sign)
     verb, back = ("rise", "falls") if sign > 0 else ("fall", "rises")
     u = f" {unit}" if unit else ""
