@@ -15,6 +15,7 @@ import xarray as xr
 
 from crankfilm.results import plots
 from crankfilm.studies import reproduce as rp
+from crankfilm.studies import study_figures as sf
 from crankfilm.studies.report import write_report
 
 #: Units a caption may name.
@@ -179,12 +180,12 @@ def _piston_study(short_factor: float) -> rp.StudyResult:
 
 def test_the_piston_line_says_whether_the_bearing_models_give_the_same_numbers():
     same = _piston_study(1.0)
-    assert rp.piston_difference(same, "piston.clearance") == 0.0
-    assert "the same under the finite and the short" in rp.piston_line_label(
+    assert sf.piston_difference(same, "piston.clearance") == 0.0
+    assert "the same under the finite and the short" in sf.piston_line_label(
         same, "piston.clearance")
     near = _piston_study(1.01)
-    assert rp.piston_difference(near, "piston.clearance") == pytest.approx(0.01)
-    assert "within 1.0%" in rp.piston_line_label(near, "piston.clearance")
+    assert sf.piston_difference(near, "piston.clearance") == pytest.approx(0.01)
+    assert "within 1.0%" in sf.piston_line_label(near, "piston.clearance")
 
 
 def _orbit_dataset(ratio: float, clearance: float = 11e-6) -> xr.Dataset:
