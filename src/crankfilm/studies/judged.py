@@ -25,6 +25,9 @@ class StudyResult(Protocol):
 
     table: pd.DataFrame
 
+    def field(self) -> str | None:
+        """The dotted name of the study's varied field (None: the baseline alone)."""
+
     def rows(self, model: str) -> pd.DataFrame:
         """Ok rows of one model, sorted along the varied field."""
 

@@ -3,19 +3,16 @@
 from __future__ import annotations
 
 from functools import cache
-from typing import TYPE_CHECKING
 
 import xarray as xr
 
 from crankfilm.constants import BEARING_MODELS
 from crankfilm.results import plots
+from crankfilm.studies.judged import StudyResult
 from crankfilm.studies.points import mass_factors as _factors
 from crankfilm.studies.points import point_label as _label
 from crankfilm.studies.points import um_of as _um_of
 from crankfilm.units import M_TO_UM, PAS_TO_MPAS
-
-if TYPE_CHECKING:
-    from crankfilm.studies.reproduce import StudyResult
 
 __all__ = ["PISTON_COLUMNS", "figure_captions", "figures", "piston_difference",
            "piston_line_label"]
