@@ -437,3 +437,19 @@ def test_every_page_of_the_site_fits_its_layout_at_desktop_widths(browser, site)
     finally:
         server.shutdown()
     assert not problems, "\n".join(problems)
+
+
+def test_reproduce_report_fits_its_layout_at_desktop_widths(browser, quick_reproduce):
+    # Table 2, the stability and power-split tables scroll inside their own boxes; nothing
+    # (figure, table, caption) is wider than the page's body or clipped
+    server, base = _serve(quick_reproduce)
+    problems: list[str] = []
+    try:
+        for width in LAYOUT_WIDTHS:
+            view = browser.new_page(viewport={"width": width, "height": 900})
+            view.goto(base + "report.html", wait_until="load")
+            problems += layout_problems(view, article=("body",))
+            view.close()
+    finally:
+        server.shutdown()
+    assert not problems, "\n".join(problems)

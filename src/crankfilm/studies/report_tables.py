@@ -51,7 +51,7 @@ def findings_html(found: Sequence[Any]) -> str:
     rows = []
     for f in found:
         quote = getattr(f, "quote", "")
-        paper = html.escape(f.text) + (f"<br><small>the paper: <q>{html.escape(quote)}</q>"
+        paper = html.escape(f.text) + (f"<br><small>the paper, {html.escape(quote)}"
                                        "</small>" if quote else "")
         cells = {a: f"<td>{html.escape(getattr(f, a, ''))}</td>" for a, _ in cols}
         reason = getattr(f, "reason", "")
