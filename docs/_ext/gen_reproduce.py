@@ -41,7 +41,8 @@ def _summary(run: dict, findings: list[dict]) -> str:
             f"{run['attracting']} on attracting orbits of both the piston and the shaft; "
             f"**{held} of the {len(findings)} findings hold**. The run took "
             f"{run['seconds'] / 60:.0f} min ({run['seconds']:.0f} s) on "
-            f"{run['machine']}.")
+            f"{run['machine']}." + (f" The verdicts were {run['judged']}." if run.get("judged")
+                                    else ""))
 
 
 def markdown(data: Path = DATA) -> str:
