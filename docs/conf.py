@@ -70,6 +70,10 @@ html_css_files = ["crankfilm.css"]  # wide equations, tables and help text scrol
 html_show_sourcelink = False
 
 sphinx_gallery_conf = {
+    # two examples at a time (joblib): the kernels' first compilation on a fresh machine
+    # overlaps; each example's child processes start with "spawn" (docs/_ext/gallery_reset)
+    "parallel": 2,
+    "reset_modules": ("matplotlib", "gallery_reset.spawn_children"),
     "examples_dirs": ["../examples"],
     "gallery_dirs": ["auto_examples"],
     "filename_pattern": r"/plot_",
