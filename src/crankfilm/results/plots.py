@@ -13,6 +13,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike
 
+from crankfilm.units import M_TO_UM
+
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
@@ -210,9 +212,9 @@ def bearing_orbits(datasets: dict, title: str = "", zoom: bool = True) -> Figure
 
 def _centre_um(ds, name: str) -> tuple[np.ndarray, np.ndarray, float]:
     """x, y of one bearing's journal centre over the orbit, and its clearance [µm]."""
-    c = float(ds["bearing_clearance"].sel(bearing=name)) * 1e6
-    centre = ds["eccentricity"].sel(bearing=name, location="centre")
-    return centre.sel(axis="x").values * 1e6, centre.sel(axis="y").values * 1e6, c
+    c = float(ds["bearing_clearance"].sel(bearing=name)) * M_TO_UM
+    centre = ds["eccentricity"].sel(bearing=name, location="centre") * M_TO_UM
+    return centre.sel(axis="x").values, centre.sel(axis="y").values, c
 
 
 def _draw_orbits(ax, orbits, marker: bool) -> None:

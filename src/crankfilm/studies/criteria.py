@@ -26,7 +26,7 @@ LINE_TOLERANCE = 0.05
 SPREAD_TOLERANCE = 0.15
 
 
-def _finite(values) -> np.ndarray:
+def _floats(values) -> np.ndarray:
     return np.asarray(values, dtype=float)
 
 
@@ -84,7 +84,7 @@ def steps(values, sign: int) -> Steps:
     -------
     Steps
     """
-    return Steps(np.diff(_finite(values)), int(sign))
+    return Steps(np.diff(_floats(values)), int(sign))
 
 
 @dataclass(frozen=True)
@@ -128,7 +128,7 @@ def straight_line(x, y) -> LineFit:
     -------
     LineFit
     """
-    x, y = _finite(x), _finite(y)
+    x, y = _floats(x), _floats(y)
     if x.size < 2 or not np.all(np.isfinite(x) & np.isfinite(y)):
         return LineFit(np.nan, np.nan, np.full(y.shape, np.nan), np.nan)
     slope, intercept = np.polyfit(x, y, 1)
@@ -173,7 +173,7 @@ def spread(values) -> Spread:
     -------
     Spread
     """
-    v = _finite(values)
+    v = _floats(values)
     if v.size < 2 or not np.all(np.isfinite(v)):
         return Spread(v, np.nan, -1, np.nan)
     others = np.array([np.median(np.delete(v, k)) for k in range(v.size)])

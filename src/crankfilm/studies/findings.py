@@ -202,14 +202,16 @@ def _fig3_finding(base: StudyResult) -> Finding:
 def stability_table(results: dict[str, StudyResult]) -> pd.DataFrame:
     """Each run's largest Floquet multipliers (below 1: the orbit reported attracts).
 
-    ``orbit``: what the multipliers are of: the periodic orbit, or (a search that gave up)
-    its last Newton matrix, which says nothing of an orbit's stability.
+    ``point``: the run's study point by its varied values (``C₁ = C₂ = 11 µm``; its case id
+    where the study result cannot say). ``orbit``: what the multipliers are of: the
+    periodic orbit, or (a search that gave up) its last Newton matrix, which says nothing
+    of an orbit's stability.
     """
     rows = []
     for key, res in results.items():
         for _, r in res.table.iterrows():
             ok = r["status"] == "ok"
-            rows.append({"study": key, "case_id": r["case_id"],
+            rows.append({"study": key, "point": _point(res, r), "case_id": r["case_id"],
                          "bearing_model": r["bearing_model"], "status": r["status"],
                          "orbit": ("periodic orbit" if ok and bool(r["converged"]) else
                                    "none found: last Newton matrix" if ok else "run failed"),
@@ -217,3 +219,9 @@ def stability_table(results: dict[str, StudyResult]) -> pd.DataFrame:
                          "shaft |λ|max": r.get("stability.shaft_max_multiplier", np.nan),
                          "revolutions": r["cycles"]})
     return pd.DataFrame(rows)
+
+
+def _point(res: StudyResult, row: pd.Series) -> str:
+    """A run's study point (``res.point``), or its case id."""
+    point = getattr(res, "point", None)
+    return point(row) if callable(point) else str(row["case_id"])

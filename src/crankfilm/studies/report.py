@@ -95,7 +95,7 @@ oil's shear. h/σ is the smallest film parameter over the orbit (empty for smoot
 {scroll(power_split_table(results).to_html(index=False, float_format=lambda v: f"{v:.4g}",
                                            na_rep=""))}
 <h2>Stability of every run: largest Floquet multipliers</h2>
-{stability_html(stability_table(results), results)}
+{stability_html(stability_table(results))}
 </body></html>
 """
     path = out_dir / "report.html"

@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-__all__ = ["TABLE2_QUANTITIES", "findings_html", "point_of", "scroll", "stability_html",
+__all__ = ["TABLE2_QUANTITIES", "findings_html", "scroll", "stability_html",
            "table2_html"]
 
 #: Table 2's quantities: (column prefix, header with its unit).
@@ -139,18 +139,8 @@ def _conditions_html(table: pd.DataFrame, results: Mapping[str, Any], base: str)
                      + "\n</table>"))
 
 
-def point_of(res: Any, row: pd.Series) -> str:
-    """A run's study point by its varied values (``res.point``), its case id otherwise."""
-    point = getattr(res, "point", None)
-    return point(row) if callable(point) else str(row["case_id"])
-
-
-def stability_html(stab: pd.DataFrame, results: Mapping[str, Any]) -> str:
+def stability_html(stab: pd.DataFrame) -> str:
     """The stability table (:func:`crankfilm.studies.findings.stability_table`, a row per
-    run in the order of ``results`` and their tables) with each run's study point."""
-    points = [point_of(res, r) for res in results.values() for _, r in res.table.iterrows()]
-    t = stab.copy()
-    if len(points) == len(t):
-        t.insert(1, "point", points)
-    t = t.rename(columns={"bearing_model": "bearing model", "case_id": "case"})
+    run, with its study point), laid out for the report."""
+    t = stab.rename(columns={"bearing_model": "bearing model", "case_id": "case"})
     return scroll(t.to_html(index=False, float_format=lambda v: f"{v:.4f}", na_rep=""))
