@@ -60,29 +60,43 @@ def commands(repeat: int) -> None:
 
 
 def parts(model: str, overrides: list[str]) -> None:
-    """One coupled run, its revolutions timed per body and level."""
+    """One coupled run, its revolutions timed per body and level, with the film solves
+    per step (a count that does not depend on the machine's load: each bearing's film
+    counts once per solve)."""
     from crankfilm.config import load_case
-    from crankfilm.dynamics import crankshaft, piston
+    from crankfilm.dynamics import crankshaft, piston, piston_newton, step
     from crankfilm.runs import simulate
 
     spent: dict[tuple, list[float]] = defaultdict(list)
+    solves: dict[tuple, int] = defaultdict(int)
+    steps: dict[tuple, int] = defaultdict(int)
+    now: list[tuple] = [()]
 
     def timed(fn, body):
         def wrapper(par, *args, **kwargs):
-            t = time.perf_counter()
+            g = par.grid if body == "piston" else par.films.grid
+            n = len(args[0].phi) if body == "piston" else len(args[0])
+            i = 3 if body == "piston" else 2  # position of ``tangent``
+            tangent = args[i] if len(args) > i else kwargs.get("tangent", False)
+            key = (body, f"{g.n_theta}x{g.n_axial}/{n}", "tangent" if tangent else "plain")
+            now[0], t = key, time.perf_counter()
             try:
                 return fn(par, *args, **kwargs)
             finally:
-                g = par.grid if body == "piston" else par.films.grid
-                n = len(args[0].phi) if body == "piston" else len(args[0])
-                i = 3 if body == "piston" else 2  # position of ``tangent``
-                tangent = args[i] if len(args) > i else kwargs.get("tangent", False)
-                key = (body, f"{g.n_theta}x{g.n_axial}/{n}", "tangent" if tangent else "plain")
                 spent[key].append(time.perf_counter() - t)
+                steps[key] += n
+        return wrapper
+
+    def counted(fn):
+        def wrapper(*args, **kwargs):
+            solves[now[0]] += 1
+            return fn(*args, **kwargs)
         return wrapper
 
     piston.piston_cycle, pc = timed(piston.piston_cycle, "piston"), piston.piston_cycle
     crankshaft.shaft_cycle, sc = timed(crankshaft.shaft_cycle, "shaft"), crankshaft.shaft_cycle
+    piston_newton.skirt_film, sf = counted(piston_newton.skirt_film), piston_newton.skirt_film
+    step.solve_bearing, sb = counted(step.solve_bearing), step.solve_bearing
     import crankfilm.dynamics.piston_orbit as po
     po.piston_cycle = piston.piston_cycle
     try:
@@ -93,11 +107,14 @@ def parts(model: str, overrides: list[str]) -> None:
     finally:
         piston.piston_cycle = po.piston_cycle = pc
         crankshaft.shaft_cycle = sc
+        piston_newton.skirt_film, step.solve_bearing = sf, sb
     print(f"\n{model} run {' '.join(overrides)}: {total:.2f} s in this process")
-    print(f"  {'body':7s} {'level':12s} {'kind':8s} {'revs':>4s} {'s':>7s} {'s/rev':>7s}")
+    print(f"  {'body':7s} {'level':12s} {'kind':8s} {'revs':>4s} {'s':>7s} {'s/rev':>7s} "
+          f"{'films/step':>10s}")
     for (body, level, kind), ts in spent.items():
+        per = solves[(body, level, kind)] / steps[(body, level, kind)]
         print(f"  {body:7s} {level:12s} {kind:8s} {len(ts):4d} {sum(ts):7.2f} "
-              f"{sum(ts) / len(ts):7.2f}")
+              f"{sum(ts) / len(ts):7.2f} {per:10.2f}")
     rest = total - sum(sum(ts) for ts in spent.values())
     print(f"  {'rest (start-up, outputs, dataset)':37s} {rest:7.2f}")
 

@@ -213,3 +213,34 @@ def test_coupled_run_under_jfo_feeds_each_bearing_what_it_leaks():
         assert b["cavitated_fraction"] > 0.2
         rel = abs(b["supply_cm3_per_h"] - b["leakage_cm3_per_h"]) / b["leakage_cm3_per_h"]
         assert rel < 1e-3, (name, rel)
+
+
+def test_jfo_step_film_differentiated_on_its_own_solve_equals_a_fresh_build():
+    """A JFO step's film keeps its problem, terms and factorised split: the tangent's
+    position derivative, content responses and the film's flows on them equal those of
+    a film rebuilt and refactorised at the same state (same arithmetic, to 1e-12)."""
+    from crankfilm.dynamics.step import step
+    from crankfilm.film.bearing import content_sensitivity, film_flows
+
+    sp = _shaft("jfo", 1.0)
+    body, opt = sp.body, sp.films
+    dt = 2.0 * np.pi / (sp.omega * STEPS)
+    state, warm = so.quasi_static_start(sp, PIN[-1]), None
+    for i in range(20):
+        state, _, warm = cs.step_crankshaft(sp, state, dt, PIN[i], warm)
+    q_ext = sp.pin_load(PIN[20]) + sp.unbalance_load(sp.omega * (state.t + dt))
+    _, res, _ = step(body, state, dt, q_ext, warm)
+    sup, film, feed = body.supports[0], res.films[0], res.feeds[0]
+    assert film.kept_build and film.solution.split is not None
+    assert film.solution.cavitated.mean() > 0.2  # a ruptured film: the split matters
+    fresh = dataclasses.replace(film, problem=None, terms=None,
+                                solution=dataclasses.replace(film.solution, split=None))
+    args = (sup.bearing, opt.grid, film.state, sp.omega, opt.viscosity)
+    kept, built = (content_sensitivity(*args, f, feed) for f in (film, fresh))
+    rhs = np.random.default_rng(3).standard_normal((2, *film.h.shape))
+    pairs = [(kept.stiffness, built.stiffness), (kept.theta_position, built.theta_position),
+             *zip(kept.response(rhs), built.response(rhs), strict=True),
+             (np.array(film_flows(*args, film, "finite", feed)),
+              np.array(film_flows(*args, fresh, "finite", feed)))]
+    for a, b in pairs:
+        assert np.abs(a - b).max() <= 1e-12 * np.abs(b).max()

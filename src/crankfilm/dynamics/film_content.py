@@ -161,8 +161,11 @@ def jfo_step_tangent(body, before, after, result, dt: float, Y: np.ndarray, carr
     for j, (sup, film, feed) in enumerate(zip(body.supports, result.films, result.feeds,
                                               strict=True)):
         T, grid = sup.kinematics, opt.grid
-        cs = content_sensitivity(sup.bearing, grid, local_state(sup, after.q, after.v),
-                                 body.omega, opt.viscosity, film, feed)
+        # Differentiated where the step's last Newton iterate solved it, on that solve's
+        # build and factorised split (a film that kept none: at the accepted state).
+        at = film.state if film.kept_build else local_state(sup, after.q, after.v)
+        cs = content_sensitivity(sup.bearing, grid, at, body.omega, opt.viscosity, film,
+                                 feed)
         sens.append(cs)
         unit = node_unit_fields(sup.bearing, grid)
         h_n = node_film(sup.bearing, grid, JournalState(*(T @ before.q)))

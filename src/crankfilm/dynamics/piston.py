@@ -59,8 +59,13 @@ __all__ = ["CycleInputs", "PistonFilm", "PistonParams", "PistonRun", "PistonStat
            "step_piston", "step_tangent"]
 
 
+#: Newton tolerance of a step: the residual of the equation of motion relative to the
+#: loads in play (:func:`crankfilm.dynamics.piston_newton.newton`).
+STEP_TOLERANCE = 1e-7
+
+
 def step_piston(par: PistonParams, state: PistonState, k: int, inputs: CycleInputs, dt: float,
-                warm: FilmSolution | None, newton_tol: float = 1e-7,
+                warm: FilmSolution | None, newton_tol: float = STEP_TOLERANCE,
                 max_newton: int = 25,
                 guess: np.ndarray | None = None) -> tuple[PistonState, PistonStep]:
     """Advance the piston over one step to ``inputs.phi[k]`` by backward Euler.
@@ -246,10 +251,11 @@ class PistonRun:
 
 def piston_cycle(par: PistonParams, inputs: CycleInputs, state: PistonState,
                  warm: FilmSolution | None = None, tangent: bool = False,
-                 guess: np.ndarray | None = None):
+                 guess: np.ndarray | None = None, newton_tol: float = STEP_TOLERANCE):
     """Integrate one revolution.
 
-    ``guess`` (steps, 2), if given, is each step's predicted end velocity [m/s].
+    ``guess`` (steps, 2), if given, is each step's predicted end velocity [m/s];
+    ``newton_tol`` each step's Newton tolerance (:func:`step_piston`).
 
     Returns
     -------
@@ -277,7 +283,7 @@ def piston_cycle(par: PistonParams, inputs: CycleInputs, state: PistonState,
     theta_t = l_prev = None  # under jfo, ∂θ/∂(start state) on the last step's nodes
     for k in range(n):
         start = state
-        state, st = step_piston(par, start, k, inputs, dt, warm,
+        state, st = step_piston(par, start, k, inputs, dt, warm, newton_tol,
                                 guess=None if guess is None else guess[k])
         warm = st.film.solution
         stiff = None

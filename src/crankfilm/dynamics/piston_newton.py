@@ -74,7 +74,8 @@ def newton(par, state, k, inputs, dt, warm, v, newton_tol, max_newton, mode, whe
         scale = np.abs(G).max() + np.abs(T).max() + np.abs(M @ (v - state.v) / dt).max()
         if np.abs(r).max() <= newton_tol * scale:
             return q, v, film, T, it
-        merit = np.linalg.norm(np.linalg.solve(M / dt, r))  # [m/s]
+        # The line search's merit, |r| in velocity units [m/s] (plain Newton has none).
+        merit = np.linalg.norm(np.linalg.solve(M / dt, r)) if mode != "plain" else 0.0
         if mode != "plain" and base is not None and lam > 2.0**-12 and (
                 merit > (1 - 1e-4 * lam) * base[0]):
             lam *= 0.5  # Armijo on |r| in velocity units

@@ -17,6 +17,7 @@ import dataclasses
 import numpy as np
 
 from crankfilm.dynamics.piston import (
+    STEP_TOLERANCE,
     CycleInputs,
     PistonParams,
     PistonRun,
@@ -39,9 +40,21 @@ COARSE_BUDGET = 2
 #: Newton iterations per orbit under jfo (the carried content slows the first ones).
 JFO_NEWTON_ITERATIONS = 20
 
+#: Step tolerance of a coarse level under reynolds and gumbel (:func:`step_piston`'s
+#: ``newton_tol``). Its orbit is only the start of Newton on the case's numerics and is
+#: solved to 3 % of the clearance (:data:`~crankfilm.dynamics.shooting.COARSE_TOLERANCE`):
+#: a step residual of 1e-4 of the loads moves that orbit by about 1e-6 of the
+#: clearance on the baseline, and most steps then end after one film solve, not two.
+#: Under jfo a coarse orbit is solved to ten times the case's tolerance and its steps
+#: keep the case's own.
+COARSE_STEP_TOLERANCE = 1e-4
 
-def piston_cycle_map(par: PistonParams, inputs: CycleInputs):
+
+def piston_cycle_map(par: PistonParams, inputs: CycleInputs,
+                     newton_tol: float = STEP_TOLERANCE):
     """The piston's cycle map ``(x, tangent) -> CycleEval`` for the shooting solver.
+
+    ``newton_tol`` is each step's Newton tolerance (:func:`~crankfilm.dynamics.piston.step_piston`).
 
     The last film solution is kept between calls to start each revolution's active set,
     and the last revolution with tangent predicts each step's velocity for the next one:
@@ -58,7 +71,7 @@ def piston_cycle_map(par: PistonParams, inputs: CycleInputs):
         if last:
             guess = last["v"] + (last["tangents"][:, 2:] @ ((x - last["x"]) * unit))
         (state, warm[0]), orbit, out = piston_cycle(par, inputs, piston_from_vector(par, x),
-                                                    warm[0], tangent, guess)
+                                                    warm[0], tangent, guess, newton_tol)
         tangents = out.pop("tangents", None)
         if tangents is not None:
             last.update(x=x, tangents=tangents,
@@ -85,14 +98,15 @@ def coarse_level(par: PistonParams, inputs: CycleInputs
 
 
 def periodic_piston(par: PistonParams, inputs: CycleInputs, tol: float = 1e-4,
-                    max_total: int = 30, progress=None,
-                    coarsen: bool = True) -> tuple[ShootingResult, list]:
+                    max_total: int = 30, progress=None, coarsen: bool = True,
+                    newton_tol: float = STEP_TOLERANCE) -> tuple[ShootingResult, list]:
     """Attracting periodic orbit of the piston from the paper's start.
 
     One plain revolution from concentric at rest takes out the fast transient; its end
     is the start of Newton shooting, and the side a repelling orbit is left on. With
-    ``coarsen``, that search runs on :func:`coarse_level` first (recursively), and Newton
-    on the case's numerics starts from the coarse orbit.
+    ``coarsen``, that search runs on :func:`coarse_level` first (recursively, its steps
+    to :data:`COARSE_STEP_TOLERANCE`), and Newton on the case's numerics starts from the
+    coarse orbit. ``newton_tol`` is each step's Newton tolerance.
 
     Returns
     -------
@@ -101,7 +115,7 @@ def periodic_piston(par: PistonParams, inputs: CycleInputs, tol: float = 1e-4,
     revolutions : list of CycleEval
         Every revolution integrated on the case's numerics, in order.
     """
-    cycle = piston_cycle_map(par, inputs)
+    cycle = piston_cycle_map(par, inputs, newton_tol)
     revs: list[CycleEval] = []
 
     def logged(x, tangent):
@@ -116,8 +130,11 @@ def periodic_piston(par: PistonParams, inputs: CycleInputs, tol: float = 1e-4,
     level = coarse_level(par, inputs) if coarsen else None
     # A coarse revolution costs a quarter of one on the case's numerics (and is not
     # counted in its revolutions): the coarse search may take COARSE_BUDGET times as many.
-    coarse = (periodic_piston(*level, coarse_tolerance(tol, par.cavitation == "jfo"),
-                              COARSE_BUDGET * max_total)[0] if level else None)
+    jfo = par.cavitation == "jfo"
+    coarse = (periodic_piston(*level, coarse_tolerance(tol, jfo), COARSE_BUDGET * max_total,
+                              newton_tol=newton_tol if jfo else max(newton_tol,
+                                                                     COARSE_STEP_TOLERANCE))[0]
+              if level else None)
     # Under jfo the film content is carried, not shot: Newton on the mechanical state
     # converges linearly at first (the content lags a revolution), so it gets more
     # iterations per orbit.

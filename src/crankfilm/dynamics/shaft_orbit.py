@@ -44,6 +44,15 @@ from crankfilm.errors import InputError
 from crankfilm.film.journal import Grid
 from crankfilm.film.multilevel import prolong
 
+#: Step tolerance of a coarse level under reynolds and gumbel (the films' ``newton_tol``,
+#: the last Newton correction's bearing-edge move over the clearance). Its orbit is only
+#: the start of Newton on the case's numerics, solved to 3 % of the clearances
+#: (:data:`~crankfilm.dynamics.shooting.COARSE_TOLERANCE`); the step's Newton contracts
+#: by 0.01-0.04 per iteration, so its accepted position is within about 4e-5 of the
+#: clearance of the step's solution. Under jfo a coarse orbit is solved to ten times the
+#: case's tolerance and its steps keep the case's own.
+COARSE_STEP_TOLERANCE = 1e-3
+
 
 def state_scale(body) -> np.ndarray:
     """Scale of ``(q, v, q_prev, v_prev)``: units per unit of the shooting vector."""
@@ -363,10 +372,13 @@ def run_crankshaft(params: cs.CrankshaftParams,
     g = params.films.grid
     if coarsen and n % 2 == 0 and n // 2 >= 90 and g.n_theta >= 24 and g.n_axial >= 8:
         grid = Grid(2 * ((g.n_theta + 2) // 4), g.n_axial // 2)
-        coarse_par = dataclasses.replace(
-            params, films=dataclasses.replace(params.films, grid=grid))
-        coarse = run_crankshaft(coarse_par, pins[1::2], n // 2, coarse_tolerance(
-            tol, params.films.cavitation == "jfo"), max_cycles)
+        jfo = params.films.cavitation == "jfo"
+        step_tol = (params.films.newton_tol if jfo
+                    else max(params.films.newton_tol, COARSE_STEP_TOLERANCE))
+        coarse_par = dataclasses.replace(params, films=dataclasses.replace(
+            params.films, grid=grid, newton_tol=step_tol))
+        coarse = run_crankshaft(coarse_par, pins[1::2], n // 2, coarse_tolerance(tol, jfo),
+                                max_cycles)
         if coarse.converged:
             start = refine_start(coarse.result.orbit.refined, params.body.n)
             warm = prolonged_content(coarse.cycle, g)

@@ -34,7 +34,7 @@ def film_stiffness(body, sup, film, q, v, feed=None) -> np.ndarray:
     without one.
     """
     opt = body.options
-    st = film.state if getattr(film, "factor", None) is not None else local_state(sup, q, v)
+    st = film.state if getattr(film, "kept_build", False) else local_state(sup, q, v)
     kf = position_jacobian(sup.bearing, opt.grid, st, body.omega, opt.viscosity, film,
                            opt.model, opt.cavitation, feed or sup.feed_of(opt))
     return sup.kinematics.T @ kf @ sup.kinematics

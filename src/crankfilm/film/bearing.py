@@ -31,11 +31,14 @@ class BearingFilm:
     ``history`` is the content history a JFO step was solved with (None: steady form, or
     not JFO); the position derivative of the film needs it.
 
-    A finite film solved directly (Reynolds or Gümbel) also keeps what its solve built:
-    the journal ``state`` and ``feed`` it was solved at, its ``problem``, the Patir–Cheng
-    face ``factors`` (rough surfaces) and the final ``factor`` of the film matrix. The
-    position derivative (:func:`position_jacobian`) and the flows (:func:`film_flows`) of
-    that same state then reuse them: no second build, no second factorisation.
+    A finite film solved directly also keeps what its solve built: the journal ``state``
+    and ``feed`` it was solved at, its ``problem``, and under Reynolds or Gümbel
+    cavitation the Patir–Cheng face ``factors`` (rough surfaces) and the final ``factor``
+    of the film matrix, under jfo its ``terms`` (the factorised split is the solution's
+    own, :attr:`~crankfilm.film.jfo.JFOSolution.split`). The position derivative
+    (:func:`position_jacobian`, :func:`content_sensitivity`) and the flows
+    (:func:`film_flows`) of that same state then reuse them: no second build, no second
+    factorisation.
     """
 
     solution: FilmSolution
@@ -47,11 +50,17 @@ class BearingFilm:
     problem: reynolds.FilmProblem | None = field(default=None, repr=False, compare=False)
     factors: object = field(default=None, repr=False, compare=False)
     factor: reynolds.FilmFactor | None = field(default=None, repr=False, compare=False)
+    terms: object = field(default=None, repr=False, compare=False)
 
     def built_at(self, state: JournalState, feed) -> bool:
-        """Whether this film kept the build and factor of ``state`` under ``feed``."""
-        return (self.factor is not None and self.state == state
+        """Whether this film kept the build (and factor) of ``state`` under ``feed``."""
+        return ((self.factor is not None or self.terms is not None) and self.state == state
                 and self.feed == as_feed(feed))
+
+    @property
+    def kept_build(self) -> bool:
+        """Whether the film kept its solve's build: its derivatives belong at ``state``."""
+        return self.factor is not None or self.terms is not None
 
 
 def solve_bearing(
@@ -121,6 +130,8 @@ def solve_bearing(
             warm = reynolds.solve(replace(problem, f=problem.f[:1]), "reynolds", where=where)
         terms = _jfo_terms(bearing, grid, state, omega, viscosity, problem.p_held, history)
         sol = solve_jfo(problem, terms, warm, where=where)
+        loads = bearing_loads(sol, h, bearing, grid, state, omega, viscosity)
+        return BearingFilm(sol, h, loads, history, state, as_feed(feed), problem, terms=terms)
     elif model == "finite" and method == "direct":
         problem, h, ff = journal_build(bearing, grid, state, omega, viscosity, feed)
         sol, fac = reynolds.solve_factored(problem, cavitation, warm, where=where)
@@ -142,6 +153,16 @@ def _jfo_terms(bearing, grid, state, omega, viscosity, p_supply, history):
     if history is None:
         return journal_jfo_terms(bearing, grid, state, omega, viscosity, p_supply)
     return journal_jfo_history_terms(bearing, grid, state, omega, viscosity, history, p_supply)
+
+
+def _jfo_build(bearing, grid, state, omega, viscosity, film: BearingFilm, feed):
+    """(problem, terms, split) of a JFO film at ``state``: its solve's own where it was
+    solved there, else built afresh (split None: to be factorised)."""
+    if film.terms is not None and film.built_at(state, feed):
+        return film.problem, film.terms, getattr(film.solution, "split", None)
+    problem, _ = journal_problem(bearing, grid, state, omega, viscosity, feed)
+    terms = _jfo_terms(bearing, grid, state, omega, viscosity, problem.p_held, film.history)
+    return problem, terms, None
 
 
 def position_jacobian(bearing: JournalBearing, grid: Grid, state: JournalState, omega: float,
@@ -180,16 +201,16 @@ def position_jacobian(bearing: JournalBearing, grid: Grid, state: JournalState, 
             steady_squeeze_position_fields,
         )
 
-        problem, _ = journal_problem(bearing, grid, state, omega, viscosity, feed)
+        problem, terms, lu = _jfo_build(bearing, grid, state, omega, viscosity, film, feed)
         dgt, dga, _ = journal_position_fields(bearing, grid, state, omega, viscosity)
         dc = couette_position_fields(bearing, grid, omega, viscosity, state=state)
-        terms = _jfo_terms(bearing, grid, state, omega, viscosity, problem.p_held, film.history)
         # A step's squeeze s = 12μ(∂h/∂t(v) + ĥ/γΔt) does not depend on the position; the
         # steady form's does on a rough surface (through dh_T/dh).
         ds = (steady_squeeze_position_fields(bearing, grid, state, viscosity)
               if film.history is None else None)
-        dp = jfo.position_derivative(problem, terms, film.solution, dgt, dga, dc, ds)
-    elif model == "finite" and film.built_at(state, feed) and film.factor.cavitation == cavitation:
+        dp = jfo.position_derivative(problem, terms, film.solution, dgt, dga, dc, ds, lu=lu)
+    elif (model == "finite" and film.factor is not None and film.built_at(state, feed)
+          and film.factor.cavitation == cavitation):
         # The solve's own build and factor: one back-substitution per coordinate.
         dgt, dga, df = journal_position_fields(bearing, grid, state, omega, viscosity,
                                                factors=film.factors)
@@ -245,8 +266,7 @@ def film_flows(bearing: JournalBearing, grid: Grid, state: JournalState, omega: 
     p = sol.p
     k = bearing.radius * grid.dtheta * bearing.length / grid.n_axial / (12.0 * viscosity)
     if getattr(sol, "supply", None) is not None:  # JFO: its own balance
-        terms = _jfo_terms(bearing, grid, state, omega, viscosity, problem.p_held,
-                           film.history)
+        terms = _jfo_build(bearing, grid, state, omega, viscosity, film, feed)[1]
         supply = sol.supply.sum()
         sources = jfo_edge_sources(terms, sol.theta)
     else:
@@ -336,11 +356,11 @@ def content_sensitivity(bearing: JournalBearing, grid: Grid, state: JournalState
     from crankfilm.film.journal_jfo import couette_position_fields
     from crankfilm.film.loads import pressure_resultants
 
-    problem, _ = journal_problem(bearing, grid, state, omega, viscosity, feed)
+    problem, terms, split = _jfo_build(bearing, grid, state, omega, viscosity, film, feed)
     dgt, dga, _ = journal_position_fields(bearing, grid, state, omega, viscosity)
     dc = couette_position_fields(bearing, grid, omega, viscosity, state=state)
-    terms = _jfo_terms(bearing, grid, state, omega, viscosity, problem.p_held, film.history)
-    split = jfo.split_solver(problem, terms, film.solution)  # one factor for both solves
+    # One factor for both solves: the film solve's own where it was solved at ``state``.
+    split = split or jfo.split_solver(problem, terms, film.solution)
     dp, dth = jfo.position_derivative(problem, terms, film.solution, dgt, dga, dc,
                                       with_theta=True, lu=split)
     return ContentSensitivity(with_contact(pressure_resultants(dp, bearing, grid).T, film), dth,

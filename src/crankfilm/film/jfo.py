@@ -27,7 +27,7 @@ the edges at their pressures and full.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -98,11 +98,16 @@ class JFOSolution(FilmSolution):
     dtheta : ndarray, shape (n_v, n_t, n_a + 1) or None
         θ per unit of each velocity on the same split (zero off the cavitated nodes;
         ``"split"`` method only).
+    split : SplitSolver or None
+        The factorised balance of the final split (``"split"`` method only): the
+        position derivative and the content responses of the same film solve on it,
+        with no factorisation of their own.
     """
 
     theta: np.ndarray = None  # type: ignore[assignment]
     supply: np.ndarray = None  # type: ignore[assignment]
     dtheta: np.ndarray | None = None
+    split: SplitSolver | None = field(default=None, repr=False, compare=False)
 
 
 def residual(problem: FilmProblem, terms: JFOTerms, p: np.ndarray,
@@ -247,7 +252,7 @@ def solve_jfo(problem: FilmProblem, terms: JFOTerms, warm: FilmSolution | None =
         dp = _damping_fields(problem, terms, cav, lu, keep, th)
     supply = np.where(held, -residual(problem, terms, p, th), 0.0)
     return JFOSolution(p=p, dp=dp, cavitated=cav, iterations=it, theta=th, supply=supply,
-                       dtheta=dth)
+                       dtheta=dth, split=lu if method == "split" else None)
 
 
 def _on_split(lu: SplitSolver, shape, r_full: np.ndarray, r_cav: np.ndarray):
