@@ -16,7 +16,11 @@ reported as not converged (:mod:`crankfilm.dynamics.shooting`).
 
 from __future__ import annotations
 
+import copy
+import hashlib
+import pickle
 import time
+from collections import OrderedDict
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
@@ -67,7 +71,9 @@ def simulate(case, bearing_model: str | None = None,
 
     The piston does not feel the shaft's micron motion, so its attracting orbit is found
     first, alone; the shaft is then shot as a rotor under that orbit's pin-force history
-    S(φ) (the piston's friction included), from its quasi-static start.
+    S(φ) (the piston's friction included), from its quasi-static start. A process keeps
+    its last few piston orbits: a case that differs from an earlier one only in its
+    bearings or shaft reuses that piston (the same computation, identical results).
 
     Parameters
     ----------
@@ -87,9 +93,7 @@ def simulate(case, bearing_model: str | None = None,
     pp = adapters.piston_params(case)
     sp = adapters.shaft_params(case, model=model)
     inputs = adapters.cycle_inputs(case, num.steps_per_cycle)
-    p_result, p_revs = periodic_piston(pp, inputs, num.orbit_tolerance, num.max_cycles,
-                                       progress)
-    piston = piston_run(pp, inputs, p_result, p_revs)
+    piston = _piston_orbit(pp, inputs, num.orbit_tolerance, num.max_cycles, progress)
     n_pre = piston.cycles
 
     def shaft_progress(cycle, residual):
@@ -136,8 +140,31 @@ def run_piston(case, progress: Callable[[int, float], None] | None = None) -> Pi
     par = adapters.piston_params(case)
     n = case.numerics
     inputs = adapters.cycle_inputs(case, n.steps_per_cycle)
-    result, revs = periodic_piston(par, inputs, n.orbit_tolerance, n.max_cycles, progress)
-    return piston_run(par, inputs, result, revs)
+    return _piston_orbit(par, inputs, n.orbit_tolerance, n.max_cycles, progress)
+
+
+#: Piston orbits a process keeps, most recently used last. The points of a study over the
+#: bearings (clearances, feeds, film models, cavitation of the bearing films) share one
+#: piston: neither the bearings nor the shaft act back on it.
+_PISTONS: OrderedDict[bytes, PistonRun] = OrderedDict()
+#: How many distinct piston orbits :data:`_PISTONS` holds (each a few MB).
+PISTON_MEMORY = 4
+
+
+def _piston_orbit(par, inputs, tol: float, max_cycles: int, progress) -> PistonRun:
+    """:func:`periodic_piston` and :func:`piston_run` of these inputs, or a copy of the
+    same orbit found earlier in this process (the same computation: identical to the
+    last bit; ``progress`` is then not called, no revolution being integrated)."""
+    key = hashlib.blake2b(pickle.dumps((par, inputs, tol, max_cycles)), digest_size=16).digest()
+    if (known := _PISTONS.get(key)) is not None:
+        _PISTONS.move_to_end(key)
+        return copy.deepcopy(known)
+    result, revs = periodic_piston(par, inputs, tol, max_cycles, progress)
+    run = piston_run(par, inputs, result, revs)
+    _PISTONS[key] = copy.deepcopy(run)
+    while len(_PISTONS) > PISTON_MEMORY:
+        _PISTONS.popitem(last=False)
+    return run
 
 
 def run_case(case, bearing_model: str | None = None) -> tuple[dict, xr.Dataset]:
