@@ -10,8 +10,10 @@ Run: ``python benchmarks/bench_speed.py [--repeat 3] [--skip-commands]``.
    ``python -c "import crankfilm.cli"``.
 2. In this process, one coupled run per bearing model split into its parts: every
    revolution of the piston and of the shaft is timed and counted per level (grid and
-   steps), the rest (start-up, outputs, the dataset) is what remains; the CLI's files
-   and figures are in the command's time only.
+   steps), with the film solves per step (each bearing's film counts once per solve: a
+   count the machine's load does not change); the rest (start-up, outputs, the
+   dataset) is what remains; the CLI's files and figures are in the command's time
+   only. Stored as ``results/bench_speed_parts.json``.
 """
 
 from __future__ import annotations
@@ -59,7 +61,7 @@ def commands(repeat: int) -> None:
     rec.save()
 
 
-def parts(model: str, overrides: list[str]) -> None:
+def parts(model: str, overrides: list[str], rec: Record | None = None) -> None:
     """One coupled run, its revolutions timed per body and level, with the film solves
     per step (a count that does not depend on the machine's load: each bearing's film
     counts once per solve)."""
@@ -111,12 +113,19 @@ def parts(model: str, overrides: list[str]) -> None:
     print(f"\n{model} run {' '.join(overrides)}: {total:.2f} s in this process")
     print(f"  {'body':7s} {'level':12s} {'kind':8s} {'revs':>4s} {'s':>7s} {'s/rev':>7s} "
           f"{'films/step':>10s}")
+    run = f"{model} run" + (f" ({', '.join(overrides)})" if overrides else "")
     for (body, level, kind), ts in spent.items():
         per = solves[(body, level, kind)] / steps[(body, level, kind)]
         print(f"  {body:7s} {level:12s} {kind:8s} {len(ts):4d} {sum(ts):7.2f} "
               f"{sum(ts) / len(ts):7.2f} {per:10.2f}")
+        if rec is not None:
+            rec.add(f"{run}: {body} {level} {kind}, per revolution", ts, "s",
+                    revolutions=len(ts), films_per_step=round(per, 2))
     rest = total - sum(sum(ts) for ts in spent.values())
     print(f"  {'rest (start-up, outputs, dataset)':37s} {rest:7.2f}")
+    if rec is not None:
+        rec.add(f"{run}: in one process", [total], "s")
+        rec.add(f"{run}: the rest (start-up, outputs, dataset)", [rest], "s")
 
 
 def main() -> None:
@@ -130,9 +139,11 @@ def main() -> None:
         commands(args.repeat)
     if args.commands_only:
         return
-    parts("finite", [])
-    parts("short", [])
-    parts("finite", ["numerics.cavitation=jfo", "numerics.piston_cavitation=reynolds"])
+    rec = Record("bench_speed_parts", "Where one run's time goes, level by level")
+    parts("finite", [], rec)
+    parts("short", [], rec)
+    parts("finite", ["numerics.cavitation=jfo", "numerics.piston_cavitation=reynolds"], rec)
+    rec.save()
 
 
 if __name__ == "__main__":

@@ -41,12 +41,15 @@ COARSE_BUDGET = 2
 JFO_NEWTON_ITERATIONS = 20
 
 #: Step tolerance of a coarse level under reynolds and gumbel (:func:`step_piston`'s
-#: ``newton_tol``). Its orbit is only the start of Newton on the case's numerics and is
-#: solved to 3 % of the clearance (:data:`~crankfilm.dynamics.shooting.COARSE_TOLERANCE`):
-#: a step residual of 1e-4 of the loads moves that orbit by about 1e-6 of the
-#: clearance on the baseline, and most steps then end after one film solve, not two.
-#: Under jfo a coarse orbit is solved to ten times the case's tolerance and its steps
-#: keep the case's own.
+#: ``newton_tol``, relative to the loads). Its orbit is only the start of Newton on the
+#: case's numerics and is solved to 3 % of the clearance
+#: (:data:`~crankfilm.dynamics.shooting.COARSE_TOLERANCE`). A step then accepts its Newton
+#: correction unsolved once its residual is within ``ACCEPT`` (100) times this, 1e-2 of
+#: the loads, which leaves about 1e-3 after the correction: most coarse steps end after
+#: one film solve instead of two. On the baseline the coarse orbit handed on moves by
+#: 1.7e-3 of the clearance (against its tolerance of 3e-2), the case's orbit by less than
+#: 1e-6 relative in its results. Under jfo a coarse orbit is solved to ten times the
+#: case's tolerance and its steps keep the case's own.
 COARSE_STEP_TOLERANCE = 1e-4
 
 
