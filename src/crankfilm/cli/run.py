@@ -33,7 +33,7 @@ def run(
     from crankfilm.results.files import prepare_out_dir, write_atomic
     from crankfilm.results.finite import write_json
     from crankfilm.results.netcdf import save_dataset
-    from crankfilm.results.plots import bearing_orbits, piston_orbits, run_loads
+    from crankfilm.results.plots import bearing_orbits, piston_orbits, run_loads, save_figure
     from crankfilm.runs import simulate
 
     c = load_cli_case(case, sets)
@@ -55,7 +55,7 @@ def run(
                                               title=f"crankshaft orbits, {label}")),
         ("loads.png", run_loads(sim.dataset, title=label)),
     ):
-        write_atomic(out / name, lambda p, fig=fig: fig.savefig(p, dpi=120))
+        write_atomic(out / name, lambda p, fig=fig: save_figure(fig, p, dpi=120))
     labels = {"power_W": ("friction power", "W"), "leakage_cm3_per_h": ("oil leakage", "cm³/h"),
               "max_eccentricity_ratio": ("largest eccentricity ratio", ""),
               "min_film_um": ("smallest film", "µm"), "max_pressure_MPa": ("peak pressure", "MPa"),

@@ -2,12 +2,15 @@
 
 Figures are built on the object-oriented API with the Agg canvas, so nothing touches
 pyplot's global state and no display is needed. Save with
-``write_atomic(path, lambda p: fig.savefig(p))`` (:mod:`crankfilm.results.files`), so that
-an interrupted save leaves no half-written image.
+``write_atomic(path, lambda p: save_figure(fig, p))`` (:mod:`crankfilm.results.files`), so
+that an interrupted save leaves no half-written image; ``fig.savefig(p)`` writes the same
+image, drawing the figure twice.
 """
 
 from __future__ import annotations
 
+import os
+from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -19,7 +22,7 @@ if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
 __all__ = ["bearing_orbits", "loads_figure", "new_figure", "piston_orbit_comparison",
-           "piston_orbit_figure", "piston_orbits", "run_loads", "trend_figure"]
+           "piston_orbit_figure", "piston_orbits", "run_loads", "save_figure", "trend_figure"]
 
 
 def new_figure(width: float = 11.0, height: float = 4.0) -> Figure:
@@ -30,6 +33,34 @@ def new_figure(width: float = 11.0, height: float = 4.0) -> Figure:
     fig = Figure(figsize=(width, height), layout="constrained")
     FigureCanvasAgg(fig)
     return fig
+
+
+def save_figure(fig: Figure, path: str | os.PathLike, dpi: float = 120.0) -> None:
+    """Write ``fig`` to ``path`` at ``dpi`` [1/inch]: the image ``fig.savefig(path,
+    dpi=dpi)`` writes, byte for byte, at less cost for a PNG.
+
+    ``savefig`` of a figure with a layout engine (every :func:`new_figure`) draws it twice:
+    once, not rendered, to lay it out, then for the file. A PNG is written here by the Agg
+    canvas itself, whose one draw lays the figure out (constrained layout) and renders it.
+    Other formats, a figure on another canvas, or ``savefig.*`` settings that change the
+    image (a tight box, transparency, other colours) go through ``savefig``.
+    """
+    import matplotlib as mpl
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    rc = mpl.rcParams
+    plain = (rc["savefig.bbox"] is None and not rc["savefig.transparent"]
+             and rc["savefig.facecolor"] == "auto" and rc["savefig.edgecolor"] == "auto")
+    if (not plain or Path(path).suffix.lower() != ".png"
+            or type(fig.canvas) is not FigureCanvasAgg):
+        fig.savefig(path, dpi=dpi)
+        return
+    old = fig.dpi
+    fig.set_dpi(dpi)  # as savefig does, for the time of the save
+    try:
+        fig.canvas.print_png(path)
+    finally:
+        fig.set_dpi(old)
 
 
 def loads_figure(
