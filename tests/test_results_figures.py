@@ -44,10 +44,11 @@ def test_save_figure_writes_the_bytes_savefig_writes(tmp_path):
 
 def test_save_figure_writes_at_the_dpi_asked_and_leaves_the_figure_as_it_was(tmp_path):
     fig = _loads()
+    size = tuple(fig.get_size_inches())
     plots.save_figure(fig, tmp_path / "f.png", dpi=50)
-    width, height = fig.get_size_inches()
-    assert Image.open(tmp_path / "f.png").size == (round(50 * width), round(50 * height))
+    assert Image.open(tmp_path / "f.png").size == (round(50 * size[0]), round(50 * size[1]))
     assert fig.dpi == 100.0
+    assert tuple(fig.get_size_inches()) == size
 
 
 def test_save_figure_follows_a_tight_box_setting_as_savefig_does(tmp_path):
