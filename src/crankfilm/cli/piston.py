@@ -17,6 +17,7 @@ from crankfilm.cli.display import (
     stability_rows,
     summary_rows,
 )
+from crankfilm.cli.heap import frozen_heap
 from crankfilm.cli.options import CaseArg, JsonOpt, SetOpt, load_cli_case
 
 #: The summary's table: (label, key, format, unit).
@@ -58,8 +59,9 @@ def piston(
     n = c.numerics
     announce_compiling()
     t0 = time.perf_counter()
-    with cycle_progress("piston", n.max_cycles, n.orbit_tolerance,
-                        enabled=not as_json and sys.stderr.isatty()) as on_cycle, explained(c):
+    with frozen_heap(), cycle_progress("piston", n.max_cycles, n.orbit_tolerance,
+                                       enabled=not as_json and sys.stderr.isatty()
+                                       ) as on_cycle, explained(c):
         run = run_piston(c, progress=on_cycle)
     wall = time.perf_counter() - t0
     summary = piston_cli_summary(run)
@@ -67,13 +69,13 @@ def piston(
     if out is not None:
         from crankfilm.results.datasets import piston_dataset
         from crankfilm.results.netcdf import save_dataset
-        from crankfilm.results.plots import piston_orbits
+        from crankfilm.results.plots import piston_orbits, save_figure
 
         ds = piston_dataset(run, c)
         save_dataset(ds, out / "piston.nc")
         fig = piston_orbits(ds, title=f"piston orbits, {c.name} (C_p = "
                                       f"{run.params.clearance * 1e6:g} µm), {run.cycles} cycles")
-        write_atomic(out / "piston_orbits.png", lambda p: fig.savefig(p, dpi=120))
+        write_atomic(out / "piston_orbits.png", lambda p: save_figure(fig, p, dpi=120))
     search = search_summary(run, None)
     if as_json:
         typer.echo(json_text(summary))

@@ -10,6 +10,7 @@ import typer
 
 from crankfilm.cli.compiling import announce_compiling
 from crankfilm.cli.display import cycle_progress, no_orbit_error, print_table, stability_rows
+from crankfilm.cli.heap import frozen_heap
 from crankfilm.cli.options import BearingModel, CaseArg, SetOpt, load_cli_case
 
 
@@ -41,8 +42,8 @@ def run(
     n = c.numerics
     model = bearing_model.value if bearing_model is not None else n.bearing_model
     announce_compiling()
-    with cycle_progress(f"{c.name} ({model})", n.max_cycles, n.orbit_tolerance,
-                        enabled=sys.stderr.isatty()) as on_cycle, explained(c):
+    with frozen_heap(), cycle_progress(f"{c.name} ({model})", n.max_cycles, n.orbit_tolerance,
+                                       enabled=sys.stderr.isatty()) as on_cycle, explained(c):
         sim = simulate(c, model, progress=on_cycle)
     s = sim.summary
     check_summary(s)
