@@ -19,7 +19,7 @@ Sign conventions of the outputs:
   cylinder side towards the crankcase (positive), equal to minus the flow *into the
   cylinder*. Under reynolds and gumbel each is the flow through the ring of faces next to
   its edge plus the source of the half cells between (conserved, second order:
-  :func:`crankfilm.film.skirt.edge_flows`); under jfo the balance's own flows through
+  :func:`crankfilm.film.skirt_flows.edge_flows`); under jfo the balance's own flows through
   the first and last rings of faces, half a cell inside the edges.
 """
 
@@ -48,6 +48,7 @@ from crankfilm.film.skirt import (
     skirt_film,
     with_stiffness,
 )
+from crankfilm.film.skirt_flows import with_flows
 from crankfilm.film.skirt_jfo import carry
 from crankfilm.film.skirt_tangent import content_step_tangent
 from crankfilm.mechanism import kinematics
@@ -106,6 +107,7 @@ def step_piston(par: PistonParams, state: PistonState, k: int, inputs: CycleInpu
     elif film.min_film <= par.collapse_fraction * par.clearance:
         raise FilmCollapse(f"{where}: piston film collapse, h_min = {film.min_film * 1e6:.3f} um")
     S = inputs.S0[k] + film.friction * inputs.dS[k]
+    film = with_flows(par, film, inputs.v_p[k])  # the accepted film's leakage
     return PistonState(q, v, v - state.v), PistonStep(film, T, S, it)
 
 

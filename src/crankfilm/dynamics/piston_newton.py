@@ -218,18 +218,20 @@ def _no_admissible(par, where):
 
 
 def _film_or_none(par, q, v, inputs, k, warm, where, dt, start):
+    """The film of a Newton iterate (loads only: the accepted one gets its flows from
+    :func:`~crankfilm.film.skirt_flows.with_flows`), or None where it is inadmissible."""
     lp = inputs.l_p[k]
     if is_rough(par.surface):  # the asperities push back: only h/σ below the limit is cut
         try:
             return skirt_film(par, q, v, inputs.v_p[k], lp, inputs.p_top[k], warm, where,
-                              dt=dt, start=start)
+                              dt=dt, start=start, flows=False)
         except Penetration:
             return None
     e = np.abs(eccentricity_at(q, np.array([0.0, lp]), par.skirt_length))
     if e.max() >= (1.0 - par.collapse_fraction) * par.clearance:
         return None
     return skirt_film(par, q, v, inputs.v_p[k], lp, inputs.p_top[k], warm, where, dt=dt,
-                      start=start)
+                      start=start, flows=False)
 
 
 def step_tangent(par: PistonParams, step: PistonStep, k: int, inputs: CycleInputs,

@@ -30,10 +30,10 @@ from crankfilm.film import _skirt_kernels as _k
 from crankfilm.film import jfo, reynolds, skirt_jfo, skirt_rough
 from crankfilm.film.jfo import JFOTerms
 from crankfilm.film.journal import Grid
-from crankfilm.film.leakage import sliding_edge_flows
 from crankfilm.film.reynolds import FilmFactor, FilmProblem, FilmSolution
 from crankfilm.film.rough.profile import SkirtProfile
 from crankfilm.film.rough.surface import Roughness, is_rough
+from crankfilm.film.skirt_flows import edge_flows
 from crankfilm.film.skirt_geometry import (
     _field_integrals,
     _Geometry,
@@ -132,8 +132,10 @@ class PistonFilm:
         F_f,X [N].
     friction_v : ndarray, shape (2,)
         ∂F_f,X/∂(ė_t, ė_b) [N s/m].
-    q_top, q_bottom : float
-        Flows along +x′ at x′ = 0 and x′ = l_p [m³/s] (:func:`edge_flows`).
+    q_top, q_bottom : float or None
+        Flows along +x′ at x′ = 0 and x′ = l_p [m³/s] (:func:`edge_flows`); None for a
+        film solved without them (``flows=False``: a Newton iterate), until
+        :func:`~crankfilm.film.skirt_flows.with_flows` adds them.
     min_film : float
         Smallest film over the engaged length [m].
     min_film_at : float
@@ -171,8 +173,8 @@ class PistonFilm:
     jacobian: np.ndarray
     friction: float
     friction_v: np.ndarray
-    q_top: float
-    q_bottom: float
+    q_top: float | None
+    q_bottom: float | None
     min_film: float
     min_film_at: float
     max_pressure: float
@@ -205,7 +207,7 @@ class PistonFilm:
 def skirt_film(par: PistonParams, q: np.ndarray, v: np.ndarray, v_p: float, l_p: float,
                p_top: float, warm: FilmSolution | None = None,
                where: str = "piston", *, dt: float | None = None,
-               start: FilmSolution | None = None) -> PistonFilm:
+               start: FilmSolution | None = None, flows: bool = True) -> PistonFilm:
     """Solve the skirt film and integrate its loads.
 
     Parameters
@@ -230,6 +232,9 @@ def skirt_film(par: PistonParams, q: np.ndarray, v: np.ndarray, v_p: float, l_p:
     start
         Under jfo: the accepted solution of the previous step, whose θ is the content
         the step starts from (None: a full film).
+    flows
+        Also the flows through the edges (``q_top``, ``q_bottom``); a Newton iterate
+        needs only the loads.
 
     Raises
     ------
@@ -278,24 +283,7 @@ def skirt_film(par: PistonParams, q: np.ndarray, v: np.ndarray, v_p: float, l_p:
     fields = np.concatenate([sol.p[None], sol.dp])
     contact = None if geo.rough is None else skirt_rough.contact_loads(par, geo, v_p)
     return _skirt_loads(par, sol, geo, fields, v_p, h_min, terms, problem=prob, swept=swept,
-                        contact=contact, velocity=v, factor=factor)
-
-
-def edge_flows(sol: FilmSolution, geo: _Geometry, v_p: float, width: float, viscosity: float,
-               terms: JFOTerms | None, problem: FilmProblem) -> tuple[float, float]:
-    """Flows along +x′ through the top and bottom edges [m³/s]: under jfo the balance's
-    own through the first and last rings of faces; else the edge faces' flow plus the
-    edge half cells' source (:func:`crankfilm.film.leakage.sliding_edge_flows`: second
-    order)."""
-    if terms is not None:
-        q = skirt_jfo.face_flows(viscosity, sol, terms, geo.h_af, geo.dx, v_p, width,
-                                 geo.rough)
-        return float(q[0]), float(q[-1])
-    if geo.rough is None:
-        return sliding_edge_flows(problem, sol.p, sol.cavitated, geo.h[:, [0, -1]], v_p,
-                                  width, geo.dx, viscosity)
-    return sliding_edge_flows(problem, sol.p, sol.cavitated, geo.rough.edge_gap, v_p, width,
-                              geo.dx, viscosity, geo.rough.gap_a)
+                        contact=contact, velocity=v, factor=factor, flows=flows)
 
 
 class Penetration(SolverError):
@@ -370,7 +358,8 @@ _NO_EDGES = np.zeros((0, 2))
 
 def _skirt_loads(par: PistonParams, sol: FilmSolution, geo: _Geometry, fields: np.ndarray,
                  v_p: float, h_min: float, terms: JFOTerms | None = None, *,
-                 contact: ContactLoads | None = None, **extra) -> PistonFilm:
+                 contact: ContactLoads | None = None, flows: bool = True,
+                 **extra) -> PistonFilm:
     """Loads of field 0 and their velocity derivatives from the unit fields.
 
     Under jfo the Couette shear acts on the oil present, θ μ V_p / h; the edge flows are
@@ -392,14 +381,17 @@ def _skirt_loads(par: PistonParams, sol: FilmSolution, geo: _Geometry, fields: n
                               couette, h, geo.x, float(geo.dx), float(par.com), float(R),
                               float(dth), cosines(par.grid), 0, _NO_EDGES, _NO_EDGES,
                               float(mu), float(v_p))
-    q_top, q_bottom = edge_flows(sol, geo, v_p, R * dth, mu, terms, extra.get("problem"))
+    q_top = q_bottom = None
+    if flows:
+        q_top, q_bottom = (float(q) for q in edge_flows(sol, geo, v_p, R * dth, mu, terms,
+                                                         extra.get("problem")))
     friction = float(out[0] + ints[2, 0])
     if contact is not None:
         friction = friction + contact.friction
     return PistonFilm(
         solution=sol, force=float(ints[0, 0]), moment=float(ints[1, 0] + out[1]),
         jacobian=ints[:2, 1:3], friction=friction, friction_v=ints[2, 1:3],
-        q_top=float(q_top), q_bottom=float(q_bottom),
+        q_top=q_top, q_bottom=q_bottom,
         min_film=h_min, min_film_at=float(geo.x[int(out[5])]), max_pressure=float(out[4]),
         cavitated_share=float(share), geometry=geo, terms=terms, contact=contact, **extra,
     )
