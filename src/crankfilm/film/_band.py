@@ -182,6 +182,12 @@ def solve_band_columns(a, band, x):
     if x.shape[1] >= MANY_RHS:
         _solve_columns(a, band, x)
         return
-    xt = np.ascontiguousarray(x.T)
+    n, m = x.shape
+    xt = np.empty((m, n))  # copies by loops: a slice assignment compiles numba's shape check
+    for r in range(n):
+        for c in range(m):
+            xt[c, r] = x[r, c]
     solve_band(a, band, xt)
-    x[:, :] = xt.T
+    for r in range(n):
+        for c in range(m):
+            x[r, c] = xt[c, r]

@@ -25,6 +25,7 @@ import numpy as np
 from numba import njit
 
 from crankfilm.film._band import solve_band
+from crankfilm.film._dense_kernels import dense_solve
 from crankfilm.film._deriv_kernels import _flux_change
 from crankfilm.film._kernels import (
     NOT_CONVERGED,
@@ -151,7 +152,7 @@ def border_solve(a, band, pos, nodes, n_r, w, z, cap, b):
                 for q in range(count):
                     s += w[k, q] * x[c, q]
                 rhs[k, c] = s - (b[c, nodes[k, 0], nodes[k, 1]] if k < n_r else 0.0)
-        y = np.linalg.solve(cap, rhs)
+        y = dense_solve(cap, rhs)
         for c in range(n_rhs):
             for k in range(m):
                 yk = y[k, c]
@@ -173,18 +174,33 @@ def border_solve(a, band, pos, nodes, n_r, w, z, cap, b):
 
 
 @njit(cache=True)
-def _source_rhs(gt, ga, f, p_lo, p_hi, k):
-    """Right-hand side of field ``k`` at every interior node (edge pressures: field 0)."""
+def _source_rhs(gt, ga, f, p_lo, p_hi, k_lo, k_hi):
+    """Right-hand sides of fields ``k_lo`` to ``k_hi - 1`` at every interior node,
+    (k_hi - k_lo, n_t, n_j); the edge pressures enter field 0 only. (Callers pass the
+    bounds as ``np.int64``: a literal constant would compile a variant of its own.)"""
     n_t, n_nodes = f.shape[1], f.shape[2]
     n_j = n_nodes - 2
-    b = np.empty((n_t, n_j))
-    for i in range(n_t):
-        for jj in range(n_j):
-            b[i, jj] = -f[k, i, jj + 1]
-        if k == 0:
-            b[i, 0] += ga[i, 0] * p_lo[i]
-            b[i, n_j - 1] += ga[i, n_j] * p_hi[i]
+    b = np.empty((k_hi - k_lo, n_t, n_j))
+    for c in range(k_hi - k_lo):
+        k = k_lo + c
+        for i in range(n_t):
+            for jj in range(n_j):
+                b[c, i, jj] = -f[k, i, jj + 1]
+            if k == 0:
+                b[c, i, 0] += ga[i, 0] * p_lo[i]
+                b[c, i, n_j - 1] += ga[i, n_j] * p_hi[i]
     return b
+
+
+@njit(cache=True)
+def _put_interior(out, x, k_lo):
+    """``out[k_lo + c, :, 1:-1] = x[c]`` for every field ``c`` of ``x`` (n_c, n_t, n_j), as a
+    loop: a slice assignment compiles numba's shape check and its formatted message."""
+    n_c, n_t, n_j = x.shape
+    for c in range(n_c):
+        for i in range(n_t):
+            for jj in range(n_j):
+                out[k_lo + c, i, jj + 1] = x[c, i, jj]
 
 
 @njit(cache=True)
@@ -197,11 +213,9 @@ def active_set_border(gt, ga, f, p_lo, p_hi, held, cav, max_iter, max_rank):
     factorisations made.
     """
     n_f, n_t, n_nodes = f.shape
-    n_j = n_nodes - 2
     out = _new_output(f, p_lo, p_hi)
     a, pos, count, band = _set_matrix(gt, ga, held, cav)
-    b0 = np.empty((1, n_t, n_j))
-    b0[0] = _source_rhs(gt, ga, f, p_lo, p_hi, 0)
+    b0 = _source_rhs(gt, ga, f, p_lo, p_hi, np.int64(0), np.int64(1))
     nodes, n_r = _border_nodes(pos, held, cav)  # none yet
     nodes, n_r, w, z, cap = border_factor(a, band, gt, ga, pos, count, nodes, n_r)
     if not _cholesky_band(a, band):
@@ -220,15 +234,13 @@ def active_set_border(gt, ga, f, p_lo, p_hi, held, cav, max_iter, max_rank):
                 nodes, n_r = _border_nodes(pos, held, cav)
             nodes, n_r, w, z, cap = border_factor(a, band, gt, ga, pos, count, nodes, n_r)
         x = border_solve(a, band, pos, nodes, n_r, w, z, cap, b0)
-        out[0, :, 1:-1] = x[0]
+        _put_interior(out, x, np.int64(0))
         if not update_set(gt, ga, f, p_lo, p_hi, held, cav, out):
             status = OK
             break
     if status == OK and n_f > 1:
-        b = np.empty((n_f - 1, n_t, n_j))
-        for k in range(1, n_f):
-            b[k - 1] = _source_rhs(gt, ga, f, p_lo, p_hi, k)
-        out[1:, :, 1:-1] = border_solve(a, band, pos, nodes, n_r, w, z, cap, b)
+        b = _source_rhs(gt, ga, f, p_lo, p_hi, np.int64(1), n_f)
+        _put_interior(out, border_solve(a, band, pos, nodes, n_r, w, z, cap, b), np.int64(1))
     for i in range(n_t):
         for j in range(1, n_nodes - 1):
             if out[0, i, j] < 0.0:
@@ -249,5 +261,5 @@ def border_derivative(a, band, pos, nodes, n_r, w, z, cap, dgt, dga, df, p):
             for jj in range(n_j):
                 b[k, i, jj] = _flux_change(dgt, dga, p, k, i, jj + 1) - df[k, i, jj + 1]
     dp = np.zeros((n_q, n_t, n_nodes))
-    dp[:, :, 1:-1] = border_solve(a, band, pos, nodes, n_r, w, z, cap, b)
+    _put_interior(dp, border_solve(a, band, pos, nodes, n_r, w, z, cap, b), np.int64(0))
     return dp

@@ -71,7 +71,7 @@ def _ring_order(blocked_col: np.ndarray) -> np.ndarray:
 def _number_free(free: np.ndarray, order: np.ndarray) -> tuple[np.ndarray, int, int]:
     """Number the free interior nodes column by column; return positions, count, band."""
     n_t, n_j = free.shape
-    pos = -np.ones((n_t, n_j), dtype=np.int64)
+    pos = np.full((n_t, n_j), -1, dtype=np.int64)
     count = 0
     for k in range(n_t):
         i = order[k]
@@ -130,20 +130,21 @@ def _assemble(gt, ga, pos, count, band):
 
 
 @njit(cache=True)
-def _rhs(gt, ga, f, p_lo, p_hi, pos, count, fields):
-    """Right-hand sides on the free nodes; edge pressures enter field 0 only."""
+def _rhs(gt, ga, f, p_lo, p_hi, pos, count, k_lo, k_hi):
+    """Right-hand sides of fields ``k_lo`` to ``k_hi - 1`` on the free nodes, (k_hi - k_lo,
+    count); edge pressures enter field 0 only."""
     n_t = gt.shape[0]
     n_j = pos.shape[1]
     n_a = n_j + 1
-    b = np.zeros((fields.shape[0], count))
+    b = np.zeros((k_hi - k_lo, count))
     for i in range(n_t):
         for jj in range(n_j):
             p = pos[i, jj]
             if p < 0:
                 continue
             j = jj + 1
-            for c in range(fields.shape[0]):
-                k = fields[c]
+            for c in range(k_hi - k_lo):
+                k = k_lo + c
                 b[c, p] = -f[k, i, j]
                 if k == 0:
                     if j == 1:
@@ -210,7 +211,7 @@ def _solve_and_update(gt, ga, f, p_lo, p_hi, held, cav, a, pos, count, band, out
     Free nodes with p < 0 cavitate; cavitated nodes whose multiplier is negative (they
     would draw oil in) re-fill.
     """
-    x = _rhs(gt, ga, f, p_lo, p_hi, pos, count, np.zeros(1, dtype=np.int64))
+    x = _rhs(gt, ga, f, p_lo, p_hi, pos, count, np.int64(0), np.int64(1))
     _solve_band(a, band, x)
     _scatter(x, pos, out, 0, 0)
     if not complementarity:
@@ -219,13 +220,33 @@ def _solve_and_update(gt, ga, f, p_lo, p_hi, held, cav, a, pos, count, band, out
 
 
 @njit(cache=True)
+def _max(x, absolute):
+    """``np.abs(x).max()`` (``absolute``) or ``x.max()`` of a 2-d array, NaN first as numpy
+    has it: a loop, where numba's ``max`` compiles an iterator and ``take``."""
+    n_0, n_1 = x.shape
+    if n_0 * n_1 == 0:
+        raise ValueError("zero-size array to reduction operation maximum which has no "
+                         "identity")
+    m = abs(x[0, 0]) if absolute else x[0, 0]
+    for i in range(n_0):
+        for j in range(n_1):
+            v = abs(x[i, j]) if absolute else x[i, j]
+            if np.isnan(v):
+                return v
+            if v > m:
+                m = v
+    return m
+
+
+@njit(cache=True)
 def update_set(gt, ga, f, p_lo, p_hi, held, cav, out):
     """The primal-dual update of ``cav`` from field 0 of ``out``; True if it changed."""
     n_t, n_j = cav.shape
     changed = False
-    pscale = np.abs(out[0]).max()
+    yes, no = np.bool_(True), np.bool_(False)  # not literals: one compiled _max, not two
+    pscale = _max(out[0], yes)
     tol = 1e-13 * pscale
-    lam_tol = 1e-12 * (np.abs(f[0]).max() + (gt.max() + ga.max()) * pscale)
+    lam_tol = 1e-12 * (_max(f[0], yes) + (_max(gt, no) + _max(ga, no)) * pscale)
     p0 = out[0]
     for i in range(n_t):
         for jj in range(n_j):
@@ -257,12 +278,17 @@ def _finish_fields(gt, ga, f, p_lo, p_hi, a, pos, count, band, out, status, comp
     """The unit-velocity fields on the final set with the final factor; clip field 0."""
     n_f, n_t, n_nodes = f.shape
     if status == OK and n_f > 1:
-        fields = np.arange(1, n_f)
-        xt = np.ascontiguousarray(_rhs(gt, ga, f, p_lo, p_hi, pos, count, fields).T)
-        solve_band_columns(a, band, xt)
-        x = xt.T
+        b = _rhs(gt, ga, f, p_lo, p_hi, pos, count, np.int64(1), n_f)
+        xt = np.empty((count, n_f - 1))  # the fields as columns (copies, no .T: one layout)
         for c in range(n_f - 1):
-            _scatter(x, pos, out, c + 1, c)
+            for q in range(count):
+                xt[q, c] = b[c, q]
+        solve_band_columns(a, band, xt)
+        for i in range(n_t):
+            for jj in range(n_nodes - 2):
+                q = pos[i, jj]
+                for c in range(n_f - 1):
+                    out[c + 1, i, jj + 1] = xt[q, c] if q >= 0 else 0.0
     if complementarity:
         for i in range(n_t):
             for j in range(1, n_nodes - 1):

@@ -84,8 +84,9 @@ def rough_film(h, h_tf, h_af, shape_n, sigma, px, py, sf, vr, fp_rows, tab, step
     T = np.empty((5, nt, nn))
     A = np.empty((7, nt, nn - 1))
     E = np.empty((3, nt, 2))
-    _faces(h_tf, sigma, py, sf, vr, 1.0 / width**2, T, False)
-    _faces(h_af, sigma, px, sf, vr, 1.0 / dx**2, A, True)
+    # np.bool_: literal True/False would compile _faces twice
+    _faces(h_tf, sigma, py, sf, vr, 1.0 / width**2, T, np.bool_(False))
+    _faces(h_af, sigma, px, sf, vr, 1.0 / dx**2, A, np.bool_(True))
     for i in range(nt):
         for j in range(nn):
             H = h[i, j] / sigma

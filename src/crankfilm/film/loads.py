@@ -226,10 +226,13 @@ def _load_sums(p, dp, h, fill, cos, sin, wz, z, R, dth, dz, couette, mu, resulta
     n_t, n_z = p.shape
     n_f = dp.shape[0] + 1
     res = np.zeros((n_f, 4))
-    if resultants:
-        res[0] = resultant_sums(p.reshape(1, n_t, n_z), cos, sin, wz, z)[0]
-        if n_f > 1:
-            res[1:] = resultant_sums(dp, cos, sin, wz, z)
+    if resultants:  # copied by loops: a slice assignment compiles numba's shape check
+        r0 = resultant_sums(p.reshape(1, n_t, n_z), cos, sin, wz, z)
+        r1 = resultant_sums(dp, cos, sin, wz, z)
+        for c in range(4):
+            res[0, c] = r0[0, c]
+            for k in range(n_f - 1):
+                res[k + 1, c] = r1[k, c]
     torque = 0.0
     leak = 0.0
     for i in range(n_t):

@@ -84,12 +84,13 @@ def shear_flow(H, rows):
     hc = max(H, 1.0)
     live = H > 1.0
     w = rows[10]
+    k0, k1 = np.int64(0), np.int64(5)  # not literals: one compiled _shear_flow_row, not two
     if w == 0.0:
-        return _shear_flow_row(rows, 0, hc, live)
+        return _shear_flow_row(rows, k0, hc, live)
     if w == 1.0:
-        return _shear_flow_row(rows, 5, hc, live)
-    a, da = _shear_flow_row(rows, 0, hc, live)
-    b, db = _shear_flow_row(rows, 5, hc, live)
+        return _shear_flow_row(rows, k1, hc, live)
+    a, da = _shear_flow_row(rows, k0, hc, live)
+    b, db = _shear_flow_row(rows, k1, hc, live)
     return (1.0 - w) * a + w * b, (1.0 - w) * da + w * db
 
 
