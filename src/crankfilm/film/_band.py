@@ -15,7 +15,8 @@ as columns of one array (the inner loop over them).
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+
+from crankfilm.film._jit import njit
 
 #: Above this many right-hand sides the column layout beats groups of four.
 MANY_RHS = 12

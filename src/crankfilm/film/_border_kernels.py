@@ -22,11 +22,11 @@ way. The numpy twin is the direct solve on the final set
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
 from crankfilm.film._band import solve_band
 from crankfilm.film._dense_kernels import dense_solve
 from crankfilm.film._deriv_kernels import _flux_change
+from crankfilm.film._jit import njit
 from crankfilm.film._kernels import (
     NOT_CONVERGED,
     OK,
@@ -70,16 +70,20 @@ def _border_nodes(pos, held, cav):
 
 
 @njit(cache=True)
-def _faces(gt, ga, i, jj):
-    """The four neighbours (i, jj) of an interior node and their face conductances
-    (jj = -1 or n_j: an edge node, not an unknown)."""
+def _face(gt, ga, i, jj, f):
+    """Face ``f`` (0-3: θ+, θ-, axial+, axial-) of the interior node (i, jj): the neighbour
+    (i, jj) and the face conductance (jj = -1 or n_j: an edge node, not an unknown).
+    Scalars, where small arrays would compile numba's array constructor and sum."""
     n_t = gt.shape[0]
     j = jj + 1
-    im = (i - 1) % n_t
-    ip = (i + 1) % n_t
-    nb = np.array([[ip, jj], [im, jj], [i, jj + 1], [i, jj - 1]])
-    g = np.array([gt[i, j], gt[im, j], ga[i, j], ga[i, j - 1]])
-    return nb, g
+    if f == 0:
+        return (i + 1) % n_t, jj, gt[i, j]
+    if f == 1:
+        im = (i - 1) % n_t
+        return im, jj, gt[im, j]
+    if f == 2:
+        return i, jj + 1, ga[i, j]
+    return i, jj - 1, ga[i, j - 1]
 
 
 @njit(cache=True)
@@ -91,19 +95,21 @@ def _border_matrix(gt, ga, pos, count, nodes, n_r):
     d = np.zeros((m, m))
     for k in range(n_r):
         i, jj = nodes[k, 0], nodes[k, 1]
-        nb, g = _faces(gt, ga, i, jj)
-        d[k, k] = g.sum()
+        s = 0.0  # the sum of the four faces, in the order g.sum() added them
         for f in range(4):
-            ni, nj = nb[f, 0], nb[f, 1]
+            s += _face(gt, ga, i, jj, f)[2]
+        d[k, k] = s
+        for f in range(4):
+            ni, nj, g = _face(gt, ga, i, jj, f)
             if nj < 0 or nj >= n_j:
                 continue
             q = pos[ni, nj]
             if q >= 0:
-                w[k, q] -= g[f]
+                w[k, q] -= g
             else:
                 for r in range(n_r):
                     if nodes[r, 0] == ni and nodes[r, 1] == nj:
-                        d[k, r] -= g[f]
+                        d[k, r] -= g
     for k in range(n_r, m):
         w[k, pos[nodes[k, 0], nodes[k, 1]]] = 1.0
     return w, d

@@ -14,8 +14,10 @@ from __future__ import annotations
 
 import numpy as np
 from llvmlite import binding
-from numba import njit, types
+from numba import types
 from numba.extending import get_cython_function_address
+
+from crankfilm.film._jit import njit
 
 _SYMBOL = "crankfilm_dgesv"
 binding.add_symbol(_SYMBOL, get_cython_function_address("scipy.linalg.cython_lapack", "dgesv"))

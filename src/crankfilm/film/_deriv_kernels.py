@@ -15,8 +15,8 @@ per parameter. The pure-numpy twin is
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from crankfilm.film._jit import njit
 from crankfilm.film._kernels import (
     NOT_CONVERGED,
     OK,

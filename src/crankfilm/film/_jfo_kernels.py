@@ -11,9 +11,9 @@ itself (a cyclic bidiagonal system, solved exactly).
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
 from crankfilm.film._band import MANY_RHS, solve_band, solve_band_columns
+from crankfilm.film._jit import njit
 
 
 @njit(cache=True)

@@ -17,8 +17,8 @@ temporaries cost more than the arithmetic. Their numpy twins are
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from crankfilm.film._jit import njit
 from crankfilm.film.rough._factor_kernels import mean_gap, phi_x, shear_flow
 
 #: Rows of the θ-face block of :func:`face_factors`.

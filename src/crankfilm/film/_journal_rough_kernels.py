@@ -15,8 +15,8 @@ arithmetic.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from crankfilm.film._jit import njit
 from crankfilm.film.rough._factor_kernels import mean_gap, phi_fp, phi_x
 
 

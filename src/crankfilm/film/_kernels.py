@@ -17,12 +17,12 @@ The pure-numpy twin that the tests compare against lives in
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
 # Kept importable from here: the band algebra, the SOR kernels, the short-bearing columns.
 from crankfilm.film._band import cholesky_band_loop as _cholesky_band
 from crankfilm.film._band import lapack_cholesky, solve_band_columns  # noqa: F401
 from crankfilm.film._band import solve_band as _solve_band
+from crankfilm.film._jit import njit
 from crankfilm.film._short_kernels import short_columns  # noqa: F401
 from crankfilm.film._sor_kernels import NOT_CONVERGED, OK, projected_sweeps, sor_film  # noqa: F401
 
@@ -191,14 +191,13 @@ def _set_matrix(gt, ga, held, cav):
     """Numbering and band matrix of the free nodes (neither held nor cavitated)."""
     n_t, n_j = cav.shape
     blocked_col = np.empty(n_t, dtype=np.bool_)
+    free = np.empty((n_t, n_j), dtype=np.bool_)  # a loop: ~(held | cav) compiles broadcasting
     for i in range(n_t):
         allb = True
         for jj in range(n_j):
-            if not (held[i, jj] or cav[i, jj]):
-                allb = False
-                break
+            free[i, jj] = not (held[i, jj] or cav[i, jj])
+            allb = allb and not free[i, jj]
         blocked_col[i] = allb
-    free = ~(held | cav)
     pos, count, band = _number_free(free, _ring_order(blocked_col))
     return _assemble(gt, ga, pos, count, band), pos, count, band
 

@@ -4,7 +4,8 @@ finite film's loads and the short film's kernel."""
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+
+from crankfilm.film._jit import njit
 
 
 @njit(cache=True)

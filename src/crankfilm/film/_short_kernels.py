@@ -7,8 +7,8 @@ The numpy twins (today's numpy forms, for the tests) are in :mod:`crankfilm.film
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from crankfilm.film._jit import njit
 from crankfilm.film._resultant_kernels import resultant_sums
 from crankfilm.film._short_sums_kernels import exact_sums, harmonics, nodal_sums
 

@@ -9,7 +9,8 @@ under a complex step, the nodal rule of :mod:`crankfilm.film.loads` on the close
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+
+from crankfilm.film._jit import njit
 
 _TWO_PI = 2.0 * np.pi
 

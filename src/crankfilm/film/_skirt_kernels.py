@@ -11,8 +11,8 @@ The numpy twins, kept as the reference of the tests, are in
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from crankfilm.film._jit import njit
 from crankfilm.film.rough._asperity_kernels import gt_point
 from crankfilm.film.rough._factor_kernels import (
     mean_gap,

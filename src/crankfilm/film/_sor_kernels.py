@@ -9,7 +9,8 @@ multilevel start (:mod:`crankfilm.film.multilevel`).
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+
+from crankfilm.film._jit import njit
 
 # Status codes of every film kernel (re-exported by crankfilm.film._kernels).
 OK = 0

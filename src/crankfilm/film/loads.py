@@ -22,8 +22,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
 
+from crankfilm.film._jit import njit
 from crankfilm.film._resultant_kernels import resultant_sums
 from crankfilm.film.journal import (
     Grid,

@@ -6,7 +6,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+
+from crankfilm.film._jit import njit
 
 #: Gauss–Legendre points of the u-integral (t = u² makes the integrand smooth at t = 0).
 GAUSS_POINTS = 40

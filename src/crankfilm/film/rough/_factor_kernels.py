@@ -11,8 +11,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
+from crankfilm.film._jit import njit
 from crankfilm.film.rough import flow_factors as _ff
 
 #: Film parameter above which the mean gap is the nominal one to rounding [-].
