@@ -68,7 +68,8 @@ def dense_solve(a, b):
         raise np.linalg.LinAlgError("Array must not contain infs or NaNs.")
     if m == 0:
         return x
-    ints = np.array([m, nrhs, 0], dtype=np.int32)  # n (= lda = ldb), nrhs, info
+    ints = np.empty(3, dtype=np.int32)  # n (= lda = ldb), nrhs, info
+    ints[0], ints[1], ints[2] = m, nrhs, 0
     ipiv = np.empty(m, dtype=np.int32)
     _dgesv(ints[0:].ctypes, ints[1:].ctypes, acpy.ctypes, ints[0:].ctypes, ipiv.ctypes,
            x.ctypes, ints[0:].ctypes, ints[2:].ctypes)

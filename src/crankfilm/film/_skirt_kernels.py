@@ -201,8 +201,10 @@ def film_loads(fields, lever, couette, h, x, dx, a_g, R, dth, cos_n, edges, edge
             p_max = max(p_max, fields[0, i, j])
             if h[i, j] < h_min or (h[i, j] == h_min and j < j_min):
                 h_min, j_min = h[i, j], j
-    extra = np.array([-R * dth * fr, -R**2 * dth * mc, width * q[0], width * q[1], p_max,
-                      float(j_min)])
+    extra = np.empty(6)  # element by element: np.array([...]) compiles its constructor
+    extra[0], extra[1] = -R * dth * fr, -R**2 * dth * mc
+    extra[2], extra[3] = width * q[0], width * q[1]
+    extra[4], extra[5] = p_max, float(j_min)
     return out, extra
 
 
