@@ -124,13 +124,13 @@ def border_factor(a, band, gt, ga, pos, count, nodes, n_r):
     m = nodes.shape[0]
     if m > 0:
         solve_band(a, band, z)
-    cap = -d
+    cap = np.empty((m, m))  # -d + Wᵀ Z by a loop: -d would compile an array expression
     for k in range(m):
         for c in range(m):
             s = 0.0
             for q in range(count):
                 s += w[k, q] * z[c, q]
-            cap[k, c] += s
+            cap[k, c] = -d[k, c] + s
     return nodes, n_r, w, z, cap
 
 

@@ -245,7 +245,11 @@ def _load_sums(p, dp, h, fill, cos, sin, wz, z, R, dth, dz, couette, mu, resulta
         g_hi = (3.0 * p[i, -1] - 4.0 * p[i, -2] + p[i, -3]) / (2.0 * dz)
         g_lo = -(-3.0 * p[i, 0] + 4.0 * p[i, 1] - p[i, 2]) / (2.0 * dz)
         leak -= (h[i, -1] ** 3 * g_hi + h[i, 0] ** 3 * g_lo) / (12.0 * mu)
-    return res * (R * dth), torque * R * R * dth, leak * R * dth
+    scale = R * dth
+    for k in range(n_f):  # in place: res * scale would compile an array expression
+        for c in range(4):
+            res[k, c] = res[k, c] * scale
+    return res, torque * R * R * dth, leak * R * dth
 
 
 def load_sums_reference(sol: FilmSolution, h: np.ndarray, bearing: JournalBearing, grid: Grid,
