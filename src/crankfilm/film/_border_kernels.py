@@ -22,10 +22,11 @@ way. The numpy twin is the direct solve on the final set
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
 from crankfilm.film._band import solve_band
+from crankfilm.film._dense_kernels import dense_solve
 from crankfilm.film._deriv_kernels import _flux_change
+from crankfilm.film._jit import njit
 from crankfilm.film._kernels import (
     NOT_CONVERGED,
     OK,
@@ -69,16 +70,20 @@ def _border_nodes(pos, held, cav):
 
 
 @njit(cache=True)
-def _faces(gt, ga, i, jj):
-    """The four neighbours (i, jj) of an interior node and their face conductances
-    (jj = -1 or n_j: an edge node, not an unknown)."""
+def _face(gt, ga, i, jj, f):
+    """Face ``f`` (0-3: θ+, θ-, axial+, axial-) of the interior node (i, jj): the neighbour
+    (i, jj) and the face conductance (jj = -1 or n_j: an edge node, not an unknown).
+    Scalars, where small arrays would compile numba's array constructor and sum."""
     n_t = gt.shape[0]
     j = jj + 1
-    im = (i - 1) % n_t
-    ip = (i + 1) % n_t
-    nb = np.array([[ip, jj], [im, jj], [i, jj + 1], [i, jj - 1]])
-    g = np.array([gt[i, j], gt[im, j], ga[i, j], ga[i, j - 1]])
-    return nb, g
+    if f == 0:
+        return (i + 1) % n_t, jj, gt[i, j]
+    if f == 1:
+        im = (i - 1) % n_t
+        return im, jj, gt[im, j]
+    if f == 2:
+        return i, jj + 1, ga[i, j]
+    return i, jj - 1, ga[i, j - 1]
 
 
 @njit(cache=True)
@@ -90,19 +95,21 @@ def _border_matrix(gt, ga, pos, count, nodes, n_r):
     d = np.zeros((m, m))
     for k in range(n_r):
         i, jj = nodes[k, 0], nodes[k, 1]
-        nb, g = _faces(gt, ga, i, jj)
-        d[k, k] = g.sum()
+        s = 0.0  # the sum of the four faces, in the order g.sum() added them
         for f in range(4):
-            ni, nj = nb[f, 0], nb[f, 1]
+            s += _face(gt, ga, i, jj, f)[2]
+        d[k, k] = s
+        for f in range(4):
+            ni, nj, g = _face(gt, ga, i, jj, f)
             if nj < 0 or nj >= n_j:
                 continue
             q = pos[ni, nj]
             if q >= 0:
-                w[k, q] -= g[f]
+                w[k, q] -= g
             else:
                 for r in range(n_r):
                     if nodes[r, 0] == ni and nodes[r, 1] == nj:
-                        d[k, r] -= g[f]
+                        d[k, r] -= g
     for k in range(n_r, m):
         w[k, pos[nodes[k, 0], nodes[k, 1]]] = 1.0
     return w, d
@@ -117,13 +124,13 @@ def border_factor(a, band, gt, ga, pos, count, nodes, n_r):
     m = nodes.shape[0]
     if m > 0:
         solve_band(a, band, z)
-    cap = -d
+    cap = np.empty((m, m))  # -d + Wᵀ Z by a loop: -d would compile an array expression
     for k in range(m):
         for c in range(m):
             s = 0.0
             for q in range(count):
                 s += w[k, q] * z[c, q]
-            cap[k, c] += s
+            cap[k, c] = -d[k, c] + s
     return nodes, n_r, w, z, cap
 
 
@@ -151,7 +158,7 @@ def border_solve(a, band, pos, nodes, n_r, w, z, cap, b):
                 for q in range(count):
                     s += w[k, q] * x[c, q]
                 rhs[k, c] = s - (b[c, nodes[k, 0], nodes[k, 1]] if k < n_r else 0.0)
-        y = np.linalg.solve(cap, rhs)
+        y = dense_solve(cap, rhs)
         for c in range(n_rhs):
             for k in range(m):
                 yk = y[k, c]
@@ -173,18 +180,33 @@ def border_solve(a, band, pos, nodes, n_r, w, z, cap, b):
 
 
 @njit(cache=True)
-def _source_rhs(gt, ga, f, p_lo, p_hi, k):
-    """Right-hand side of field ``k`` at every interior node (edge pressures: field 0)."""
+def _source_rhs(gt, ga, f, p_lo, p_hi, k_lo, k_hi):
+    """Right-hand sides of fields ``k_lo`` to ``k_hi - 1`` at every interior node,
+    (k_hi - k_lo, n_t, n_j); the edge pressures enter field 0 only. (Callers pass the
+    bounds as ``np.int64``: a literal constant would compile a variant of its own.)"""
     n_t, n_nodes = f.shape[1], f.shape[2]
     n_j = n_nodes - 2
-    b = np.empty((n_t, n_j))
-    for i in range(n_t):
-        for jj in range(n_j):
-            b[i, jj] = -f[k, i, jj + 1]
-        if k == 0:
-            b[i, 0] += ga[i, 0] * p_lo[i]
-            b[i, n_j - 1] += ga[i, n_j] * p_hi[i]
+    b = np.empty((k_hi - k_lo, n_t, n_j))
+    for c in range(k_hi - k_lo):
+        k = k_lo + c
+        for i in range(n_t):
+            for jj in range(n_j):
+                b[c, i, jj] = -f[k, i, jj + 1]
+            if k == 0:
+                b[c, i, 0] += ga[i, 0] * p_lo[i]
+                b[c, i, n_j - 1] += ga[i, n_j] * p_hi[i]
     return b
+
+
+@njit(cache=True)
+def _put_interior(out, x, k_lo):
+    """``out[k_lo + c, :, 1:-1] = x[c]`` for every field ``c`` of ``x`` (n_c, n_t, n_j), as a
+    loop: a slice assignment compiles numba's shape check and its formatted message."""
+    n_c, n_t, n_j = x.shape
+    for c in range(n_c):
+        for i in range(n_t):
+            for jj in range(n_j):
+                out[k_lo + c, i, jj + 1] = x[c, i, jj]
 
 
 @njit(cache=True)
@@ -197,11 +219,9 @@ def active_set_border(gt, ga, f, p_lo, p_hi, held, cav, max_iter, max_rank):
     factorisations made.
     """
     n_f, n_t, n_nodes = f.shape
-    n_j = n_nodes - 2
     out = _new_output(f, p_lo, p_hi)
     a, pos, count, band = _set_matrix(gt, ga, held, cav)
-    b0 = np.empty((1, n_t, n_j))
-    b0[0] = _source_rhs(gt, ga, f, p_lo, p_hi, 0)
+    b0 = _source_rhs(gt, ga, f, p_lo, p_hi, np.int64(0), np.int64(1))
     nodes, n_r = _border_nodes(pos, held, cav)  # none yet
     nodes, n_r, w, z, cap = border_factor(a, band, gt, ga, pos, count, nodes, n_r)
     if not _cholesky_band(a, band):
@@ -220,15 +240,13 @@ def active_set_border(gt, ga, f, p_lo, p_hi, held, cav, max_iter, max_rank):
                 nodes, n_r = _border_nodes(pos, held, cav)
             nodes, n_r, w, z, cap = border_factor(a, band, gt, ga, pos, count, nodes, n_r)
         x = border_solve(a, band, pos, nodes, n_r, w, z, cap, b0)
-        out[0, :, 1:-1] = x[0]
+        _put_interior(out, x, np.int64(0))
         if not update_set(gt, ga, f, p_lo, p_hi, held, cav, out):
             status = OK
             break
     if status == OK and n_f > 1:
-        b = np.empty((n_f - 1, n_t, n_j))
-        for k in range(1, n_f):
-            b[k - 1] = _source_rhs(gt, ga, f, p_lo, p_hi, k)
-        out[1:, :, 1:-1] = border_solve(a, band, pos, nodes, n_r, w, z, cap, b)
+        b = _source_rhs(gt, ga, f, p_lo, p_hi, np.int64(1), n_f)
+        _put_interior(out, border_solve(a, band, pos, nodes, n_r, w, z, cap, b), np.int64(1))
     for i in range(n_t):
         for j in range(1, n_nodes - 1):
             if out[0, i, j] < 0.0:
@@ -249,5 +267,5 @@ def border_derivative(a, band, pos, nodes, n_r, w, z, cap, dgt, dga, df, p):
             for jj in range(n_j):
                 b[k, i, jj] = _flux_change(dgt, dga, p, k, i, jj + 1) - df[k, i, jj + 1]
     dp = np.zeros((n_q, n_t, n_nodes))
-    dp[:, :, 1:-1] = border_solve(a, band, pos, nodes, n_r, w, z, cap, b)
+    _put_interior(dp, border_solve(a, band, pos, nodes, n_r, w, z, cap, b), np.int64(0))
     return dp

@@ -17,12 +17,12 @@ The pure-numpy twin that the tests compare against lives in
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
 # Kept importable from here: the band algebra, the SOR kernels, the short-bearing columns.
 from crankfilm.film._band import cholesky_band_loop as _cholesky_band
 from crankfilm.film._band import lapack_cholesky, solve_band_columns  # noqa: F401
 from crankfilm.film._band import solve_band as _solve_band
+from crankfilm.film._jit import njit
 from crankfilm.film._short_kernels import short_columns  # noqa: F401
 from crankfilm.film._sor_kernels import NOT_CONVERGED, OK, projected_sweeps, sor_film  # noqa: F401
 
@@ -71,7 +71,7 @@ def _ring_order(blocked_col: np.ndarray) -> np.ndarray:
 def _number_free(free: np.ndarray, order: np.ndarray) -> tuple[np.ndarray, int, int]:
     """Number the free interior nodes column by column; return positions, count, band."""
     n_t, n_j = free.shape
-    pos = -np.ones((n_t, n_j), dtype=np.int64)
+    pos = np.full((n_t, n_j), -1, dtype=np.int64)
     count = 0
     for k in range(n_t):
         i = order[k]
@@ -130,20 +130,21 @@ def _assemble(gt, ga, pos, count, band):
 
 
 @njit(cache=True)
-def _rhs(gt, ga, f, p_lo, p_hi, pos, count, fields):
-    """Right-hand sides on the free nodes; edge pressures enter field 0 only."""
+def _rhs(gt, ga, f, p_lo, p_hi, pos, count, k_lo, k_hi):
+    """Right-hand sides of fields ``k_lo`` to ``k_hi - 1`` on the free nodes, (k_hi - k_lo,
+    count); edge pressures enter field 0 only."""
     n_t = gt.shape[0]
     n_j = pos.shape[1]
     n_a = n_j + 1
-    b = np.zeros((fields.shape[0], count))
+    b = np.zeros((k_hi - k_lo, count))
     for i in range(n_t):
         for jj in range(n_j):
             p = pos[i, jj]
             if p < 0:
                 continue
             j = jj + 1
-            for c in range(fields.shape[0]):
-                k = fields[c]
+            for c in range(k_hi - k_lo):
+                k = k_lo + c
                 b[c, p] = -f[k, i, j]
                 if k == 0:
                     if j == 1:
@@ -190,14 +191,13 @@ def _set_matrix(gt, ga, held, cav):
     """Numbering and band matrix of the free nodes (neither held nor cavitated)."""
     n_t, n_j = cav.shape
     blocked_col = np.empty(n_t, dtype=np.bool_)
+    free = np.empty((n_t, n_j), dtype=np.bool_)  # a loop: ~(held | cav) compiles broadcasting
     for i in range(n_t):
         allb = True
         for jj in range(n_j):
-            if not (held[i, jj] or cav[i, jj]):
-                allb = False
-                break
+            free[i, jj] = not (held[i, jj] or cav[i, jj])
+            allb = allb and not free[i, jj]
         blocked_col[i] = allb
-    free = ~(held | cav)
     pos, count, band = _number_free(free, _ring_order(blocked_col))
     return _assemble(gt, ga, pos, count, band), pos, count, band
 
@@ -210,7 +210,7 @@ def _solve_and_update(gt, ga, f, p_lo, p_hi, held, cav, a, pos, count, band, out
     Free nodes with p < 0 cavitate; cavitated nodes whose multiplier is negative (they
     would draw oil in) re-fill.
     """
-    x = _rhs(gt, ga, f, p_lo, p_hi, pos, count, np.zeros(1, dtype=np.int64))
+    x = _rhs(gt, ga, f, p_lo, p_hi, pos, count, np.int64(0), np.int64(1))
     _solve_band(a, band, x)
     _scatter(x, pos, out, 0, 0)
     if not complementarity:
@@ -219,13 +219,33 @@ def _solve_and_update(gt, ga, f, p_lo, p_hi, held, cav, a, pos, count, band, out
 
 
 @njit(cache=True)
+def _max(x, absolute):
+    """``np.abs(x).max()`` (``absolute``) or ``x.max()`` of a 2-d array, NaN first as numpy
+    has it: a loop, where numba's ``max`` compiles an iterator and ``take``."""
+    n_0, n_1 = x.shape
+    if n_0 * n_1 == 0:
+        raise ValueError("zero-size array to reduction operation maximum which has no "
+                         "identity")
+    m = abs(x[0, 0]) if absolute else x[0, 0]
+    for i in range(n_0):
+        for j in range(n_1):
+            v = abs(x[i, j]) if absolute else x[i, j]
+            if np.isnan(v):
+                return v
+            if v > m:
+                m = v
+    return m
+
+
+@njit(cache=True)
 def update_set(gt, ga, f, p_lo, p_hi, held, cav, out):
     """The primal-dual update of ``cav`` from field 0 of ``out``; True if it changed."""
     n_t, n_j = cav.shape
     changed = False
-    pscale = np.abs(out[0]).max()
+    yes, no = np.bool_(True), np.bool_(False)  # not literals: one compiled _max, not two
+    pscale = _max(out[0], yes)
     tol = 1e-13 * pscale
-    lam_tol = 1e-12 * (np.abs(f[0]).max() + (gt.max() + ga.max()) * pscale)
+    lam_tol = 1e-12 * (_max(f[0], yes) + (_max(gt, no) + _max(ga, no)) * pscale)
     p0 = out[0]
     for i in range(n_t):
         for jj in range(n_j):
@@ -257,12 +277,17 @@ def _finish_fields(gt, ga, f, p_lo, p_hi, a, pos, count, band, out, status, comp
     """The unit-velocity fields on the final set with the final factor; clip field 0."""
     n_f, n_t, n_nodes = f.shape
     if status == OK and n_f > 1:
-        fields = np.arange(1, n_f)
-        xt = np.ascontiguousarray(_rhs(gt, ga, f, p_lo, p_hi, pos, count, fields).T)
-        solve_band_columns(a, band, xt)
-        x = xt.T
+        b = _rhs(gt, ga, f, p_lo, p_hi, pos, count, np.int64(1), n_f)
+        xt = np.empty((count, n_f - 1))  # the fields as columns (copies, no .T: one layout)
         for c in range(n_f - 1):
-            _scatter(x, pos, out, c + 1, c)
+            for q in range(count):
+                xt[q, c] = b[c, q]
+        solve_band_columns(a, band, xt)
+        for i in range(n_t):
+            for jj in range(n_nodes - 2):
+                q = pos[i, jj]
+                for c in range(n_f - 1):
+                    out[c + 1, i, jj + 1] = xt[q, c] if q >= 0 else 0.0
     if complementarity:
         for i in range(n_t):
             for j in range(1, n_nodes - 1):

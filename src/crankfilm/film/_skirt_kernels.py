@@ -11,8 +11,8 @@ The numpy twins, kept as the reference of the tests, are in
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from crankfilm.film._jit import njit
 from crankfilm.film.rough._asperity_kernels import gt_point
 from crankfilm.film.rough._factor_kernels import (
     mean_gap,
@@ -84,8 +84,9 @@ def rough_film(h, h_tf, h_af, shape_n, sigma, px, py, sf, vr, fp_rows, tab, step
     T = np.empty((5, nt, nn))
     A = np.empty((7, nt, nn - 1))
     E = np.empty((3, nt, 2))
-    _faces(h_tf, sigma, py, sf, vr, 1.0 / width**2, T, False)
-    _faces(h_af, sigma, px, sf, vr, 1.0 / dx**2, A, True)
+    # np.bool_: literal True/False would compile _faces twice
+    _faces(h_tf, sigma, py, sf, vr, 1.0 / width**2, T, np.bool_(False))
+    _faces(h_af, sigma, px, sf, vr, 1.0 / dx**2, A, np.bool_(True))
     for i in range(nt):
         for j in range(nn):
             H = h[i, j] / sigma
@@ -200,8 +201,10 @@ def film_loads(fields, lever, couette, h, x, dx, a_g, R, dth, cos_n, edges, edge
             p_max = max(p_max, fields[0, i, j])
             if h[i, j] < h_min or (h[i, j] == h_min and j < j_min):
                 h_min, j_min = h[i, j], j
-    extra = np.array([-R * dth * fr, -R**2 * dth * mc, width * q[0], width * q[1], p_max,
-                      float(j_min)])
+    extra = np.empty(6)  # element by element: np.array([...]) compiles its constructor
+    extra[0], extra[1] = -R * dth * fr, -R**2 * dth * mc
+    extra[2], extra[3] = width * q[0], width * q[1]
+    extra[4], extra[5] = p_max, float(j_min)
     return out, extra
 
 

@@ -22,8 +22,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
 
+from crankfilm.film._jit import njit
 from crankfilm.film._resultant_kernels import resultant_sums
 from crankfilm.film.journal import (
     Grid,
@@ -226,10 +226,13 @@ def _load_sums(p, dp, h, fill, cos, sin, wz, z, R, dth, dz, couette, mu, resulta
     n_t, n_z = p.shape
     n_f = dp.shape[0] + 1
     res = np.zeros((n_f, 4))
-    if resultants:
-        res[0] = resultant_sums(p.reshape(1, n_t, n_z), cos, sin, wz, z)[0]
-        if n_f > 1:
-            res[1:] = resultant_sums(dp, cos, sin, wz, z)
+    if resultants:  # copied by loops: a slice assignment compiles numba's shape check
+        r0 = resultant_sums(p.reshape(1, n_t, n_z), cos, sin, wz, z)
+        r1 = resultant_sums(dp, cos, sin, wz, z)
+        for c in range(4):
+            res[0, c] = r0[0, c]
+            for k in range(n_f - 1):
+                res[k + 1, c] = r1[k, c]
     torque = 0.0
     leak = 0.0
     for i in range(n_t):
@@ -242,7 +245,11 @@ def _load_sums(p, dp, h, fill, cos, sin, wz, z, R, dth, dz, couette, mu, resulta
         g_hi = (3.0 * p[i, -1] - 4.0 * p[i, -2] + p[i, -3]) / (2.0 * dz)
         g_lo = -(-3.0 * p[i, 0] + 4.0 * p[i, 1] - p[i, 2]) / (2.0 * dz)
         leak -= (h[i, -1] ** 3 * g_hi + h[i, 0] ** 3 * g_lo) / (12.0 * mu)
-    return res * (R * dth), torque * R * R * dth, leak * R * dth
+    scale = R * dth
+    for k in range(n_f):  # in place: res * scale would compile an array expression
+        for c in range(4):
+            res[k, c] = res[k, c] * scale
+    return res, torque * R * R * dth, leak * R * dth
 
 
 def load_sums_reference(sol: FilmSolution, h: np.ndarray, bearing: JournalBearing, grid: Grid,
