@@ -65,9 +65,12 @@ def parts(model: str, overrides: list[str], rec: Record | None = None) -> None:
     """One coupled run, its revolutions timed per body and level, with the film solves
     per step (a count that does not depend on the machine's load: each bearing's film
     counts once per solve)."""
+    from crankfilm import runs
     from crankfilm.config import load_case
     from crankfilm.dynamics import crankshaft, piston, piston_newton, step
     from crankfilm.runs import simulate
+
+    runs._PISTONS.clear()  # each run solves its piston, as a command does
 
     spent: dict[tuple, list[float]] = defaultdict(list)
     solves: dict[tuple, int] = defaultdict(int)
