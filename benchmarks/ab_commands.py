@@ -23,15 +23,9 @@ import time
 from pathlib import Path
 
 from _record import Record
+from bench_speed import COMMANDS
 
 ROOT = Path(__file__).resolve().parents[1]
-COMMANDS = {
-    "crankfilm piston": ["piston"],
-    "crankfilm run": ["run"],
-    "crankfilm run --bearing-model short": ["run", "--bearing-model", "short"],
-    "crankfilm run (jfo shaft, reynolds piston)": [
-        "run", "--set", "numerics.cavitation=jfo", "--set", "numerics.piston_cavitation=reynolds"],
-}
 
 
 def _time(args: list[str], src: str) -> float:

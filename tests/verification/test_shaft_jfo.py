@@ -164,6 +164,17 @@ def test_jfo_monodromy_with_the_content_equals_differences_of_whole_revolutions(
     assert np.abs(m - fd).max() < 1e-6 * np.abs(fd).max()
 
 
+def _ruptured_steps(n: int = 20):
+    """(shaft, step, state, warm) after ``n`` JFO steps from the quasi-static start under
+    the full unbalance: the films have ruptured."""
+    sp = _shaft("jfo", 1.0)
+    dt = 2.0 * np.pi / (sp.omega * STEPS)
+    state, warm = so.quasi_static_start(sp, PIN[-1]), None
+    for i in range(n):
+        state, _, warm = cs.step_crankshaft(sp, state, dt, PIN[i], warm)
+    return sp, dt, state, warm
+
+
 def test_jfo_position_derivative_on_the_banded_split_equals_its_sparse_lu_twin():
     """The split solver's position derivative (banded factor, Woodbury correction) and
     the assembled sparse-LU one solve the same linear system on a ruptured step film."""
@@ -173,12 +184,8 @@ def test_jfo_position_derivative_on_the_banded_split_equals_its_sparse_lu_twin()
     from crankfilm.film.journal import journal_position_fields, journal_problem
     from crankfilm.film.journal_jfo import couette_position_fields
 
-    sp = _shaft("jfo", 1.0)
+    sp, dt, state, warm = _ruptured_steps()
     body, opt = sp.body, sp.films
-    dt = 2.0 * np.pi / (sp.omega * STEPS)
-    state, warm = so.quasi_static_start(sp, PIN[-1]), None
-    for i in range(20):
-        state, _, warm = cs.step_crankshaft(sp, state, dt, PIN[i], warm)
     sup, film = body.supports[0], warm[0].solution
     st = local_state(sup, state.q, state.v)
     problem, _ = journal_problem(sup.bearing, opt.grid, st, sp.omega, opt.viscosity, "hmax")
@@ -222,12 +229,8 @@ def test_jfo_step_film_differentiated_on_its_own_solve_equals_a_fresh_build():
     from crankfilm.dynamics.step import step
     from crankfilm.film.bearing import content_sensitivity, film_flows
 
-    sp = _shaft("jfo", 1.0)
+    sp, dt, state, warm = _ruptured_steps()
     body, opt = sp.body, sp.films
-    dt = 2.0 * np.pi / (sp.omega * STEPS)
-    state, warm = so.quasi_static_start(sp, PIN[-1]), None
-    for i in range(20):
-        state, _, warm = cs.step_crankshaft(sp, state, dt, PIN[i], warm)
     q_ext = sp.pin_load(PIN[20]) + sp.unbalance_load(sp.omega * (state.t + dt))
     _, res, _ = step(body, state, dt, q_ext, warm)
     sup, film, feed = body.supports[0], res.films[0], res.feeds[0]
