@@ -30,6 +30,7 @@ from crankfilm.dynamics.shooting import (
     CycleEval,
     ShootingResult,
     attracting_orbit,
+    coarse_step_tolerance,
     coarse_tolerance,
 )
 from crankfilm.film.journal import Grid
@@ -134,10 +135,9 @@ def periodic_piston(par: PistonParams, inputs: CycleInputs, tol: float = 1e-4,
     # A coarse revolution costs a quarter of one on the case's numerics (and is not
     # counted in its revolutions): the coarse search may take COARSE_BUDGET times as many.
     jfo = par.cavitation == "jfo"
+    step_tol = coarse_step_tolerance(newton_tol, COARSE_STEP_TOLERANCE, jfo)
     coarse = (periodic_piston(*level, coarse_tolerance(tol, jfo), COARSE_BUDGET * max_total,
-                              newton_tol=newton_tol if jfo else max(newton_tol,
-                                                                     COARSE_STEP_TOLERANCE))[0]
-              if level else None)
+                              newton_tol=step_tol)[0] if level else None)
     # Under jfo the film content is carried, not shot: Newton on the mechanical state
     # converges linearly at first (the content lags a revolution), so it gets more
     # iterations per orbit.

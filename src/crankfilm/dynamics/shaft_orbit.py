@@ -38,6 +38,7 @@ from crankfilm.dynamics.shooting import (
     CycleEval,
     ShootingResult,
     attracting_orbit,
+    coarse_step_tolerance,
     coarse_tolerance,
 )
 from crankfilm.errors import InputError
@@ -373,8 +374,7 @@ def run_crankshaft(params: cs.CrankshaftParams,
     if coarsen and n % 2 == 0 and n // 2 >= 90 and g.n_theta >= 24 and g.n_axial >= 8:
         grid = Grid(2 * ((g.n_theta + 2) // 4), g.n_axial // 2)
         jfo = params.films.cavitation == "jfo"
-        step_tol = (params.films.newton_tol if jfo
-                    else max(params.films.newton_tol, COARSE_STEP_TOLERANCE))
+        step_tol = coarse_step_tolerance(params.films.newton_tol, COARSE_STEP_TOLERANCE, jfo)
         coarse_par = dataclasses.replace(params, films=dataclasses.replace(
             params.films, grid=grid, newton_tol=step_tol))
         coarse = run_crankshaft(coarse_par, pins[1::2], n // 2, coarse_tolerance(tol, jfo),

@@ -44,6 +44,13 @@ def coarse_tolerance(tol: float, jfo: bool) -> float:
     return 10.0 * tol if jfo else max(tol, COARSE_TOLERANCE)
 
 
+def coarse_step_tolerance(tol: float, coarse: float, jfo: bool) -> float:
+    """A coarse level's step tolerance from the case's ``tol`` and the body's ``coarse``
+    one: the looser of the two, except under jfo, whose steps keep the case's own (its
+    coarse orbit is solved to ten times the case's tolerance)."""
+    return tol if jfo else max(tol, coarse)
+
+
 def _deflation(x: np.ndarray, roots: list[np.ndarray]) -> np.ndarray:
     """``∇ log m(x)`` of the deflation ``m = Π (1/|x - r|² + 1)`` over the known roots."""
     g = np.zeros_like(x)

@@ -54,8 +54,7 @@ class BearingFilm:
 
     def built_at(self, state: JournalState, feed) -> bool:
         """Whether this film kept the build (and factor) of ``state`` under ``feed``."""
-        return ((self.factor is not None or self.terms is not None) and self.state == state
-                and self.feed == as_feed(feed))
+        return self.kept_build and self.state == state and self.feed == as_feed(feed)
 
     @property
     def kept_build(self) -> bool:
@@ -360,7 +359,8 @@ def content_sensitivity(bearing: JournalBearing, grid: Grid, state: JournalState
     dgt, dga, _ = journal_position_fields(bearing, grid, state, omega, viscosity)
     dc = couette_position_fields(bearing, grid, omega, viscosity, state=state)
     # One factor for both solves: the film solve's own where it was solved at ``state``.
-    split = split or jfo.split_solver(problem, terms, film.solution)
+    if split is None:
+        split = jfo.split_solver(problem, terms, film.solution)
     dp, dth = jfo.position_derivative(problem, terms, film.solution, dgt, dga, dc,
                                       with_theta=True, lu=split)
     return ContentSensitivity(with_contact(pressure_resultants(dp, bearing, grid).T, film), dth,
