@@ -46,6 +46,21 @@ def test_lapack_band_cholesky_equals_the_compiled_loop_and_factors_the_matrix(ma
     assert np.abs(U.T @ U - A).max() <= 1e-12 * np.abs(A).max()
 
 
+@pytest.mark.parametrize("grid", [Grid(36, 12), Grid(72, 24), Grid(72, 97)])
+def test_compiled_band_cholesky_factors_the_film_matrix_on_any_band(main_bearing, grid):
+    """The loop's two-row passes give U^T U = A on odd bands (11, 23: a row left over per
+    pass) and even ones (96), through the short rows at the end of the band."""
+    a, band = _film_matrix(main_bearing, grid)
+    u = a.copy()
+    assert _band.cholesky_band_loop(u, band)
+    U = np.zeros((a.shape[0],) * 2)
+    for k in range(band + 1):
+        idx = np.arange(a.shape[0] - k)
+        U[idx, idx + k] = u[: a.shape[0] - k, k]
+    A = _dense(a, band)
+    assert np.abs(U.T @ U - A).max() <= 1e-12 * np.abs(A).max()
+
+
 def test_band_cholesky_reports_a_matrix_that_is_not_positive_definite():
     a = np.zeros((6, 2))
     a[:, 0], a[:, 1] = 1.0, -2.0  # tridiagonal (−2, 1, −2): indefinite
@@ -54,7 +69,7 @@ def test_band_cholesky_reports_a_matrix_that_is_not_positive_definite():
     assert not _band.cholesky_band_loop(a.copy(), 1)
 
 
-@pytest.mark.parametrize("nrhs", [1, 3, 4, 5, 9, 12, 23])
+@pytest.mark.parametrize("nrhs", [1, 2, 3, 4, 5, 6, 7, 9, 12, 23])
 def test_band_solves_equal_a_dense_solve_for_any_number_of_right_hand_sides(main_bearing, nrhs):
     a, band = _film_matrix(main_bearing, Grid(36, 12))
     A = _dense(a, band)

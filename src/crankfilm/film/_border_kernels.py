@@ -25,7 +25,7 @@ import numpy as np
 
 from crankfilm.film._band import solve_band
 from crankfilm.film._dense_kernels import dense_solve
-from crankfilm.film._deriv_kernels import _flux_change
+from crankfilm.film._deriv_kernels import flux_change_rhs
 from crankfilm.film._jit import njit
 from crankfilm.film._kernels import (
     NOT_CONVERGED,
@@ -115,7 +115,13 @@ def _border_matrix(gt, ga, pos, count, nodes, n_r):
     return w, d
 
 
-@njit(cache=True)
+#: Reassociation lets the compiler vectorise the border's dot products over the free nodes
+#: (their sums then differ from a sequential loop's by rounding); NaN and infinity keep
+#: their meaning.
+_SUMS = {"reassoc", "contract"}
+
+
+@njit(cache=True, fastmath=_SUMS)
 def border_factor(a, band, gt, ga, pos, count, nodes, n_r):
     """The border ``nodes`` (the ``n_r`` R nodes first) against the factor ``a`` on ``pos``:
     the nodes, ``n_r``, W, Z = A⁻¹ W and the capacitance matrix Wᵀ Z - D."""
@@ -134,7 +140,7 @@ def border_factor(a, band, gt, ga, pos, count, nodes, n_r):
     return nodes, n_r, w, z, cap
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=_SUMS)
 def border_solve(a, band, pos, nodes, n_r, w, z, cap, b):
     """Solve the film equation on the bordered set for right-hand sides ``b`` given at
     every interior node, (n_rhs, n_t, n_j); returns the solution there (0 where fixed)."""
@@ -258,14 +264,7 @@ def active_set_border(gt, ga, f, p_lo, p_hi, held, cav, max_iter, max_rank):
 def border_derivative(a, band, pos, nodes, n_r, w, z, cap, dgt, dga, df, p):
     """:func:`crankfilm.film._deriv_kernels.derivative_from_factor` on a bordered factor:
     ``dp`` (n_q, n_t, n_a + 1) of the solution ``p`` on the bordered set."""
-    n_q = df.shape[0]
-    n_t, n_nodes = p.shape
-    n_j = n_nodes - 2
-    b = np.empty((n_q, n_t, n_j))
-    for k in range(n_q):
-        for i in range(n_t):
-            for jj in range(n_j):
-                b[k, i, jj] = _flux_change(dgt, dga, p, k, i, jj + 1) - df[k, i, jj + 1]
-    dp = np.zeros((n_q, n_t, n_nodes))
+    b = flux_change_rhs(dgt, dga, p, df)
+    dp = np.zeros((df.shape[0],) + p.shape)
     _put_interior(dp, border_solve(a, band, pos, nodes, n_r, w, z, cap, b), np.int64(0))
     return dp

@@ -39,6 +39,29 @@ def _flux_change(dgt, dga, p, k, i, j):
 
 
 @njit(cache=True)
+def flux_change_rhs(dgt, dga, p, df):
+    """``sum_faces dg_k (p_nb - p) - df_k`` at every interior node, (n_q, n_t, n_a - 1):
+    :func:`_flux_change` row by row (the ring neighbours found once per row, the inner loop
+    over contiguous slices), with the same sums in the same order."""
+    n_q = df.shape[0]
+    n_t, n_nodes = p.shape
+    n_j = n_nodes - 2
+    b = np.empty((n_q, n_t, n_j))
+    for k in range(n_q):
+        for i in range(n_t):
+            im = (i - 1) % n_t
+            ip = (i + 1) % n_t
+            g0, g1, a0 = dgt[k, i], dgt[k, im], dga[k, i]
+            p0, pp, pm, d0, out = p[i], p[ip], p[im], df[k, i], b[k, i]
+            for jj in range(n_j):
+                j = jj + 1
+                out[jj] = (g0[j] * (pp[j] - p0[j]) + g1[j] * (pm[j] - p0[j])
+                           + a0[j] * (p0[j + 1] - p0[j]) + a0[j - 1] * (p0[j - 1] - p0[j])
+                           ) - d0[j]
+    return b
+
+
+@njit(cache=True)
 def derivative_fields(gt, ga, f0, p_lo, p_hi, fixed, p, dgt, dga, df, relinearise):
     """Pressure derivatives on a fixed set: one factorisation, one solve per parameter.
 

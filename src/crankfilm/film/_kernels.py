@@ -27,9 +27,10 @@ from crankfilm.film._short_kernels import short_columns  # noqa: F401
 from crankfilm.film._sor_kernels import NOT_CONVERGED, OK, projected_sweeps, sor_film  # noqa: F401
 
 # Status codes returned by the kernels (OK, NOT_CONVERGED) are defined with the SOR kernels.
-#: From this many interior nodes per column (the band of the factor) the solver takes
-#: LAPACK's blocked factorisation, called from a Python loop (:func:`active_set_wide`).
-WIDE_BAND = 32
+#: From this many interior nodes per column (half the band of the factor) the solver takes
+#: LAPACK's blocked factorisation, called from a Python loop (:func:`active_set_wide`):
+#: the band where LAPACK catches up with the compiled loop (``_band.LAPACK_BAND``).
+WIDE_BAND = 56
 
 
 @njit(cache=True)
