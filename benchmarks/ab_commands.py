@@ -9,7 +9,9 @@ On a shared or virtual machine the same command scatters by 10-20 % from one run
 next, and a median stored at another hour is no baseline. So each command runs once per
 checkout to fill its numba cache, then ``--repeat`` times for each, alternating before and
 after in fresh processes; the medians and their ratio are printed and stored
-(``results/ab_commands.json``).
+(``results/ab_commands.json``), with the fastest run of each: a burst of load on the
+machine lengthens a run and never shortens one, so the fastest is the cost least
+disturbed.
 """
 
 from __future__ import annotations
@@ -53,9 +55,12 @@ def main() -> None:
             for _ in range(a.repeat):
                 for tag, src in trees.items():
                     samples[tag].append(_time(args, src))
-            med = {tag: rec.add(f"{name}, {tag}", s, "s") for tag, s in samples.items()}
+            med = {tag: rec.add(f"{name}, {tag}", s, "s", minimum=min(s))
+                   for tag, s in samples.items()}
+            low = {tag: min(s) for tag, s in samples.items()}
             print(f"{name:45s} before {med['before']:6.2f} s  after {med['after']:6.2f} s  "
-                  f"ratio {med['after'] / med['before']:.2f}", flush=True)
+                  f"ratio {med['after'] / med['before']:.2f}   (fastest: {low['before']:.2f}, "
+                  f"{low['after']:.2f}, ratio {low['after'] / low['before']:.2f})", flush=True)
     rec.save()
 
 

@@ -16,8 +16,8 @@ RESULTS = Path(__file__).resolve().parents[2] / "benchmarks" / "results"
 #: The benchmarks the page shows, in page order.
 BENCHMARKS = ("bench_imports", "bench_film_goals", "bench_bearing", "bench_short_film",
               "bench_piston", "bench_run", "bench_jfo_run", "bench_speed", "bench_speed_parts",
-              "ab_commands", "bench_run_outputs")
-_EXTRA = ("goal", "revolutions", "films_per_step", "converged", "loads")
+              "ab_commands", "bench_run_outputs", "bench_band")
+_EXTRA = ("goal", "revolutions", "films_per_step", "converged", "loads", "minimum", "band")
 
 
 def _num(x: float) -> str:
