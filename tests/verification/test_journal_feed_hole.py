@@ -110,6 +110,28 @@ def _holed_shaft():
     return dataclasses.replace(sp, bearings=bearings, films=films)
 
 
+def test_shaft_search_starts_concentric_where_a_film_at_rest_has_no_steady_solution(
+        monkeypatch):
+    """The quasi-static start is only the search's first guess. Where a steady film at
+    rest cannot be solved at a trial position (under jfo, a row cavitated all round that
+    no turning hole reaches holds any content: the solver raises), the search starts from
+    the paper's start, concentric and at rest, instead of failing the run."""
+    from crankfilm.errors import SolverError
+    from crankfilm.film import bearing
+
+    sp = _holed_shaft()
+    raised = []
+
+    def undetermined(*args, **kwargs):
+        raised.append(kwargs.get("where"))
+        raise SolverError("sub bearing: JFO film content undetermined")
+
+    monkeypatch.setattr(bearing, "solve_bearing", undetermined)
+    start = so.quasi_static_start(sp, PIN[-1])
+    assert raised  # the film was tried, and failed
+    assert np.all(start.q == 0.0) and np.all(start.v == 0.0)
+
+
 @pytest.mark.slow
 def test_cycle_map_with_turning_holes_is_smooth_monodromy_equals_differences():
     """The hole's position depends on the crank angle only, so the revolution's map stays

@@ -41,7 +41,7 @@ from crankfilm.dynamics.shooting import (
     coarse_step_tolerance,
     coarse_tolerance,
 )
-from crankfilm.errors import InputError
+from crankfilm.errors import InputError, SolverError
 from crankfilm.film.journal import Grid
 from crankfilm.film.multilevel import prolong
 
@@ -78,6 +78,9 @@ def from_vector(body, x: np.ndarray, dt: float) -> BodyState:
 def quasi_static_start(params, pin_force: np.ndarray, max_iter: int = 40) -> BodyState:
     """The shaft at rest where its films carry the load at φ = 0 (Newton on position).
 
+    Where no such position is found (Newton leaves the bearings, or a steady film at a
+    trial position has no solution), the paper's start: concentric and at rest.
+
     Parameters
     ----------
     params : crankfilm.dynamics.crankshaft.CrankshaftParams
@@ -100,8 +103,15 @@ def quasi_static_start(params, pin_force: np.ndarray, max_iter: int = 40) -> Bod
         res, K = q_ext.copy(), np.zeros((body.n, body.n))
         for sup in body.supports:
             st = local_state(sup, q, zero)
-            film = solve_bearing(sup.bearing, opt.grid, st, body.omega, opt.viscosity,
-                                 opt.model, opt.cavitation, sup.feed_of(opt), where=sup.name)
+            try:
+                film = solve_bearing(sup.bearing, opt.grid, st, body.omega, opt.viscosity,
+                                     opt.model, opt.cavitation, sup.feed_of(opt),
+                                     where=sup.name)
+            except SolverError:
+                # A film at rest may have no steady solution at a trial position (under
+                # jfo, a row cavitated all round that no feed reaches holds any content):
+                # this is only the search's first guess, so the paper's start instead.
+                return rest
             res += sup.kinematics.T @ np.r_[film.loads.force, film.loads.moment]
             K += film_stiffness(body, sup, film, q, zero)
         dq = np.linalg.lstsq(K, -res, rcond=None)[0]
