@@ -30,6 +30,16 @@ def _dense(a, band):
     return A
 
 
+def _assert_factor(u, a, band):
+    """U (its band in ``u``) factors the band matrix ``a``: U^T U = A to 1e-12."""
+    U = np.zeros((a.shape[0],) * 2)
+    for k in range(band + 1):
+        idx = np.arange(a.shape[0] - k)
+        U[idx, idx + k] = u[: a.shape[0] - k, k]
+    A = _dense(a, band)
+    assert np.abs(U.T @ U - A).max() <= 1e-12 * np.abs(A).max()
+
+
 @pytest.mark.parametrize("grid", [Grid(36, 12), Grid(72, 24)])
 def test_lapack_band_cholesky_equals_the_compiled_loop_and_factors_the_matrix(main_bearing,
                                                                                grid):
@@ -38,12 +48,7 @@ def test_lapack_band_cholesky_equals_the_compiled_loop_and_factors_the_matrix(ma
     assert _band.lapack_cholesky(lap, band) and _band.cholesky_band_loop(loop, band)
     assert _band.cholesky_band(a.copy(), band)
     np.testing.assert_allclose(lap, loop, rtol=0, atol=1e-12 * np.abs(loop).max())
-    U = np.zeros((a.shape[0],) * 2)
-    for k in range(band + 1):
-        idx = np.arange(a.shape[0] - k)
-        U[idx, idx + k] = lap[: a.shape[0] - k, k]
-    A = _dense(a, band)
-    assert np.abs(U.T @ U - A).max() <= 1e-12 * np.abs(A).max()
+    _assert_factor(lap, a, band)
 
 
 @pytest.mark.parametrize("grid", [Grid(36, 12), Grid(72, 24), Grid(72, 97)])
@@ -53,12 +58,7 @@ def test_compiled_band_cholesky_factors_the_film_matrix_on_any_band(main_bearing
     a, band = _film_matrix(main_bearing, grid)
     u = a.copy()
     assert _band.cholesky_band_loop(u, band)
-    U = np.zeros((a.shape[0],) * 2)
-    for k in range(band + 1):
-        idx = np.arange(a.shape[0] - k)
-        U[idx, idx + k] = u[: a.shape[0] - k, k]
-    A = _dense(a, band)
-    assert np.abs(U.T @ U - A).max() <= 1e-12 * np.abs(A).max()
+    _assert_factor(u, a, band)
 
 
 def test_band_cholesky_reports_a_matrix_that_is_not_positive_definite():
