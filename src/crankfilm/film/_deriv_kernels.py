@@ -29,20 +29,10 @@ from crankfilm.film._kernels import (
 
 
 @njit(cache=True)
-def _flux_change(dgt, dga, p, k, i, j):
-    """``sum_faces dg_k (p_nb - p)`` at node (i, j), edges included."""
-    n_t = p.shape[0]
-    im = (i - 1) % n_t
-    ip = (i + 1) % n_t
-    return (dgt[k, i, j] * (p[ip, j] - p[i, j]) + dgt[k, im, j] * (p[im, j] - p[i, j])
-            + dga[k, i, j] * (p[i, j + 1] - p[i, j]) + dga[k, i, j - 1] * (p[i, j - 1] - p[i, j]))
-
-
-@njit(cache=True)
 def flux_change_rhs(dgt, dga, p, df):
     """``sum_faces dg_k (p_nb - p) - df_k`` at every interior node, (n_q, n_t, n_a - 1):
-    :func:`_flux_change` row by row (the ring neighbours found once per row, the inner loop
-    over contiguous slices), with the same sums in the same order."""
+    edges included; row by row (the ring neighbours found once per row, the inner loop
+    over contiguous slices)."""
     n_q = df.shape[0]
     n_t, n_nodes = p.shape
     n_j = n_nodes - 2
@@ -134,13 +124,14 @@ def derivative_from_factor(a, pos, band, dgt, dga, df, p):
     n_t, n_nodes = p.shape
     n_j = n_nodes - 2
     count = a.shape[0]
+    rhs = flux_change_rhs(dgt, dga, p, df)
     b = np.zeros((n_q, count))
     for k in range(n_q):
         for i in range(n_t):
             for jj in range(n_j):
                 q = pos[i, jj]
                 if q >= 0:
-                    b[k, q] = _flux_change(dgt, dga, p, k, i, jj + 1) - df[k, i, jj + 1]
+                    b[k, q] = rhs[k, i, jj]
     _solve_band(a, band, b)
     dp = np.zeros((n_q, n_t, n_nodes))
     for k in range(n_q):
