@@ -22,7 +22,14 @@ from crankfilm.film.rough import (
     shear_flow_factor,
     shear_stress_factors,
 )
-from crankfilm.film.rough.asperity import gt_integral, gt_integrals, gt_integrals_reference
+from crankfilm.film.rough import _asperity_kernels as gt_kernels
+from crankfilm.film.rough.asperity import (
+    gt_fast_reference,
+    gt_integral,
+    gt_integrals,
+    gt_integrals_fast,
+    gt_integrals_reference,
+)
 
 
 def _f_quad(n: float, H: float) -> float:
@@ -58,6 +65,43 @@ def test_f2_closed_form():
 def test_compiled_integrals_equal_their_numpy_twin():
     H = np.linspace(-4.0, 13.0, 171)
     assert np.allclose(gt_integrals(H), gt_integrals_reference(H), rtol=1e-13, atol=1e-300)
+
+
+def _table_points() -> np.ndarray:
+    """Film parameters across the table: dense, the knots and the midpoints between them
+    (where a Hermite interpolant is furthest from its data), and below its first knot."""
+    knots = gt_kernels.GT_LOW + gt_kernels.GT_STEP * np.arange(gt_kernels.GT_TABLE.shape[2])
+    mid = knots[:-1] + 0.5 * gt_kernels.GT_STEP
+    H = np.r_[np.linspace(-6.0, 11.999, 20001), knots[:-1], mid, -5.3, -7.0]
+    return H[H < gt_kernels.H_ZERO]
+
+
+def test_tabulated_integrals_are_the_quadrature_to_1e_12():
+    H = _table_points()
+    exact, fast = gt_integrals(H), gt_integrals_fast(H)
+    assert np.max(np.abs(fast / exact - 1.0)) < 1e-12
+    below = H < gt_kernels.GT_LOW  # beyond the table: the quadrature itself
+    assert below.any() and np.array_equal(fast[:, below], exact[:, below])
+    assert np.array_equal(gt_integrals_fast(np.array([12.0, 30.0])), np.zeros((3, 2)))
+
+
+def test_table_slopes_are_minus_n_times_the_order_below():
+    # dF_n/dH = -n F_{n-1}: the table's F_{5/2} and F_2 slopes against F_{3/2} and F_1.
+    H = np.linspace(-2.0, 8.0, 41)
+    d = 1e-5
+    f3, f2, f5 = gt_integrals_fast(H)
+    dp, dm = gt_integrals_fast(H + d), gt_integrals_fast(H - d)
+    assert np.allclose((dp[2] - dm[2]) / (2 * d), -2.5 * f3, rtol=1e-7, atol=0.0)
+    # F_1 = φ(H) - H Q(H) in closed form (φ, Q: the normal density and upper tail)
+    f1 = np.exp(-0.5 * H * H) / math.sqrt(2.0 * math.pi) - H * 0.5 * special.erfc(
+        H / math.sqrt(2.0))
+    assert np.allclose((dp[1] - dm[1]) / (2 * d), -2.0 * f1, rtol=1e-7, atol=0.0)
+    assert np.all(f2 > 0.0)
+
+
+def test_compiled_table_equals_its_numpy_twin():
+    H = _table_points()
+    assert np.allclose(gt_integrals_fast(H), gt_fast_reference(H), rtol=1e-12, atol=1e-300)
 
 
 def test_power_law_fit_is_not_what_is_computed():

@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from crankfilm.film._jit import njit
-from crankfilm.film.rough._asperity_kernels import gt_point
+from crankfilm.film.rough._asperity_kernels import gt_fast
 from crankfilm.film.rough._factor_kernels import (
     mean_gap,
     phi_f_far,
@@ -72,7 +72,7 @@ def _faces(ha, sigma, rows, sf_rows, vr, scale, A, axial):
 
 @njit(cache=True)
 def rough_film(h, h_tf, h_af, shape_n, sigma, px, py, sf, vr, fp_rows, tab, step, series,
-               contact, gl_x, gl_w, span, h_zero, width, dx, mu, v0, v1, v_p):
+               contact, gt_tab, gl_x, gl_w, span, h_zero, width, dx, mu, v0, v1, v_p):
     """The rough skirt film's coefficients and Reynolds problem of one geometry.
 
     Returns the node block N (12, n_t, n_x + 1) (rows ``N_*``, the three source fields
@@ -103,7 +103,7 @@ def rough_film(h, h_tf, h_af, shape_n, sigma, px, py, sf, vr, fp_rows, tab, step
             N[N_DLEVER, i, j] = (dfp if live else 0.0) * gn + fp * dgn
             N[N_LEVER, i, j] = fp * sigma * gn
             if H < h_zero:
-                f0, _, f2 = gt_point(H, gl_x, gl_w, span)
+                f0, _, f2 = gt_fast(H, gt_tab, gl_x, gl_w, span)
                 N[N_PC, i, j] = contact * f2
                 N[N_DPC, i, j] = -2.5 * contact / sigma * f0
             u0 = 12.0 * mu * dgn * shape_n[0, i, j]

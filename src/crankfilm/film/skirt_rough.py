@@ -99,7 +99,7 @@ def _constants(surface: Roughness) -> tuple:
     for a in (*rows, fp):  # shared by every call on this surface
         a.flags.writeable = False
     return (*rows, vr, fp, _shear_table(g, vr), float(_TABLE_H[1]), _fk.SERIES,
-            float(surface.contact_scale), _ak.GL_X, _ak.GL_W, float(_ak.SPAN),
+            float(surface.contact_scale), _ak.GT_TABLE, _ak.GL_X, _ak.GL_W, float(_ak.SPAN),
             float(_ak.H_ZERO))
 
 

@@ -8,6 +8,8 @@ on the nominal area,
 with F_n(H) = (2π)^-½ ∫_H^∞ (s - H)ⁿ e^{-s²/2} ds, evaluated exactly (a compiled
 quadrature, :mod:`._asperity_kernels`, and its numpy twin :func:`gt_integrals_reference`),
 not by the common power-law fit. dF_n/dH = -n F_{n-1}, so ∂p_c/∂h = -(5/2) K′E′ F_{3/2}/σ.
+The films evaluate them at every node of every solve, from a table of that quadrature
+(:func:`gt_integrals_fast`, within 1e-12 of it; numpy twin :func:`gt_fast_reference`).
 """
 
 from __future__ import annotations
@@ -18,7 +20,8 @@ from crankfilm.film.rough import _asperity_kernels as _k
 from crankfilm.film.rough.surface import Roughness
 
 __all__ = ["asperity_fields", "asperity_pressure", "boundary_shear", "contact_area_ratio",
-           "gt_integral", "gt_integrals", "gt_integrals_reference"]
+           "gt_fast_reference", "gt_integral", "gt_integrals", "gt_integrals_fast",
+           "gt_integrals_reference"]
 
 _ORDERS = (1.5, 2.0, 2.5)
 
@@ -49,6 +52,30 @@ def gt_integrals_reference(H: np.ndarray) -> np.ndarray:
     g = _k.GL_W * np.exp(-0.5 * (u * u + h) ** 2) * u**5
     c = 2.0 / np.sqrt(2.0 * np.pi) * half[..., 0]
     out = np.stack([c * (g / u).sum(-1), c * g.sum(-1), c * (g * u).sum(-1)])
+    return np.where(H >= _k.H_ZERO, 0.0, out)
+
+
+def gt_integrals_fast(H: np.ndarray) -> np.ndarray:
+    """:func:`gt_integrals` from the compiled table of ln F_n (within 1e-12 relative), as
+    the films evaluate them, shape (3,) + H.shape [-]."""
+    H = np.asarray(H, dtype=float)
+    flat = np.ascontiguousarray(H.ravel())
+    out = _k.gt_fields_flat(flat, _k.GT_TABLE, _k.GL_X, _k.GL_W, _k.H_ZERO, _k.SPAN)
+    return out.reshape((3,) + H.shape)
+
+
+def gt_fast_reference(H: np.ndarray) -> np.ndarray:
+    """Numpy twin of :func:`gt_integrals_fast` (the same table and Hermite basis) [-]."""
+    H = np.asarray(H, dtype=float)
+    tab, step = _k.GT_TABLE, _k.GT_STEP
+    u = (np.clip(H, _k.GT_LOW, _k.H_ZERO) - _k.GT_LOW) / step
+    i = np.minimum(u.astype(np.intp), tab.shape[2] - 2)
+    t = u - i
+    t2, t3 = t * t, t * t * t
+    h00, h10, h01, h11 = 2 * t3 - 3 * t2 + 1, t3 - 2 * t2 + t, -2 * t3 + 3 * t2, t3 - t2
+    ln_f = (h00 * tab[:, 0, i] + h10 * step * tab[:, 1, i] + h01 * tab[:, 0, i + 1]
+            + h11 * step * tab[:, 1, i + 1])
+    out = np.where(H < _k.GT_LOW, gt_integrals_reference(H), np.exp(ln_f))
     return np.where(H >= _k.H_ZERO, 0.0, out)
 
 
@@ -85,13 +112,14 @@ def asperity_pressure(h: np.ndarray, surface: Roughness | None) -> tuple[np.ndar
 
 def asperity_fields(h: np.ndarray, surface: Roughness) -> tuple[np.ndarray, np.ndarray]:
     """p_c [Pa] and ∂p_c/∂h [Pa/m] of a rough film's gaps ``h`` [m]: one evaluation of
-    the integrals for value and derivative, only where H < 12 (0 above, to 1e-30)."""
+    the integrals (tabulated, :func:`gt_integrals_fast`) for value and derivative, only
+    where H < 12 (0 above, to 1e-30)."""
     H = np.asarray(h, dtype=float) / surface.sigma
     live = H < _k.H_ZERO
     p, dp = np.zeros_like(H), np.zeros_like(H)
     if live.any():
-        f = _k.gt_integrals_flat(np.ascontiguousarray(H[live]), _k.GL_X, _k.GL_W,
-                                 _k.H_ZERO, _k.SPAN)
+        f = _k.gt_fields_flat(np.ascontiguousarray(H[live]), _k.GT_TABLE, _k.GL_X,
+                              _k.GL_W, _k.H_ZERO, _k.SPAN)
         scale = surface.contact_scale
         p[live] = scale * f[2]
         dp[live] = -2.5 * scale / surface.sigma * f[0]
