@@ -234,3 +234,16 @@ def test_compiled_rough_position_fields_equal_their_numpy_twin(moving):
         for a, b in zip(jr.rough_position_fields(*args),
                         jr.rough_position_fields_reference(*args), strict=True):
             np.testing.assert_allclose(a, b, rtol=1e-12, atol=0)
+
+
+def test_compiled_journal_gaps_equal_their_numpy_twin_bit_for_bit():
+    # h = C - (x + ζβ) cos θ - (y - ζα) sin θ on the nodes and both kinds of faces.
+    from crankfilm.film.journal import _frame, _h, gap_reference
+
+    bearing, grid = _rough(), Grid(72, 24)
+    fr = _frame(bearing, grid)
+    C = bearing.clearance
+    st = JournalState(0.4 * C, -0.3 * C, 0.2 * C / bearing.length, -0.1 * C / bearing.length)
+    for c, s, z in ((fr.c_n, fr.s_n, fr.z), (fr.c_f, fr.s_f, fr.z), (fr.c_n, fr.s_n, fr.zf)):
+        got, want = _h(bearing, st, c, s, z), gap_reference(bearing, st, c, s, z)
+        assert got.shape == want.shape and np.array_equal(got, want)

@@ -7,11 +7,13 @@ the nodes, with their h-derivatives) point by point from the scalar kernels of
 :mod:`crankfilm.film.rough._factor_kernels`, which the skirt film shares: the formulas
 are written once. :func:`rough_sources` and :func:`position_fields` make the film
 problem's source fields and the position derivatives of the conductances and source
-from them. Every finite rough journal solve runs them, where the numpy forms'
+from them; :func:`journal_gap` is the film thickness of the nodes or faces (smooth or rough).
+Every finite rough journal solve runs them, where the numpy forms'
 temporaries cost more than the arithmetic. Their numpy twins are
 :func:`crankfilm.film.journal_rough.face_factors_reference`,
 :func:`~crankfilm.film.journal_rough.rough_sources_reference` and
-:func:`~crankfilm.film.journal_rough.rough_position_fields_reference`.
+:func:`~crankfilm.film.journal_rough.rough_position_fields_reference` and
+:func:`crankfilm.film.journal.gap_reference`.
 """
 
 from __future__ import annotations
@@ -26,6 +28,20 @@ T_GT, T_DGT, T_COUETTE, T_DCOUETTE = range(4)
 #: Rows of its axial-face block and of its node block.
 A_GA, A_DGA = range(2)
 N_SLOPE, N_CURVATURE = range(2)
+
+
+@njit(cache=True)
+def journal_gap(clearance, x, y, alpha, beta, c, s, z):
+    """h = C - (x + ζ β) cos θ - (y - ζ α) sin θ [m] on (θ, ζ): ``c``, ``s`` cos θ and
+    sin θ as (n_θ, 1), ``z`` ζ (n_ζ,) [m]; the numpy twin's operations in its order."""
+    n, m = c.shape[0], z.shape[0]
+    out = np.empty((n, m))
+    for i in range(n):
+        ci = c[i, 0]
+        si = s[i, 0]
+        for j in range(m):
+            out[i, j] = clearance - (x + z[j] * beta) * ci - (y - z[j] * alpha) * si
+    return out
 
 
 @njit(cache=True)

@@ -154,8 +154,8 @@ class JournalState:
 def film_thickness(bearing: JournalBearing, state: JournalState, theta: np.ndarray,
                    zeta: np.ndarray) -> np.ndarray:
     """Film thickness h(θ, ζ) [m] on the outer product of ``theta`` [rad] and ``zeta`` [m]."""
-    return _h(bearing, state, np.cos(theta)[:, None], np.sin(theta)[:, None],
-              np.asarray(zeta)[None, :])
+    return gap_reference(bearing, state, np.cos(theta)[:, None], np.sin(theta)[:, None],
+                         np.asarray(zeta)[None, :])
 
 
 def squeeze_unit_fields(theta: np.ndarray, zeta: np.ndarray) -> np.ndarray:
@@ -216,10 +216,21 @@ def _frame(bearing: JournalBearing, grid: Grid) -> _Frame:
     return fr
 
 
+def gap_reference(bearing: JournalBearing, st: JournalState, c: np.ndarray, s: np.ndarray,
+                  z: np.ndarray) -> np.ndarray:
+    """The film thickness formula of the journal films [m] (cos θ, sin θ and ζ broadcast):
+    the numpy twin of :func:`_h`."""
+    return bearing.clearance - (st.x + z * st.beta) * c - (st.y - z * st.alpha) * s
+
+
 def _h(bearing: JournalBearing, st: JournalState, c: np.ndarray, s: np.ndarray,
        z: np.ndarray) -> np.ndarray:
-    # The one film-thickness formula of the journal films (cos θ, sin θ and ζ broadcast).
-    return bearing.clearance - (st.x + z * st.beta) * c - (st.y - z * st.alpha) * s
+    # A frame's gaps (c, s: (n_θ, 1), z: (n_ζ,)), compiled: the solves call it several
+    # times each, where numpy's temporaries cost ten times the arithmetic.
+    from crankfilm.film._journal_face_kernels import journal_gap
+
+    return journal_gap(float(bearing.clearance), float(st.x), float(st.y), float(st.alpha),
+                       float(st.beta), c, s, z)
 
 
 def journal_problem(bearing: JournalBearing, grid: Grid, state: JournalState, omega: float,

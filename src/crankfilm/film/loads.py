@@ -20,6 +20,7 @@ own resultants (:mod:`crankfilm.film.short_loads`). The sums are one compiled pa
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -104,8 +105,15 @@ def _weights(grid: Grid, bearing: JournalBearing) -> tuple[float, np.ndarray]:
     trapezoidal rule is second order: 0.2 % of the load on the default grid), else the
     trapezoidal rule.
     """
-    n = grid.n_axial
-    dz = bearing.length / n
+    return grid.dtheta, _axial_weights(grid.n_axial, float(bearing.length))
+
+
+@lru_cache(maxsize=64)
+def _axial_weights(n: int, length: float) -> np.ndarray:
+    # Once per grid and length (every load integral takes them). Shared: never written.
+    # Left writable, as the compiled sums take every other weight array (a read-only one
+    # is another type to numba, and would compile them twice).
+    dz = length / n
     if n % 2 == 0:
         w = np.full(n + 1, dz / 3.0)
         w[1:-1:2] *= 4.0
@@ -113,7 +121,7 @@ def _weights(grid: Grid, bearing: JournalBearing) -> tuple[float, np.ndarray]:
     else:
         w = np.full(n + 1, dz)
         w[0] = w[-1] = 0.5 * dz
-    return grid.dtheta, w
+    return w
 
 
 def pressure_resultants(p: np.ndarray, bearing: JournalBearing, grid: Grid) -> np.ndarray:
