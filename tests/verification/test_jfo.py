@@ -366,3 +366,37 @@ def test_jfo_time_step_without_rupture_equals_reynolds_with_the_step_velocity(ma
     still = jfo.solve_jfo(prob, journal_jfo_step_terms(main_bearing, grid, new, OMEGA, MU,
                                                        h_new, full, dt))
     assert np.abs(still.p - sol.p).max() > 0.5 * np.abs(sol.p - p_edge[0]).max()
+
+
+@pytest.mark.parametrize("direction", ["theta", "+axial", "-axial"])
+def test_compiled_mass_balance_residual_equals_its_numpy_twin_bit_for_bit(main_bearing, direction):
+    # The balance sum g (p_nb - p) - (c θ - c_up θ_up + s θ + s0) on a film with cavitated
+    # rows, a partly filled inflow edge and every term non-zero.
+    grid = Grid(24, 10)
+    st = JournalState(x=0.6 * main_bearing.clearance, dx=1e-3)
+    prob, _ = journal_problem(main_bearing, grid, st, OMEGA, MU, "hmax")
+    rng = np.random.default_rng(11)
+    p = np.abs(rng.normal(size=prob.gt.shape)) * 1e6
+    theta = rng.uniform(0.2, 1.0, prob.gt.shape)
+    # the inflow edge's content one number, or one per row (a skirt's wall film)
+    for edge in (0.4, rng.uniform(0.1, 1.0, grid.n_theta)):
+        terms = replace(journal_jfo_terms(main_bearing, grid, st, OMEGA, MU),
+                        direction=direction, theta_edge=edge,
+                        constant=rng.normal(size=prob.gt.shape) * 1e-12)
+        # the same operations in the same order: bit for bit
+        np.testing.assert_array_equal(jfo.residual(prob, terms, p, theta),
+                                      jfo.residual_reference(prob, terms, p, theta))
+
+
+def test_compiled_known_flow_equals_its_numpy_twin_bit_for_bit(main_bearing):
+    # The flow from the feed line and both pressurised edges into their neighbours.
+    grid = Grid(24, 10)
+    st = JournalState(x=0.6 * main_bearing.clearance)
+    prob, _ = journal_problem(main_bearing, grid, st, OMEGA, MU, "hmax")
+    rng = np.random.default_rng(12)
+    prob = replace(prob, p_lo=rng.uniform(0, 1e5, grid.n_theta),
+                   p_hi=rng.uniform(0, 1e5, grid.n_theta))
+    assert prob.held.any()
+    for supply in (2e5, rng.uniform(1e5, 3e5, prob.held.shape)):
+        np.testing.assert_array_equal(jfo._known_flow(prob, supply),
+                                      jfo.known_flow_reference(prob, supply))

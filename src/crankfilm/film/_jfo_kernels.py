@@ -6,6 +6,11 @@ Couette inflow from the node upstream, which enters only if that node is cavitat
 so along every axial row the content follows from the upstream one: a lower-bidiagonal
 solve in the direction of the Couette flow. A row cavitated all the way round closes on
 itself (a cyclic bidiagonal system, solved exactly).
+
+:func:`balance_residual` is the mass balance of every interior node, which each solve
+and each position derivative evaluates, and :func:`known_flow` the pressure flow from the
+nodes of known pressure (numpy twins :func:`crankfilm.film.jfo.residual_reference` and
+:func:`crankfilm.film.jfo.known_flow_reference`).
 """
 
 from __future__ import annotations
@@ -134,4 +139,68 @@ def banded_apply_inverse(a, band, pos, b):
                 q = pos[i, j]
                 if q >= 0:
                     out[k, i, j] = x[k, q]
+    return out
+
+
+#: Codes of :attr:`crankfilm.film.jfo.JFOTerms.direction` for :func:`balance_residual`.
+DIRECTIONS = {"theta": 0, "+axial": 1, "-axial": 2}
+
+
+@njit(cache=True)
+def _content(couette, squeeze, constant, theta, direction, theta_edge, i, j):
+    """c θ - (c θ) upstream + s θ + s0 at the interior node (i, j), θ's inflow edge at
+    ``theta_edge[i]``; the numpy twin's operations in its order."""
+    n = theta.shape[1]
+    th = theta[i, j]
+    if direction == 0:
+        iu, ju = i - 1, j  # periodic: i - 1 = -1 is the last row
+    elif direction == 1:
+        iu, ju = i, j - 1
+    else:
+        iu, ju = i, j + 1
+    th_u = theta[iu, ju]
+    if (direction == 1 and ju == 0) or (direction == 2 and ju == n - 1):
+        th_u = theta_edge[i]
+    return couette[i, j] * th - couette[iu, ju] * th_u + squeeze[i, j] * th + constant[i, j]
+
+
+@njit(cache=True)
+def balance_residual(gt, ga, p, theta, couette, squeeze, constant, direction, theta_edge):
+    """Mass-balance residual of every interior node, (n_t, n_a - 1) in problem units:
+    ``sum g (p_nb - p) - (c θ - c_up θ_up + s θ + s0)`` (``direction``: a code of
+    :data:`DIRECTIONS`; ``theta_edge`` (n_t,) the content entering an axial flow's edge,
+    row by row)."""
+    n_t, n = p.shape
+    out = np.empty((n_t, n - 2))
+    for i in range(n_t):
+        ip = i + 1 if i + 1 < n_t else 0
+        for j in range(1, n - 1):
+            pc = p[i, j]
+            flux = gt[i, j] * (p[ip, j] - pc) + gt[i - 1, j] * (p[i - 1, j] - pc)
+            flux += ga[i, j] * (p[i, j + 1] - pc) + ga[i, j - 1] * (p[i, j - 1] - pc)
+            out[i, j - 1] = flux - _content(couette, squeeze, constant, theta, direction,
+                                            theta_edge, i, j)
+    return out
+
+
+@njit(cache=True)
+def known_flow(gt, ga, pk, p_lo, p_hi):
+    """Pressure flow into every interior node (n_t, n_a - 1) from the nodes of known
+    pressure: ``pk`` the held nodes' pressures (0 elsewhere), ``p_lo``, ``p_hi`` the edges'."""
+    n_t, n_j = pk.shape
+    out = np.empty((n_t, n_j))
+    for i in range(n_t):
+        ip = i + 1 if i + 1 < n_t else 0
+        for m in range(n_j):
+            j = m + 1
+            v = gt[i, j] * pk[ip, m] + gt[i - 1, j] * pk[i - 1, m]
+            if m < n_j - 1:
+                v += ga[i, j] * pk[i, m + 1]
+            if m > 0:
+                v += ga[i, m] * pk[i, m - 1]
+            if m == 0:
+                v += ga[i, 0] * p_lo[i]
+            if m == n_j - 1:
+                v += ga[i, n_j] * p_hi[i]
+            out[i, m] = v
     return out

@@ -60,9 +60,9 @@ class JFOTerms:
         ``couette`` is the coefficient of face i+1/2), or along ``j`` increasing or
         decreasing (a sliding skirt; ``couette`` of face j+1/2, resp. j-1/2: always the
         face a node's content leaves by).
-    theta_edge : float
+    theta_edge : float or ndarray, shape (n_t,)
         Film fraction of the oil entering through the upstream edge (axial only): the
-        oil layer left on the bore wall over the gap there, 1 = flooded.
+        oil layer left on the bore wall over the gap there, 1 = flooded; one per row.
     """
 
     couette: np.ndarray
@@ -115,8 +115,31 @@ def residual(problem: FilmProblem, terms: JFOTerms, p: np.ndarray,
     """Mass-balance residual of every interior node (problem units), nodes not held at 0.
 
     ``sum g (p_nb - p) - (c θ - c_up θ_up + s θ + s0)``: zero at every free node of a
-    solution; at a feed node it is minus the flow the feed passes to the film.
+    solution; at a feed node it is minus the flow the feed passes to the film. Compiled
+    (:func:`crankfilm.film._jfo_kernels.balance_residual`); the numpy twin is
+    :func:`residual_reference`.
     """
+    return _balance(problem.gt, problem.ga, p, theta, terms.couette, terms.squeeze,
+                    terms.constant, terms)
+
+
+def _balance(gt, ga, p, theta, couette, squeeze, constant, terms: JFOTerms) -> np.ndarray:
+    """:func:`residual` of these conductances and terms (``terms``: the flow direction and
+    inflow content)."""
+    from crankfilm.film._jfo_kernels import DIRECTIONS, balance_residual
+
+    c = np.ascontiguousarray
+    return balance_residual(c(gt, dtype=float), c(ga, dtype=float), c(p, dtype=float),
+                            c(theta, dtype=float), c(couette, dtype=float),
+                            c(squeeze, dtype=float), c(constant, dtype=float),
+                            DIRECTIONS[terms.direction],
+                            np.ascontiguousarray(np.broadcast_to(np.asarray(
+                                terms.theta_edge, dtype=float), p.shape[:1])))
+
+
+def residual_reference(problem: FilmProblem, terms: JFOTerms, p: np.ndarray,
+                       theta: np.ndarray) -> np.ndarray:
+    """Numpy twin of :func:`residual`."""
     gt, ga = problem.gt, problem.ga
     flux = (gt * (np.roll(p, -1, axis=0) - p)
             + np.roll(gt, 1, axis=0) * (np.roll(p, 1, axis=0) - p))[:, 1:-1]
@@ -128,7 +151,19 @@ def residual(problem: FilmProblem, terms: JFOTerms, p: np.ndarray,
 
 
 def _known_flow(problem: FilmProblem, p_supply: float) -> np.ndarray:
-    """Pressure flow into every interior node from the nodes of known pressure (feed, edges)."""
+    """Pressure flow into every interior node from the nodes of known pressure (feed, edges).
+    Compiled (:func:`crankfilm.film._jfo_kernels.known_flow`; numpy twin
+    :func:`known_flow_reference`)."""
+    from crankfilm.film._jfo_kernels import known_flow
+
+    c = np.ascontiguousarray
+    pk = np.where(problem.held, p_supply, 0.0)
+    return known_flow(c(problem.gt, dtype=float), c(problem.ga, dtype=float), pk,
+                      c(problem.p_lo, dtype=float), c(problem.p_hi, dtype=float))
+
+
+def known_flow_reference(problem: FilmProblem, p_supply: float) -> np.ndarray:
+    """Numpy twin of :func:`_known_flow`."""
     gt, ga = problem.gt, problem.ga
     n_j = gt.shape[1] - 2
     jj = np.arange(1, n_j + 1)
@@ -332,8 +367,9 @@ def position_derivative(problem: FilmProblem, terms: JFOTerms, solution: JFOSolu
 
     if method == "split":
         lu = lu or split_solver(problem, terms, solution)
-        rd = np.stack([residual(replace(problem, gt=dgt[k], ga=dga[k]), dterms(k), solution.p,
-                                solution.theta) for k in range(dgt.shape[0])])
+        rd = np.stack([_balance(dgt[k], dga[k], solution.p, solution.theta, dcouette[k],
+                                zero if dsqueeze is None else dsqueeze[k], zero, terms)
+                       for k in range(dgt.shape[0])])
         dp, dth = _on_split(lu, solution.p.shape, rd, rd)
         return (dp, dth) if with_theta else dp
     cav = solution.cavitated
