@@ -69,9 +69,10 @@ def gt_integrals_flat(H, x_g, w_g, h_zero, span):
     return out
 
 
-def _quadrature(H: np.ndarray, powers: tuple[int, ...]) -> np.ndarray:
+def quadrature(H: np.ndarray, powers: tuple[int, ...]) -> np.ndarray:
     """(2π)^-½ ∫_0^u_max 2 u^k exp(-(u² + H)²/2) du for each power ``k`` (= 2n + 1, F_n)
-    at each ``H`` (1-D): the rule of :func:`gt_point` for any order, shape (len(powers), n)."""
+    at each ``H`` (1-D): the rule of :func:`gt_point` for any order, in numpy, shape
+    (len(powers), n). The numpy twin of the quadrature and the table's source."""
     h = H[:, None]
     u2 = np.where(h >= 0.0, -h + np.sqrt(h * h + SPAN), -h + np.sqrt(SPAN))
     half = 0.5 * np.sqrt(u2)
@@ -86,7 +87,7 @@ def gt_table() -> np.ndarray:
     ``GT_LOW + GT_STEP i`` up to ``H_ZERO``, shape (3, 2, knots), read-only."""
     knots = int(round((H_ZERO - GT_LOW) / GT_STEP)) + 1
     H = GT_LOW + GT_STEP * np.arange(knots)
-    f = _quadrature(H, (2, 3, 4, 5, 6))  # F_1/2, F_1, F_3/2, F_2, F_5/2
+    f = quadrature(H, (2, 3, 4, 5, 6))  # F_1/2, F_1, F_3/2, F_2, F_5/2
     out = np.empty((3, 2, knots))
     for k, n in enumerate((1.5, 2.0, 2.5)):
         out[k, 0] = np.log(f[k + 2])

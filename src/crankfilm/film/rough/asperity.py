@@ -45,13 +45,7 @@ def gt_integrals(H: np.ndarray) -> np.ndarray:
 def gt_integrals_reference(H: np.ndarray) -> np.ndarray:
     """Numpy twin of :func:`gt_integrals` (the same quadrature, vectorised) [-]."""
     H = np.asarray(H, dtype=float)
-    h = H[..., None]
-    u2 = np.where(h >= 0.0, -h + np.sqrt(h * h + _k.SPAN), -h + np.sqrt(_k.SPAN))
-    half = 0.5 * np.sqrt(u2)
-    u = half * (1.0 + _k.GL_X)
-    g = _k.GL_W * np.exp(-0.5 * (u * u + h) ** 2) * u**5
-    c = 2.0 / np.sqrt(2.0 * np.pi) * half[..., 0]
-    out = np.stack([c * (g / u).sum(-1), c * g.sum(-1), c * (g * u).sum(-1)])
+    out = _k.quadrature(H.ravel(), (4, 5, 6)).reshape((3,) + H.shape)  # u^(2n+1)
     return np.where(H >= _k.H_ZERO, 0.0, out)
 
 
