@@ -23,12 +23,14 @@ from crankfilm.studies.sweeps import load_sweep, piston_job, run_sweep
 from tests.test_sweep_faults import FAST
 
 MARKS_ENV = "CRANKFILM_TEST_CLUSTER_MARKS"
-# Coarse numerics: a case is ~0.2 s of piston once compiled (the local fault tests').
+# Coarse numerics: a case is 0.01-0.2 s of piston once compiled (the local fault tests').
 SWEEP = FAST
 CASES = {"c000-finite", "c001-finite", "c002-finite"}
-#: Most rounds of piston a held case runs (~0.2 s each): far beyond the test's span, and
-#: a bound on how long a case that is never stopped holds the test.
-MAX_ROUNDS = 150
+#: How long a held case runs round after round of piston [s]: far beyond the test's span,
+#: and a bound on how long a case that is never stopped holds the test. A bound in time,
+#: not in rounds: a round's length follows the solvers' speed (150 rounds once held the
+#: test for 30 s; after the speed work they took 1.5 s, less than the stop itself).
+HOLD_S = 60.0
 
 
 # --------------------------------------------------------------------------------------
@@ -64,11 +66,14 @@ def heartbeat_job(case, model):
     round, writing a heartbeat before each."""
     marks = _marks()
     beat = marks / f"{_mu(case)}-{uuid.uuid4().hex}.beat"
-    rounds = MAX_ROUNDS if _mu(case) != "4" and (marks / "hold").exists() else 1
-    for i in range(rounds):
+    held = _mu(case) != "4" and (marks / "hold").exists()
+    deadline = time.monotonic() + (HOLD_S if held else 0.0)
+    i = 0
+    while True:
         beat.write_text(f"{i} {time.time_ns()}")
         out = piston_job(case, model)
-        if not (marks / "hold").exists():
+        i += 1
+        if not (marks / "hold").exists() or time.monotonic() > deadline:
             break
     (marks / f"{_mu(case)}-{uuid.uuid4().hex}.done").write_text("")
     return out
@@ -163,7 +168,7 @@ def test_a_signal_to_the_client_stops_the_tasks_running_on_the_cluster(tmp_path,
     # stopped within the sweep's stop: no held case ran to its end, none beats on
     assert not list(marks.glob("[56]-*.done"))
     beats = _beats(marks)
-    time.sleep(2.0)  # ten rounds of a case that ran on
+    time.sleep(2.0)  # many rounds of a case that ran on (0.01-0.2 s each)
     assert _beats(marks) == beats, "a case still runs on the cluster after the signal"
 
     before = _records(out)
