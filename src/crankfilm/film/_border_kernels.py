@@ -36,6 +36,10 @@ from crankfilm.film._kernels import (
     update_set,
 )
 
+#: Border nodes past which the bordered active set factorises the set afresh (each costs
+#: a back-substitution; a factorisation of the default grid costs about ten).
+MAX_RANK = 8
+
 
 @njit(cache=True)
 def _border_nodes(pos, held, cav):

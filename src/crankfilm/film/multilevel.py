@@ -14,6 +14,7 @@ from __future__ import annotations
 import numpy as np
 
 from crankfilm.film import _kernels
+from crankfilm.film._border_kernels import MAX_RANK, active_set_border
 
 #: Grids below this many interior nodes are solved directly from the source-sign start.
 MIN_NODES = 90
@@ -63,8 +64,15 @@ def coarse_start(gt, ga, f0, p_lo, p_hi, held, max_iter: int = 60) -> np.ndarray
     if cav is None:
         cav = f_c[0, :, 1:-1] > 0.0
     cav &= ~held_c
-    out, _, status = _kernels.solve_set(gt_c, ga_c, f_c, lo_c, hi_c, held_c, cav, True,
-                                        max_iter)[:3]
+    if cav.shape[1] >= _kernels.WIDE_BAND:
+        out, _, status = _kernels.solve_set(gt_c, ga_c, f_c, lo_c, hi_c, held_c, cav, True,
+                                            max_iter)[:3]
+    else:
+        # The bordered active set (the same iteration, to the same solution), as the
+        # fine solve takes it: the plain one would cost a first run 5-7 s of compilation
+        # for these few solves alone.
+        out, _, status = active_set_border(gt_c, ga_c, f_c, lo_c, hi_c, held_c, cav,
+                                           max_iter, MAX_RANK)[:3]
     if status != _kernels.OK:
         return None
     p = prolong(out[0], f0.shape[0], f0.shape[1])

@@ -203,11 +203,6 @@ def _fold_held(problem: FilmProblem) -> FilmProblem:
     return replace(problem, f=f, p_held=0.0)
 
 
-#: Border nodes past which the bordered active set factorises the set afresh (each costs
-#: a back-substitution; a factorisation of the default grid costs about ten).
-_BORDER_RANK = 8
-
-
 def _direct(problem, cavitation, warm, max_iter, where, factor=False):
     """Active set (Reynolds) or one linear solve (Gümbel, unclipped); optionally the factor
     (``factor="border"``: the bordered active set's, under Reynolds cavitation)."""
@@ -231,11 +226,11 @@ def _direct(problem, cavitation, warm, max_iter, where, factor=False):
                 cav = problem.f[0, :, 1:-1] > 0.0
         cav &= ~problem.held
         if factor == "border" and cav.shape[1] < _kernels.WIDE_BAND:
-            from crankfilm.film._border_kernels import active_set_border
+            from crankfilm.film._border_kernels import MAX_RANK, active_set_border
 
             res = active_set_border(problem.gt, problem.ga, problem.f, problem.p_lo,
                                     problem.p_hi, problem.held, cav, max_iter,
-                                    _BORDER_RANK)[:-1]
+                                    MAX_RANK)[:-1]
         else:
             res = _kernels.solve_set(problem.gt, problem.ga, problem.f, problem.p_lo,
                                      problem.p_hi, problem.held, cav, True, max_iter)
