@@ -9,9 +9,11 @@ Run: ``python benchmarks/bench_first_run.py [--no-deps] [--skip-kernels] [--sour
    unreachable). The numba cache starts empty either way: it lives in the installed
    package's ``__pycache__``.
 2. Times ``crankfilm run --out DIR`` from that venv twice: the first run (every kernel
-   compiled by numba, and the package's bytecode written) and the warm run (all read
-   back), the wall time of each command and their ratio. Issue #19's goal: a ratio of at
-   most 2.
+   compiled by numba, on every core through the compile plan, and the package's bytecode
+   written) and the warm run (all read back), the wall time of each command and their
+   ratio. Issue #19's goal: a ratio of at most 2. Then once more into an empty
+   ``NUMBA_CACHE_DIR`` with ``CRANKFILM_PRECOMPILE=0``: each kernel compiled at its first
+   call, on one core, as before the plan.
 3. Unless ``--skip-kernels``: runs the same command once more in the venv's Python with
    ``NUMBA_CACHE_DIR`` set to a fresh empty folder (so that every kernel compiles again)
    and ``numba``'s ``Dispatcher.compile`` timed, and prints, per crankfilm kernel, how many
@@ -84,17 +86,27 @@ def _venv(where: Path, no_deps: bool, source: Path) -> Path:
     return where / "bin"
 
 
-def _timed_run(binary: Path, out: Path) -> tuple[float, str]:
+def _timed_run(binary: Path, out: Path, env: dict | None = None) -> tuple[float, str]:
     t = time.perf_counter()
     done = subprocess.run([str(binary / "crankfilm"), "run", "--out", str(out)],
-                          capture_output=True, text=True, check=True)
+                          capture_output=True, text=True, check=True, env=env)
     return time.perf_counter() - t, done.stderr
+
+
+def _serial_first_run(binary: Path, tmp: Path) -> float:
+    """A first run with every kernel compiled at its first call, on one core: an empty
+    ``NUMBA_CACHE_DIR`` and ``CRANKFILM_PRECOMPILE=0`` (the code before the compile plan)."""
+    cache = tmp / "serial-cache"
+    cache.mkdir()
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(cache), "CRANKFILM_PRECOMPILE": "0"}
+    return _timed_run(binary, tmp / "out-serial", env)[0]
 
 
 def _kernels(binary: Path, tmp: Path) -> dict:
     cache = tmp / "numba-cache"
     cache.mkdir()
-    env = {**os.environ, "NUMBA_CACHE_DIR": str(cache)}
+    # Every kernel at its first call in this one process, where the probe times it.
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(cache), "CRANKFILM_PRECOMPILE": "0"}
     done = subprocess.run([str(binary / "python"), "-c", PROBE, str(tmp / "probe")], env=env,
                           capture_output=True, text=True, check=True)
     return json.loads(done.stdout.strip().splitlines()[-1])
@@ -124,6 +136,11 @@ def main() -> None:
         rec.add("warm `crankfilm run` (kernels from the cache)", [warm], "s")
         rec.add("first run / warm run", [first / warm], "-")
         print(f"first run {first:6.1f} s, warm run {warm:6.1f} s, ratio {first / warm:4.2f}")
+        serial = _serial_first_run(binary, tmp)
+        rec.add("first run, each kernel compiled at its first call on one core "
+                "(CRANKFILM_PRECOMPILE=0)", [serial], "s")
+        rec.add("serial first run / warm run", [serial / warm], "-")
+        print(f"first run compiling on one core {serial:6.1f} s, ratio {serial / warm:4.2f}")
         if not args.skip_kernels:
             k = _kernels(binary, tmp)
             total = sum(k["own"].values())

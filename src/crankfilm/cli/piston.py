@@ -57,7 +57,7 @@ def piston(
     if out is not None:
         prepare_out_dir(out)
     n = c.numerics
-    announce_compiling()
+    announce_compiling("piston")
     t0 = time.perf_counter()
     with frozen_heap(), cycle_progress("piston", n.max_cycles, n.orbit_tolerance,
                                        enabled=not as_json and sys.stderr.isatty()

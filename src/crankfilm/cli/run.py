@@ -41,7 +41,7 @@ def run(
     prepare_out_dir(out)  # before the run, not after it
     n = c.numerics
     model = bearing_model.value if bearing_model is not None else n.bearing_model
-    announce_compiling()
+    announce_compiling(f"run-{model}")
     with frozen_heap(), cycle_progress(f"{c.name} ({model})", n.max_cycles, n.orbit_tolerance,
                                        enabled=sys.stderr.isatty()) as on_cycle, explained(c):
         sim = simulate(c, model, progress=on_cycle)
