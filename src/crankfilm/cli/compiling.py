@@ -38,7 +38,7 @@ def _is_ours(data: Any) -> bool:
     return str(getattr(func, "__module__", "")).startswith("crankfilm.")
 
 
-def announce_compiling(command: str | None = None) -> None:
+def announce_compiling(command: str | tuple[str, ...] | None = None) -> None:
     """From now on, print :data:`MESSAGE` on stderr when numba first compiles a kernel.
 
     Once per process, and only when a kernel of crankfilm misses numba's cache; on stderr,
@@ -46,8 +46,11 @@ def announce_compiling(command: str | None = None) -> None:
     it above the bar). Call it where a command starts its computation: it imports numba.
 
     With ``command`` (a tag of :mod:`crankfilm.film._compile_plan`: ``piston``,
-    ``run-finite``, ``run-short``), the kernels that command calls and the cache lacks
-    are compiled first, on every core (:func:`crankfilm.film.precompile.compile_plan`).
+    ``run-finite``, ``run-short``, or several), the kernels that command calls and the
+    cache lacks are compiled first, on every core
+    (:func:`crankfilm.film.precompile.compile_plan`). A sweep names the commands its
+    cases run: its worker processes then read the kernels back instead of each compiling
+    all of them at once.
     """
     _listen()
     if command is None or os.environ.get(PRECOMPILE_ENV, "1") == "0":

@@ -10,6 +10,7 @@ from typing import Annotated
 
 import typer
 
+from crankfilm.cli.compiling import announce_compiling
 from crankfilm.cli.display import runs_progress
 
 
@@ -35,6 +36,7 @@ def reproduce(
         raise typer.BadParameter("--full-check runs every point: leave out --quick",
                                  param_hint="--full-check")
     prepare_out_dir(out)
+    announce_compiling(("run-finite", "run-short"))  # for the workers, on every core
     t0 = time.perf_counter()
     with runs_progress(enabled=sys.stderr.isatty()) as progress:
         res = run(out, quick=quick, workers=workers, progress=progress,

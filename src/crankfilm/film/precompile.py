@@ -29,7 +29,7 @@ from collections.abc import Iterable, Sequence
 from pathlib import Path
 from typing import Any
 
-__all__ = ["PLAN_MODULE", "Kernel", "compile_kernel", "compile_plan", "kernels_for", "missing",
+__all__ = ["PLAN_MODULE", "compile_kernel", "compile_plan", "kernels_for", "missing",
            "parse_type", "to_compile", "type_text", "work"]
 
 #: How often a process that has nothing to take looks again [s].
@@ -37,9 +37,9 @@ POLL_S = 0.02
 #: The helper processes (beside this one) at most: one per further core.
 MAX_HELPERS = 3
 
-Kernel = tuple[str, str, tuple[str, ...], tuple[int, ...], frozenset[str]]
-"""One plan entry: module, function, argument types (:func:`type_text`), the indices of
-its callees in the plan, and the commands that call it."""
+#: One plan entry: module, function, argument types (:func:`type_text`), the indices of
+#: its callees in the plan, and the commands that call it.
+_Kernel = tuple[str, str, tuple[str, ...], tuple[int, ...], frozenset[str]]
 
 
 def type_text(t: Any) -> str:
@@ -83,13 +83,14 @@ def _dispatcher(module: str, name: str) -> Any:
 PLAN_MODULE = "crankfilm.film._compile_plan"
 
 
-def _plan(module: str = PLAN_MODULE) -> tuple[Kernel, ...]:
+def _plan(module: str = PLAN_MODULE) -> tuple[_Kernel, ...]:
     return importlib.import_module(module).PLAN
 
 
-def kernels_for(command: str, plan: str = PLAN_MODULE) -> list[int]:
-    """Indices in the plan of the kernels ``command`` (a plan tag) calls."""
-    return [i for i, k in enumerate(_plan(plan)) if command in k[4]]
+def kernels_for(command: str | Iterable[str], plan: str = PLAN_MODULE) -> list[int]:
+    """Indices in the plan of the kernels ``command`` (a plan tag, or several) calls."""
+    tags = {command} if isinstance(command, str) else set(command)
+    return [i for i, k in enumerate(_plan(plan)) if tags & k[4]]
 
 
 def _cached(dispatcher: Any, sig: tuple) -> bool | None:
@@ -126,7 +127,7 @@ def missing(indices: Iterable[int], plan: str = PLAN_MODULE) -> list[int] | None
     return out
 
 
-def to_compile(command: str, plan: str = PLAN_MODULE) -> list[int] | None:
+def to_compile(command: str | Iterable[str], plan: str = PLAN_MODULE) -> list[int] | None:
     """The plan entries a first run of ``command`` would compile: each kernel it calls
     from Python that the cache lacks, with those of its callees the cache lacks (a
     callee is only compiled on the way to a caller). None: the cache cannot be read."""
@@ -158,7 +159,7 @@ def _done(folder: Path, i: int) -> bool:
     return (folder / f"{i}.done").exists()
 
 
-def compile_kernel(kernel: Kernel) -> None:
+def compile_kernel(kernel: _Kernel) -> None:
     """Compile (or read back from the cache) one plan entry; a stale entry is passed by."""
     module, name, args, _, _ = kernel
     try:
@@ -167,7 +168,7 @@ def compile_kernel(kernel: Kernel) -> None:
         pass
 
 
-def work(folder: Path, order: Sequence[int], plan: Sequence[Kernel], peers: Any = None,
+def work(folder: Path, order: Sequence[int], plan: Sequence[_Kernel], peers: Any = None,
          stop: Any = None, compile_one: Any = compile_kernel) -> None:
     """Compile the kernels of ``order`` (indices in ``plan``, in this process's order of
     preference) that no process has taken, each once its callees in ``order`` are done.
