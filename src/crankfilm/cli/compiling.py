@@ -48,9 +48,11 @@ def announce_compiling(command: str | tuple[str, ...] | None = None) -> None:
     With ``command`` (a tag of :mod:`crankfilm.film._compile_plan`: ``piston``,
     ``run-finite``, ``run-short``, or several), the kernels that command calls and the
     cache lacks are compiled first, on every core
-    (:func:`crankfilm.film.precompile.compile_plan`). A sweep names the commands its
-    cases run: its worker processes then read the kernels back instead of each compiling
-    all of them at once.
+    (:func:`crankfilm.film.precompile.compile_plan`). ``reproduce`` names the commands
+    its studies run: its worker processes then read the kernels back instead of each
+    compiling all of them at once. Telling whether anything is missing costs a process
+    that has not imported the kernels about 0.7 s (numba and the kernels' modules), so a
+    sweep, often short and on a warm cache, does not ask.
     """
     _listen()
     if command is None or os.environ.get(PRECOMPILE_ENV, "1") == "0":

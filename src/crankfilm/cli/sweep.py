@@ -9,7 +9,6 @@ from typing import Annotated
 
 import typer
 
-from crankfilm.cli.compiling import announce_compiling
 from crankfilm.cli.display import print_table, sweep_progress
 from crankfilm.errors import InputError
 
@@ -72,9 +71,6 @@ def sweep(
     spec = load_sweep(sweep_file)  # every case validated before any work
     fn = _job(job)
     out_dir = prepare_out_dir(out if out is not None else Path(sweep_file.stem))
-    if scheduler is None:  # local workers share this machine's numba cache
-        announce_compiling("piston" if job is JobName.piston else
-                           tuple(f"run-{m}" for m in spec.bearing_models))
     try:
         with sweep_progress(f"sweep {spec.name}", enabled=sys.stderr.isatty()) as progress:
             result = run_sweep(spec, out_dir, fn, executor=scheduler, workers=workers,
