@@ -18,6 +18,7 @@ from pathlib import Path
 
 import pytest
 
+from crankfilm.studies.cluster import STOPPED, CaseStopped, watched
 from crankfilm.studies.faults import SweepInterrupted
 from crankfilm.studies.sweeps import load_sweep, piston_job, run_sweep
 from tests.test_sweep_faults import FAST
@@ -182,3 +183,49 @@ def test_a_signal_to_the_client_stops_the_tasks_running_on_the_cluster(tmp_path,
     after = _records(out)
     assert set(after) == CASES and after["c000-finite"] == before["c000-finite"]
     assert not list(out.glob("cases/*/interrupted.json"))
+
+
+# --------------------------------------------------------------------------------------
+# the stop within one worker, without a cluster
+
+
+def _stop_soon(after_s: float = 0.1) -> threading.Event:
+    event = threading.Event()
+    threading.Timer(after_s, event.set).start()
+    return event
+
+
+def test_a_stop_the_case_swallowed_once_is_raised_again_until_the_case_ends():
+    # A CaseStopped delivered in a garbage-collector callback is dropped (seen on a
+    # cluster): the case, as here, runs on; the watcher must raise again.
+    swallowed = []
+
+    def case() -> str:
+        deadline = time.monotonic() + 20.0
+        while time.monotonic() < deadline:
+            try:
+                while time.monotonic() < deadline:
+                    sum(range(100))
+            except CaseStopped:
+                if swallowed:
+                    raise
+                swallowed.append(time.monotonic())
+        return "ran to its end"
+
+    t = time.monotonic()
+    assert watched(_stop_soon(), case) == STOPPED
+    assert len(swallowed) == 1 and time.monotonic() - t < 5.0
+
+
+def _short_case() -> str:
+    time.sleep(0.01)
+    return "done"
+
+
+def test_a_case_that_ends_as_it_is_stopped_leaves_nothing_pending_in_its_thread():
+    for after_s in (0.0, 0.005, 0.01, 0.015) * 5:  # the stop before, at, after the end
+        assert watched(_stop_soon(after_s), _short_case) in ("done", STOPPED)
+        t = time.monotonic()
+        while time.monotonic() - t < 0.2:  # a pending CaseStopped would be raised here
+            sum(range(100))
+    assert watched(threading.Event(), lambda: 7) == 7  # never stopped: its value

@@ -14,7 +14,8 @@ on a ``distributed.Client``. Two things Dask alone does not do:
   on a ``distributed.Event`` of the sweep; :meth:`ClusterCases.stop` sets it, and the
   watcher raises :class:`CaseStopped` in the case's thread (``PyThreadState_SetAsyncExc``,
   delivered at the next Python bytecode, so within a time step of the solvers; never in
-  the middle of an import or a numba compilation, which would leave the worker broken).
+  the middle of an import or a numba compilation, which would leave the worker broken),
+  and again until the case has ended (:func:`watched`).
   This works on a cluster the sweep does not own, without restarting anyone's workers.
 """
 
@@ -32,7 +33,7 @@ from concurrent.futures import wait as wait_futures
 from typing import Any
 
 __all__ = ["LOST_RESUBMITS", "STOP_GRACE_S", "STOP_POLL_S", "STOPPED", "CaseStopped",
-           "ClusterCases", "run_stoppable"]
+           "ClusterCases", "run_stoppable", "watched"]
 
 #: How often a case submitted again after its worker died, at most.
 LOST_RESUBMITS = 2
@@ -42,6 +43,8 @@ STOP_POLL_S = 1.0
 STOP_GRACE_S = 15.0
 #: How often a stop waiting for a case to leave an import or a compilation looks again [s].
 _DEFER_S = 0.02
+#: How long a stop waits for a case it raised in to end before it raises again [s].
+_RETRY_S = 0.05
 #: What a stopped case returns (the sweep, stopped, records it as interrupted).
 STOPPED = {"status": "stopped"}
 
@@ -75,14 +78,36 @@ def _raise_in(thread_id: int) -> bool:
     return n == 1
 
 
-class _Watch:
-    """The watcher of one running case: raises in it once, and only while it runs."""
+def _clear_in(thread_id: int) -> None:
+    """Drop a :class:`CaseStopped` still pending in thread ``thread_id`` (NULL clears)."""
+    ctypes.pythonapi.PyThreadState_SetAsyncExc(ctypes.c_ulong(thread_id), None)
 
-    def __init__(self, thread_id: int) -> None:
+
+class _Watch:
+    """The watcher of one running case: raises in it, only while it runs, until it ends.
+
+    Once is not enough: an exception delivered while the case's thread runs a garbage
+    collector callback (distributed installs one) is printed and dropped ("Exception
+    ignored in ... _gc_callback"), and the case ran on (seen). So the watcher raises
+    again every :data:`_RETRY_S` until the case has ended.
+    """
+
+    def __init__(self, thread_id: int, frame: Any) -> None:
         self.thread_id = thread_id
+        self.frame = frame  # :func:`watched`'s: the case runs in what it calls
         self.lock = threading.Lock()
         self.ended = False
         self.raised = False
+
+    def in_case(self) -> bool:
+        """Whether the case's thread runs the case: below :func:`watched`'s frame, in a
+        call other than the watch's own start and end (an exception there, or in
+        :func:`watched` itself, would escape the case's handler)."""
+        frame = sys._current_frames().get(self.thread_id)
+        child = None
+        while frame is not None and frame is not self.frame:
+            child, frame = frame, frame.f_back
+        return frame is not None and child is not None and child.f_code not in _OWN
 
     def watch(self, event: Any) -> None:
         while True:
@@ -95,14 +120,15 @@ class _Watch:
             with self.lock:
                 if self.ended:
                     return
-        while True:  # stop: once the case is out of any import or compilation
+        while True:  # stop: whenever the case is out of any import or compilation
             with self.lock:  # the case ends, or is stopped, not both
                 if self.ended:
                     return
-                if _stoppable_now(self.thread_id):
-                    self.raised = _raise_in(self.thread_id)
-                    return
-            time.sleep(_DEFER_S)
+                wait = _DEFER_S
+                if (self.in_case() and _stoppable_now(self.thread_id)
+                        and _raise_in(self.thread_id)):
+                    self.raised, wait = True, _RETRY_S
+            time.sleep(wait)
 
     def end(self) -> bool:
         """Mark the case ended; True if it was stopped (the exception is on its way)."""
@@ -123,18 +149,38 @@ def run_stoppable(stop: str, fn: Callable[..., Any], *args: Any) -> Any:
     event = Event(stop, client=get_client())
     if event.is_set():  # queued when the sweep stopped
         return STOPPED
-    w = _Watch(threading.get_ident())
-    threading.Thread(target=w.watch, args=(event,), daemon=True,
-                     name="crankfilm-stop-watch").start()
+    return watched(event, fn, *args)
+
+
+def watched(event: Any, fn: Callable[..., Any], *args: Any) -> Any:
+    """``fn(*args)`` in this thread, stopped once ``event.wait(timeout)`` says so.
+
+    Returns the value of ``fn``, or :data:`STOPPED` if the stop came while it ran; no
+    :class:`CaseStopped` escapes, and none is left pending in this thread.
+    """
+    thread = threading.get_ident()
+    w = _Watch(thread, sys._getframe())
     try:
+        threading.Thread(target=w.watch, args=(event,), daemon=True,
+                         name="crankfilm-stop-watch").start()
         value = fn(*args)
-        if w.end():  # stopped as the case ended: take the exception here, not in Dask
-            while True:
-                time.sleep(0.01)
-        return value
     except CaseStopped:
-        w.end()
-        return STOPPED
+        value = STOPPED
+    # The watcher raises no more (this thread is out of the case), but one it raised as
+    # the case returned may still be pending: it comes at the next call, inside the try.
+    while True:
+        try:
+            stopped = w.end()
+            if stopped:
+                _clear_in(thread)
+            break
+        except CaseStopped:
+            value = STOPPED
+    return STOPPED if stopped else value
+
+
+#: The calls of :func:`watched` that are not the case (the watcher does not raise there).
+_OWN = (threading.Thread.start.__code__, _Watch.end.__code__, _clear_in.__code__)
 
 
 class ClusterCases(Executor):
