@@ -93,20 +93,20 @@ def _timed_run(binary: Path, out: Path, env: dict | None = None) -> tuple[float,
     return time.perf_counter() - t, done.stderr
 
 
-def _serial_first_run(binary: Path, tmp: Path) -> float:
-    """A first run with every kernel compiled at its first call, on one core: an empty
-    ``NUMBA_CACHE_DIR`` and ``CRANKFILM_PRECOMPILE=0`` (the code before the compile plan)."""
-    cache = tmp / "serial-cache"
+def _serial_env(cache: Path) -> dict:
+    """An empty numba cache at ``cache`` and no compile plan: every kernel compiled at its
+    first call, in the command's own process, on one core."""
     cache.mkdir()
-    env = {**os.environ, "NUMBA_CACHE_DIR": str(cache), "CRANKFILM_PRECOMPILE": "0"}
-    return _timed_run(binary, tmp / "out-serial", env)[0]
+    return {**os.environ, "NUMBA_CACHE_DIR": str(cache), "CRANKFILM_PRECOMPILE": "0"}
+
+
+def _serial_first_run(binary: Path, tmp: Path) -> float:
+    """A first run as before the compile plan."""
+    return _timed_run(binary, tmp / "out-serial", _serial_env(tmp / "serial-cache"))[0]
 
 
 def _kernels(binary: Path, tmp: Path) -> dict:
-    cache = tmp / "numba-cache"
-    cache.mkdir()
-    # Every kernel at its first call in this one process, where the probe times it.
-    env = {**os.environ, "NUMBA_CACHE_DIR": str(cache), "CRANKFILM_PRECOMPILE": "0"}
+    env = _serial_env(tmp / "numba-cache")  # in one process, where the probe times it
     done = subprocess.run([str(binary / "python"), "-c", PROBE, str(tmp / "probe")], env=env,
                           capture_output=True, text=True, check=True)
     return json.loads(done.stdout.strip().splitlines()[-1])

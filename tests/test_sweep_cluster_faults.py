@@ -229,3 +229,15 @@ def test_a_case_that_ends_as_it_is_stopped_leaves_nothing_pending_in_its_thread(
         while time.monotonic() - t < 0.2:  # a pending CaseStopped would be raised here
             sum(range(100))
     assert watched(threading.Event(), lambda: 7) == 7  # never stopped: its value
+
+
+def test_a_case_that_fails_raises_its_error_and_ends_its_watch():
+    def failing() -> None:
+        raise ValueError("the case's own error")
+
+    with pytest.raises(ValueError, match="own error"):
+        watched(threading.Event(), failing)
+    deadline = time.monotonic() + 5.0  # the watcher looks at its case once a second
+    while any(t.name == "crankfilm-stop-watch" for t in threading.enumerate()):
+        assert time.monotonic() < deadline, "the watch of a failed case runs on"
+        time.sleep(0.05)

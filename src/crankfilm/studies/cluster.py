@@ -166,21 +166,32 @@ def watched(event: Any, fn: Callable[..., Any], *args: Any) -> Any:
         value = fn(*args)
     except CaseStopped:
         value = STOPPED
-    # The watcher raises no more (this thread is out of the case), but one it raised as
-    # the case returned may still be pending: it comes at the next call, inside the try.
+    except BaseException:
+        _settle(w, thread)  # a case that failed ends its watch too
+        raise
+    return STOPPED if _settle(w, thread) else value
+
+
+def _settle(w: _Watch, thread: int) -> bool:
+    """End the watch of this thread's case; True if a stop was raised in it.
+
+    The watcher raises no more (the thread is out of the case), but one it raised as the
+    case returned may still be pending: it comes at the next call, inside the try here,
+    or is cleared.
+    """
     while True:
         try:
             stopped = w.end()
             if stopped:
                 _clear_in(thread)
-            break
+            return stopped
         except CaseStopped:
-            value = STOPPED
-    return STOPPED if stopped else value
+            pass  # end() now says it was stopped
 
 
 #: The calls of :func:`watched` that are not the case (the watcher does not raise there).
-_OWN = (threading.Thread.start.__code__, _Watch.end.__code__, _clear_in.__code__)
+_OWN = (threading.Thread.start.__code__, _Watch.end.__code__, _clear_in.__code__,
+        _settle.__code__)
 
 
 class ClusterCases(Executor):
