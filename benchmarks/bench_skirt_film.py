@@ -50,7 +50,8 @@ def main() -> None:
     if not os.path.exists(args.states):
         record(args.states)
     from crankfilm.film import reynolds
-    from crankfilm.film.skirt import skirt_film, with_stiffness
+    from crankfilm.film.skirt import skirt_film
+    from crankfilm.film.skirt_stiffness import with_stiffness
 
     with open(args.states, "rb") as f:
         best = pickle.load(f)

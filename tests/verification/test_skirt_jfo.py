@@ -22,8 +22,9 @@ from crankfilm.dynamics.piston_orbit import piston_cycle_map, theta_change
 from crankfilm.dynamics.shooting import newton_orbit
 from crankfilm.errors import InputError
 from crankfilm.film.journal import Grid
-from crankfilm.film.skirt import PistonParams, skirt_film, with_stiffness
+from crankfilm.film.skirt import PistonParams, skirt_film
 from crankfilm.film.skirt_jfo import SkirtJFOSolution
+from crankfilm.film.skirt_stiffness import with_stiffness
 
 
 @pytest.fixture(scope="module")

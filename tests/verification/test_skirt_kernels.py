@@ -27,6 +27,7 @@ from crankfilm.film.skirt_geometry import (
     shear_through_gap,
     shear_through_gap_reference,
 )
+from crankfilm.film.skirt_stiffness import position_loads
 
 RTOL = 1e-12
 
@@ -165,3 +166,32 @@ def test_film_gaps_are_the_numpy_twins_bit_for_bit(piston, profiled):
         for name in ("h", "h_tf", "h_af", "lever"):
             assert np.array_equal(getattr(k, name), getattr(r, name))
         assert (k.slope is None) == (not profiled)
+
+
+@pytest.mark.parametrize("rough", [False, True])
+@pytest.mark.parametrize("profiled", [False, True])
+def test_film_stiffness_in_one_pass_equals_the_numpy_twin(piston, rough, profiled):
+    """The compiled position derivative of the loads (conductances, source, the bordered
+    factor's back-substitutions, load integrals, shear through the gap) equals its numpy
+    twin, also where the active set moved on from the factorised set (a warm start from
+    another position: re-filled and newly cavitated nodes on the border)."""
+    par = dataclasses.replace(piston, surface=piston.surface if rough else None)
+    if profiled:
+        par = dataclasses.replace(par, profile=SkirtProfile(
+            crown_height=2e-6, crown_position=0.01, taper=1e-6, ovality=0.5e-6,
+            skirt_length=par.skirt_length))
+    C, L = par.clearance, par.skirt_length
+    v = np.array([0.04, -0.03])
+    bordered = 0
+    for q, q_warm, v_p in ((np.array([0.6 * C, -0.5 * C]), None, 3.1),
+                           (np.array([0.9 * C, -0.7 * C]), np.array([0.5 * C, -0.2 * C]), -2.4),
+                           (np.array([-0.4 * C, 0.8 * C]), np.array([-0.6 * C, 0.5 * C]), 1.7)):
+        warm = None if q_warm is None else skirt_film(par, q_warm, v, v_p, 0.9 * L, 2e5).solution
+        film = skirt_film(par, q, v, v_p, 0.9 * L, 2e5, warm)
+        assert film.factor.border is not None
+        bordered += film.factor.border[0].shape[0] > 0
+        stiffness, friction_q = position_loads(par, film, v_p)
+        ref_k, ref_f = twin.position_loads_reference(par, film, v_p)
+        _close(stiffness, ref_k)
+        _close(friction_q, ref_f)
+    assert bordered  # a set that moved on from its factor was among them

@@ -15,7 +15,8 @@ from crankfilm.dynamics.piston import piston_cycle, piston_from_vector, piston_v
 from crankfilm.errors import SolverError
 from crankfilm.film.journal import Grid
 from crankfilm.film.rough import Roughness, SkirtProfile, composite_modulus
-from crankfilm.film.skirt import skirt_film, with_stiffness
+from crankfilm.film.skirt import skirt_film
+from crankfilm.film.skirt_stiffness import with_stiffness
 from crankfilm.film.skirt_tangent import step_derivatives
 
 #: Two cast-iron surfaces (E = 110 GPa, ν = 0.26 each).

@@ -13,7 +13,8 @@ from crankfilm import adapters
 from crankfilm.config import load_case
 from crankfilm.film.journal import Grid
 from crankfilm.film.rough import SkirtProfile
-from crankfilm.film.skirt import skirt_film, with_stiffness
+from crankfilm.film.skirt import skirt_film
+from crankfilm.film.skirt_stiffness import with_stiffness
 
 
 @pytest.fixture(scope="module")

@@ -46,10 +46,10 @@ from crankfilm.film.skirt import (
     PistonParams,
     eccentricity_at,
     skirt_film,
-    with_stiffness,
 )
 from crankfilm.film.skirt_flows import with_flows
 from crankfilm.film.skirt_jfo import carry
+from crankfilm.film.skirt_stiffness import with_stiffness
 from crankfilm.film.skirt_tangent import content_step_tangent
 from crankfilm.mechanism import kinematics
 from crankfilm.mechanism.gas import CylinderPressure

@@ -22,8 +22,8 @@ from crankfilm.film.skirt import (
     PistonParams,
     eccentricity_at,
     skirt_film,
-    with_stiffness,
 )
+from crankfilm.film.skirt_stiffness import with_stiffness
 from crankfilm.film.skirt_tangent import step_derivatives
 
 __all__ = ["film_stiffness", "newton", "step_tangent", "trust_newton"]
@@ -68,10 +68,11 @@ def newton(par, state, k, inputs, dt, warm, v, newton_tol, max_newton, mode, whe
         else:
             F, Mo = film.lateral
             G = np.array([F + T[1], Mo + lever * T[1]])
-        r = M @ (v - state.v) / dt - G
+        inertia = M @ (v - state.v) / dt
+        r = inertia - G
         # Relative to the loads in play (the pin force), so a nearly unloaded piston at
         # rest converges too.
-        scale = np.abs(G).max() + np.abs(T).max() + np.abs(M @ (v - state.v) / dt).max()
+        scale = np.abs(G).max() + np.abs(T).max() + np.abs(inertia).max()
         if np.abs(r).max() <= newton_tol * scale:
             return q, v, film, T, it
         # The line search's merit, |r| in velocity units [m/s] (plain Newton has none).
@@ -81,7 +82,7 @@ def newton(par, state, k, inputs, dt, warm, v, newton_tol, max_newton, mode, whe
             lam *= 0.5  # Armijo on |r| in velocity units
             v = base[1] + lam * base[2]
             continue
-        dv = -np.linalg.solve(_step_matrix(par, film, inputs, k, dt, state), r)
+        dv = -(_inverse2(_step_matrix(par, film, inputs, k, dt, state)) @ r)
         if accept and np.abs(r).max() <= ACCEPT * newton_tol * scale:
             # Quadratic convergence: the corrected velocity's residual, ~C |r|² with C of
             # order 1-10, is far inside the tolerance; no further film solve is needed.
@@ -180,7 +181,7 @@ def _step_matrix(par, film, inputs, k, dt, state):
 def film_stiffness(film) -> tuple[np.ndarray, np.ndarray]:
     """The film's own ∂(F_h, M_h + M_f)/∂(e_t, e_b) [N/m, N] and ∂F_f,X/∂(e_t, e_b) [N/m],
     asperities excluded, of a film with its position derivatives
-    (:func:`~crankfilm.film.skirt.with_stiffness`)."""
+    (:func:`~crankfilm.film.skirt_stiffness.with_stiffness`)."""
     if film.contact is None:
         return film.stiffness, film.friction_q
     return film.stiffness - film.contact.stiffness, film.friction_q - film.contact.friction_q
@@ -248,19 +249,31 @@ def step_tangent(par: PistonParams, step: PistonStep, k: int, inputs: CycleInput
     """
     M = par.mass_matrix
     lever = par.pin - par.com
-    where = f"piston at crank angle {np.degrees(inputs.phi[k]) % 360:.1f} deg"
     if film is None or film.stiffness is None:
+        where = f"piston at crank angle {np.degrees(inputs.phi[k]) % 360:.1f} deg"
         film = with_stiffness(par, step.film, inputs.v_p[k], where)
     arm = inputs.dT[k][1] * np.array([1.0, lever])  # ∂G/∂F_f through T_y
     g_v = film.jacobian + np.outer(arm, film.friction_v)
     g_q = film.stiffness + np.outer(arm, film.friction_q)
-    J = M / dt - g_v - dt * g_q
+    J_inv = _inverse2(M / dt - g_v - dt * g_q)
     g_start = g_q
     if film.start_stiffness is not None:
         g_start = g_q + film.start_stiffness + np.outer(arm, film.friction_q0)
-    b = np.linalg.solve(J, np.hstack([g_start, M / dt]))  # dv' per (dq, dv)
-    a = np.zeros((4, 4))
-    a[2:] = b
-    a[:2] = dt * b
-    a[:2, :2] += np.eye(2)
+    a = np.empty((4, 4))
+    a[2:, :2] = J_inv @ g_start  # dv' per dq
+    a[2:, 2:] = J_inv @ (M / dt)  # dv' per dv
+    a[:2] = dt * a[2:]
+    a[0, 0] += 1.0
+    a[1, 1] += 1.0
     return a
+
+
+def _inverse2(a: np.ndarray) -> np.ndarray:
+    """The inverse of a 2x2 matrix by its adjugate (a LAPACK solve of a 2x2 system costs
+    more in its call than in its arithmetic); :class:`numpy.linalg.LinAlgError` if it is
+    exactly singular, where :func:`numpy.linalg.solve` raises too."""
+    (p, q), (r, s) = a.tolist()
+    det = p * s - q * r
+    if det == 0.0:
+        raise np.linalg.LinAlgError("singular 2x2 Newton matrix")
+    return np.array([[s, -q], [-r, p]]) / det

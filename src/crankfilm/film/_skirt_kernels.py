@@ -288,3 +288,35 @@ def film_gaps(C, q0, q1, s_n, s_tf, s_af, d_n, d_tf, d_af):
     _gap(C, q0, q1, s_tf, d_tf, h_tf)
     _gap(C, q0, q1, s_af, d_af, h_af)
     return h, h_tf, h_af
+
+
+@njit(cache=True)
+def edge_flows(f0, ga, p, cav, edge_gap, face_gap, rough, v_p, width, dx, mu):
+    """Flows along +x′ through the top and bottom edges of a Reynolds or Gümbel skirt film
+    [m³/s]: each edge node's Couette flow plus the pressure flow of its face less half its
+    half cell's source, counted where the node inside the film is full (``rough``: the
+    half cell's wedge from the face's gap ``face_gap`` to the node's ``edge_gap``)."""
+    nt, nn = p.shape
+    wedge = 12.0 * mu * v_p / dx
+    out_lo = 0.0
+    out_hi = 0.0
+    gap_lo = 0.0
+    gap_hi = 0.0
+    for i in range(nt):
+        s_lo = 0.0
+        s_hi = 0.0
+        if not cav[i, 0]:
+            s_lo = f0[i, 0]
+            if rough:
+                s_lo += wedge * (face_gap[i, 0] - edge_gap[i, 0])
+        if not cav[i, cav.shape[1] - 1]:
+            s_hi = f0[i, nn - 1]
+            if rough:
+                s_hi += wedge * (edge_gap[i, 1] - face_gap[i, nn - 2])
+        out_lo += ga[i, 0] * (p[i, 1] - p[i, 0]) - 0.5 * s_lo
+        out_hi += ga[i, nn - 2] * (p[i, nn - 2] - p[i, nn - 1]) - 0.5 * s_hi
+        gap_lo += edge_gap[i, 0]
+        gap_hi += edge_gap[i, 1]
+    scale = width * dx / (12.0 * mu)
+    return (0.5 * v_p * width * gap_lo - out_lo * scale,
+            0.5 * v_p * width * gap_hi + out_hi * scale)

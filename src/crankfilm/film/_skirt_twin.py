@@ -13,6 +13,7 @@ import numpy as np
 
 from crankfilm.film import skirt_jfo
 from crankfilm.film.jfo import JFOTerms
+from crankfilm.film.leakage import sliding_edge_flows
 from crankfilm.film.reynolds import FilmSolution
 from crankfilm.film.rough.asperity import asperity_fields
 from crankfilm.film.rough.flow_factors import (
@@ -23,7 +24,7 @@ from crankfilm.film.rough.flow_factors import (
     shear_flow_factor,
 )
 from crankfilm.film.rough.surface import Roughness
-from crankfilm.film.skirt import PistonFilm, PistonParams, edge_flows
+from crankfilm.film.skirt import PistonFilm, PistonParams
 from crankfilm.film.skirt_geometry import _Geometry, _weights, field_integrals_reference
 from crankfilm.film.skirt_rough import (
     ContactLoads,
@@ -90,6 +91,18 @@ def reynolds_sources_reference(geo: _Geometry, mu: float, v: np.ndarray, v_p: fl
     return f
 
 
+def edge_flows_numpy(sol: FilmSolution, geo: _Geometry, v_p: float, width: float,
+                     viscosity: float, problem) -> tuple[float, float]:
+    """Numpy twin of the compiled edge flows of a Reynolds or Gümbel skirt film
+    (:func:`crankfilm.film.skirt_flows.edge_flows`): the conserved, second-order flows of
+    :func:`crankfilm.film.leakage.sliding_edge_flows` [m³/s]."""
+    if geo.rough is None:
+        return sliding_edge_flows(problem, sol.p, sol.cavitated, geo.h[:, [0, -1]], v_p,
+                                  width, geo.dx, viscosity)
+    return sliding_edge_flows(problem, sol.p, sol.cavitated, geo.rough.edge_gap, v_p, width,
+                              geo.dx, viscosity, geo.rough.gap_a)
+
+
 def edge_flows_reference(geo: _Geometry, p: np.ndarray, mu: float, v_p: float, width: float):
     """Flows along +x′ through the top and bottom edge nodes (rough Reynolds film) [m³/s]:
     the Couette flow on h_T + σφ_s, the pressure flow φ h_T³ as in the conductances."""
@@ -129,9 +142,9 @@ def skirt_loads_reference(par: PistonParams, sol: FilmSolution, geo: _Geometry,
                           fields: np.ndarray, v_p: float, h_min: float,
                           terms: JFOTerms | None = None, problem=None) -> PistonFilm:
     """Numpy twin of :func:`crankfilm.film.skirt._skirt_loads` (the friction without the
-    asperities'). The edge flows are numpy already (:func:`crankfilm.film.skirt.edge_flows`,
-    on the film's ``problem``); with no ``problem`` (Reynolds or Gümbel) the twin gives
-    the first-order one-sided edge flows instead."""
+    asperities'). The edge flows are :func:`edge_flows_numpy` on the film's ``problem``;
+    with no ``problem`` (Reynolds or Gümbel) the twin gives the first-order one-sided edge
+    flows instead."""
     R, mu = par.radius, par.viscosity
     dth = par.grid.dtheta
     cos_n = np.cos(par.grid.theta)
@@ -145,7 +158,7 @@ def skirt_loads_reference(par: PistonParams, sol: FilmSolution, geo: _Geometry,
         q_edges = skirt_jfo.face_flows(mu, sol, terms, geo.h_af, geo.dx, v_p, R * dth, rg)
         share = skirt_jfo.cavitated_share(sol, par.grid.n_axial)
     elif problem is not None:
-        q_edges = edge_flows(sol, geo, v_p, R * dth, mu, None, problem)
+        q_edges = edge_flows_numpy(sol, geo, v_p, R * dth, mu, problem)
         share = sol.cavitated.sum() / (sol.cavitated.shape[0] * par.grid.n_axial)
     else:
         if rg is None:
@@ -164,3 +177,30 @@ def skirt_loads_reference(par: PistonParams, sol: FilmSolution, geo: _Geometry,
         min_film=h_min, min_film_at=float(x[j]), max_pressure=float(sol.p.max()),
         cavitated_share=float(share),
     )
+
+
+def position_loads_reference(par: PistonParams, film: PistonFilm,
+                             v_p: float) -> tuple[np.ndarray, np.ndarray]:
+    """Numpy twin of :func:`crankfilm.film.skirt_stiffness.position_loads`: the
+    conductances' and source's position derivatives in numpy, the pressure's by scipy's
+    sparse LU (:func:`crankfilm.film._deriv_twin.position_derivative_reference`), the load
+    integrals and the shear through the gap by their numpy twins."""
+    from crankfilm.film._deriv_twin import position_derivative_reference
+    from crankfilm.film.skirt_geometry import shear_through_gap_reference
+    from crankfilm.film.skirt_rough import reynolds_source_derivative
+
+    g, geo, mu = par.grid, film.geometry, par.viscosity
+    width, L = par.radius * g.dtheta, par.skirt_length
+    if geo.rough is not None:
+        dgt, dga = conductances(geo, width)[2:]
+        df = reynolds_source_derivative(geo, mu, film.velocity, v_p)
+    else:
+        dgt = 3.0 * geo.h_tf**2 * geo.shape_tf / width**2
+        dga = 3.0 * geo.h_af**2 * geo.shape_af / geo.dx**2
+        cos_n = np.cos(g.theta)[:, None]
+        df = np.broadcast_to(np.stack([6.0 * mu * v_p / L * cos_n, -6.0 * mu * v_p / L * cos_n]),
+                             (2, g.n_theta, g.n_axial + 1))
+    dq = position_derivative_reference(film.problem, film.solution, dgt, dga, df, "reynolds")
+    force, moment, fr_p = field_integrals_reference(par, geo, dq)
+    fr_geo, mf_geo = shear_through_gap_reference(par, geo, film.solution.p, 1.0, v_p)
+    return np.array([force, moment + mf_geo]), fr_p + fr_geo

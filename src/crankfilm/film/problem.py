@@ -53,6 +53,8 @@ class FilmProblem:
     @property
     def supplied(self) -> bool:
         """True when a held node is at a supply pressure other than 0."""
+        if isinstance(self.p_held, float):  # one for all: the common case, asked every solve
+            return bool(self.p_held != 0.0)
         return bool(np.any(np.asarray(self.p_held) != 0.0))
 
     def held_pressures(self) -> np.ndarray:

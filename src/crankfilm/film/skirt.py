@@ -9,7 +9,7 @@ The film is solved by the same Reynolds kernel as the journal bearings (axial di
 (Couette) term of the bore wall moving at +V_p along x′. Besides the loads, a solve gives
 their exact derivatives on its cavitation set: per unit of the velocities (ė_t, ė_b) from
 the unit fields of the same factorisation, and, on request, per unit of the positions
-(e_t, e_b) from :func:`crankfilm.film.reynolds.position_derivative`.
+(e_t, e_b) by back-substitutions on its factor (:mod:`crankfilm.film.skirt_stiffness`).
 
 Under ``cavitation = "jfo"`` the film is mass-conserving and its content is state: each
 solve is one backward-Euler step from the previous step's content
@@ -19,7 +19,6 @@ solve is one backward-Euler step from the previous step's content
 
 from __future__ import annotations
 
-import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
@@ -27,7 +26,7 @@ import numpy as np
 from crankfilm.constants import CAVITATION_MODELS, COLLAPSE_FRACTION, MIN_FILM_PARAMETER
 from crankfilm.errors import InputError, SolverError
 from crankfilm.film import _skirt_kernels as _k
-from crankfilm.film import jfo, reynolds, skirt_jfo, skirt_rough
+from crankfilm.film import reynolds, skirt_jfo, skirt_rough
 from crankfilm.film.jfo import JFOTerms
 from crankfilm.film.journal import Grid
 from crankfilm.film.reynolds import FilmFactor, FilmProblem, FilmSolution
@@ -35,12 +34,10 @@ from crankfilm.film.rough.profile import SkirtProfile
 from crankfilm.film.rough.surface import Roughness, is_rough
 from crankfilm.film.skirt_flows import edge_flows
 from crankfilm.film.skirt_geometry import (
-    _field_integrals,
     _Geometry,
     _geometry,
     cosines,
     eccentricity_at,  # noqa: F401 (re-exported: crankfilm.dynamics.piston)
-    shear_through_gap,
 )
 from crankfilm.film.skirt_rough import ContactLoads
 
@@ -288,69 +285,6 @@ def skirt_film(par: PistonParams, q: np.ndarray, v: np.ndarray, v_p: float, l_p:
 
 class Penetration(SolverError):
     """A rough skirt pressed through the bore (h ≤ 0): a Newton trial to cut back."""
-
-
-def with_stiffness(par: PistonParams, film: PistonFilm, v_p: float,
-                   where: str = "piston") -> PistonFilm:
-    """``film`` with its position derivatives (back-substitutions on the solve's factor;
-    under jfo one more solve with its own matrix).
-
-    Under jfo, on the solution's split (full and cavitated nodes held): the derivative at
-    fixed start content, and (a time step) the part through the start position q_n,
-    ``start_stiffness``, with the start's θ_n held (:func:`skirt_jfo.start_position_fields`).
-    θ's own response in the cavity is left out of the friction's derivatives.
-
-    Parameters
-    ----------
-    par
-        Piston constants.
-    film
-        A film returned by :func:`skirt_film`.
-    v_p : float
-        Piston axial velocity V_p of that film [m/s].
-    where
-        Text naming the instant, for error messages.
-    """
-    g, geo, prob, sol = par.grid, film.geometry, film.problem, film.solution
-    R, L, mu = par.radius, par.skirt_length, par.viscosity
-    rough = geo.rough is not None
-    if rough:
-        dgt, dga = skirt_rough.conductances(geo, R * g.dtheta)[2:]
-    else:
-        dgt = 3.0 * geo.h_tf**2 * geo.shape_tf / (R * g.dtheta) ** 2
-        dga = 3.0 * geo.h_af**2 * geo.shape_af / geo.dx**2
-    theta, extra = 1.0, {}
-    if film.terms is None:
-        if rough:
-            df = skirt_rough.reynolds_source_derivative(geo, mu, film.velocity, v_p)
-        else:
-            # Couette source 6 μ V_p ∂h/∂x′ = -6 μ V_p (e_b - e_t)/L cos θ.
-            cos_n = cosines(g)[:, None]
-            df = np.broadcast_to(np.stack([6.0 * mu * v_p / L * cos_n,
-                                           -6.0 * mu * v_p / L * cos_n]),
-                                 (2, g.n_theta, g.n_axial + 1))
-        if film.factor is not None:  # back-substitutions on the solve's own factor
-            dq = reynolds.factor_derivative(film.factor, dgt, dga, df)
-        else:
-            dq = reynolds.position_derivative(prob, sol, dgt, dga, np.ascontiguousarray(df),
-                                              par.cavitation)
-    else:
-        terms, theta = film.terms, sol.theta
-        dc = skirt_jfo.couette_derivative(geo, mu, v_p, terms)
-        ds = skirt_jfo.steady_squeeze_derivative(geo, mu, sol, film.velocity)
-        dq = jfo.position_derivative(prob, terms, sol, dgt, dga, dc, ds)
-        if sol.dt is not None:
-            dq0 = skirt_jfo.start_position_fields(prob, terms, sol, terms.unit, sol.dt)
-            f0, m0, fr0 = _field_integrals(par, geo, dq0)
-            extra = {"start_stiffness": np.array([f0, m0]), "friction_q0": fr0}
-    force, moment, fr_p = _field_integrals(par, geo, dq)
-    # The shear also changes through h itself (Couette μ V_p θ/h, Poiseuille lever h/2).
-    fr_geo, mf_geo = shear_through_gap(par, geo, sol.p, theta, v_p)
-    stiffness, friction_q = np.array([force, moment + mf_geo]), fr_p + fr_geo
-    if film.contact is not None:
-        stiffness = stiffness + film.contact.stiffness
-        friction_q = friction_q + film.contact.friction_q
-    return dataclasses.replace(film, stiffness=stiffness, friction_q=friction_q, **extra)
 
 
 _NO_EDGES = np.zeros((0, 2))

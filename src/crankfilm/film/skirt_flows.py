@@ -5,8 +5,10 @@ from __future__ import annotations
 import dataclasses
 from typing import TYPE_CHECKING
 
+import numpy as np
+
+from crankfilm.film import _skirt_kernels as _k
 from crankfilm.film import skirt_jfo
-from crankfilm.film.leakage import sliding_edge_flows
 
 if TYPE_CHECKING:
     from crankfilm.film.jfo import JFOTerms
@@ -20,17 +22,26 @@ def edge_flows(sol: FilmSolution, geo: _Geometry, v_p: float, width: float, visc
                terms: JFOTerms | None, problem: FilmProblem) -> tuple[float, float]:
     """Flows along +x′ through the top and bottom edges [m³/s]: under jfo the balance's
     own through the first and last rings of faces; else the edge faces' flow plus the
-    edge half cells' source (:func:`crankfilm.film.leakage.sliding_edge_flows`: second
-    order). ``v_p`` [m/s], ``width`` R Δθ [m], ``viscosity`` μ [Pa s]."""
+    edge half cells' source (second order). ``v_p`` [m/s], ``width`` R Δθ [m],
+    ``viscosity`` μ [Pa s].
+
+    The latter in one compiled pass (:func:`crankfilm.film._skirt_kernels.edge_flows`);
+    its numpy twin is :func:`crankfilm.film.leakage.sliding_edge_flows`
+    (:func:`crankfilm.film._skirt_twin.edge_flows_numpy`).
+    """
     if terms is not None:
         q = skirt_jfo.face_flows(viscosity, sol, terms, geo.h_af, geo.dx, v_p, width,
                                  geo.rough)
         return float(q[0]), float(q[-1])
-    if geo.rough is None:
-        return sliding_edge_flows(problem, sol.p, sol.cavitated, geo.h[:, [0, -1]], v_p,
-                                  width, geo.dx, viscosity)
-    return sliding_edge_flows(problem, sol.p, sol.cavitated, geo.rough.edge_gap, v_p, width,
-                              geo.dx, viscosity, geo.rough.gap_a)
+    rg = geo.rough
+    edge_gap = geo.h[:, [0, -1]] if rg is None else rg.edge_gap
+    face_gap = _NO_FACES if rg is None else rg.gap_a
+    return _k.edge_flows(problem.f[0], problem.ga, sol.p, sol.cavitated, edge_gap, face_gap,
+                         np.bool_(rg is not None), float(v_p), float(width), float(geo.dx),
+                         float(viscosity))
+
+
+_NO_FACES = np.zeros((0, 0))
 
 
 def with_flows(par, film, v_p: float):
