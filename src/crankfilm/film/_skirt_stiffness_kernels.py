@@ -1,8 +1,12 @@
-"""The position derivative of a Reynolds skirt film's loads in one compiled pass (numba).
+"""The position derivative of a Reynolds skirt film's loads in two compiled passes (numba).
 
-One call per accepted piston step: the derivatives of the conductances and of the source
-per unit (e_t, e_b), the back-substitutions on the solve's bordered factor, the load
-integrals of the two derivative fields and the shear's change through the gap itself.
+Per accepted piston step: :func:`position_terms`, the derivatives of the conductances and
+of the source per unit (e_t, e_b); then (the caller) the back-substitutions on the
+solve's bordered factor (:func:`crankfilm.film._border_kernels.border_derivative`); then
+:func:`derivative_loads`, the load integrals of the two derivative fields and the shear's
+change through the gap itself. The back-substitutions stay a kernel of their own: numba
+optimises every kernel together with the kernels it calls, so one kernel around all three
+would compile the band solves a second time (about 1.2 CPU s more after an install).
 The numpy twin is :func:`crankfilm.film._skirt_twin.position_loads_reference` (each part
 in numpy, the derivative by scipy's sparse LU).
 """
@@ -11,13 +15,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from crankfilm.film._border_kernels import border_derivative
 from crankfilm.film._jit import njit
 from crankfilm.film._skirt_kernels import field_integrals, gap_shear
 
 
 @njit(cache=True)
-def _position_terms(rough, h_tf, h_af, dcond_t, dcond_a, dgap_a, d2gap_n, shape_tf,
+def position_terms(rough, h_tf, h_af, dcond_t, dcond_a, dgap_a, d2gap_n, shape_tf,
                     shape_af, shape_n, cos_n, width, dx, length, mu, v0, v1, v_p):
     """∂gt, ∂ga and ∂f_0 per unit (e_t, e_b): shapes (2, n_t, n_x + 1), (2, n_t, n_x),
     (2, n_t, n_x + 1), in the problem's units.
@@ -60,16 +63,11 @@ def _position_terms(rough, h_tf, h_af, dcond_t, dcond_a, dgap_a, d2gap_n, shape_
 
 
 @njit(cache=True)
-def position_loads(a, band, pos, nodes, n_r, w, z, cap, p, rough, h, h_tf, h_af, dcond_t,
-                   dcond_a, dgap_a, d2gap_n, dshear, dlever, lever, shape_tf, shape_af,
-                   shape_n, x, cos_n, width, dx, length, a_g, R, dth, mu, v0, v1, v_p):
+def derivative_loads(dp, p, rough, h, dshear, dlever, lever, shape_n, x, cos_n, dx, a_g, R,
+                     dth, mu, v_p):
     """∂(F_h, M_h + M_f)/∂(e_t, e_b) (2, 2) and ∂F_f,X/∂(e_t, e_b) (2,) of a Reynolds skirt
-    film from its solve's bordered factor (``a`` ... ``cap``) and pressure ``p``, on its
-    cavitation set, asperities excluded [N/m, N; N/m]."""
-    dgt, dga, df = _position_terms(rough, h_tf, h_af, dcond_t, dcond_a, dgap_a, d2gap_n,
-                                   shape_tf, shape_af, shape_n, cos_n, width, dx, length, mu,
-                                   v0, v1, v_p)
-    dp = border_derivative(a, band, pos, nodes, n_r, w, z, cap, dgt, dga, df, p)
+    film from its pressure ``p`` and its derivative fields ``dp`` (2, n_t, n_x + 1), on
+    its cavitation set, asperities excluded [N/m, N; N/m]."""
     ints = field_integrals(dp, lever, x, dx, a_g, R, dth, cos_n)
     gs = gap_shear(p, np.ones(p.shape), h, dshear, dlever, rough, shape_n, dx, R, dth, cos_n,
                    mu, v_p)

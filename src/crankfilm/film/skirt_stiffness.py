@@ -1,8 +1,8 @@
 """The position derivatives of the skirt film's loads (its stiffness), for the piston's
 Newton matrix and its step tangent.
 
-Under reynolds cavitation one compiled pass on the solve's own bordered factor
-(:func:`crankfilm.film._skirt_stiffness_kernels.position_loads`; the numpy twin
+Under reynolds cavitation three compiled passes on the solve's own bordered factor
+(:func:`position_loads`; the numpy twin
 :func:`crankfilm.film._skirt_twin.position_loads_reference`); under gumbel the same
 parts from Python; under jfo one more solve with the mass-conserving film's own matrix.
 """
@@ -16,6 +16,7 @@ import numpy as np
 
 from crankfilm.film import _skirt_stiffness_kernels as _sk
 from crankfilm.film import jfo, reynolds, skirt_jfo, skirt_rough
+from crankfilm.film._border_kernels import border_derivative
 from crankfilm.film.skirt_geometry import _field_integrals, cosines, shear_through_gap
 
 if TYPE_CHECKING:
@@ -61,21 +62,23 @@ def position_loads(par: PistonParams, film: PistonFilm,
                    v_p: float) -> tuple[np.ndarray, np.ndarray]:
     """∂(F_h, M_h + M_f)/∂(e_t, e_b) (2, 2) [N/m, N] and ∂F_f,X/∂(e_t, e_b) (2,) [N/m] of a
     Reynolds film solved on one bordered factor (``film.factor.border``), asperities
-    excluded: one compiled pass
-    (:func:`crankfilm.film._skirt_stiffness_kernels.position_loads`)."""
+    excluded: three compiled passes (:mod:`crankfilm.film._skirt_stiffness_kernels`)."""
     g, geo, fac = par.grid, film.geometry, film.factor
     rg = geo.rough
     none = _NONE
-    rough = rg is not None
-    return _sk.position_loads(
-        fac.a, fac.band, fac.pos, *fac.border, fac.p_lin, np.bool_(rough), geo.h, geo.h_tf,
-        geo.h_af, rg.dcond_t if rough else none, rg.dcond_a if rough else none,
-        rg.dgap_a if rough else none, rg.d2gap_n if rough else none,
-        rg.dshear if rough else geo.h, rg.dlever if rough else geo.h,
-        np.ascontiguousarray(geo.lever), geo.shape_tf, geo.shape_af, geo.shape_n, geo.x,
-        cosines(g), float(par.radius * g.dtheta), float(geo.dx), float(par.skirt_length),
-        float(par.com), float(par.radius), float(g.dtheta), float(par.viscosity),
-        float(film.velocity[0]), float(film.velocity[1]), float(v_p))
+    rough = np.bool_(rg is not None)
+    width, dx, cos_n = float(par.radius * g.dtheta), float(geo.dx), cosines(g)
+    mu, v_p = float(par.viscosity), float(v_p)
+    dgt, dga, df = _sk.position_terms(
+        rough, geo.h_tf, geo.h_af, rg.dcond_t if rough else none,
+        rg.dcond_a if rough else none, rg.dgap_a if rough else none,
+        rg.d2gap_n if rough else none, geo.shape_tf, geo.shape_af, geo.shape_n, cos_n, width,
+        dx, float(par.skirt_length), mu, float(film.velocity[0]), float(film.velocity[1]), v_p)
+    dp = border_derivative(fac.a, fac.band, fac.pos, *fac.border, dgt, dga, df, fac.p_lin)
+    return _sk.derivative_loads(
+        dp, fac.p_lin, rough, geo.h, rg.dshear if rough else geo.h,
+        rg.dlever if rough else geo.h, np.ascontiguousarray(geo.lever), geo.shape_n, geo.x,
+        cos_n, dx, float(par.com), float(par.radius), float(g.dtheta), mu, v_p)
 
 
 #: The rough fields' stand-in for a smooth film (not read).
