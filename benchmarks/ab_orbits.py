@@ -3,14 +3,15 @@
 Run: ``python benchmarks/ab_orbits.py BEFORE_SRC [--rounds 5] [--only NAME ...]``
 (``BEFORE_SRC`` as for ``ab_commands.py``: the ``src`` folder of another checkout).
 
-``ab_commands.py`` times whole commands by the wall clock. On a virtual machine whose
-speed drifts by 10-20 % from minute to minute that hides a change of a few per cent, and
-a command's imports and files blur what the solver's own change did. Here each round
-starts one process per checkout, in turn; the process loads its kernels with one search
-of its own, then times two more: ``runs.run_piston`` (``piston``) or ``runs.simulate``
-(``finite``, ``short``: the piston, the shaft and the dataset), its piston orbit
-forgotten before each, by ``time.process_time`` (the CPU seconds of the process, which a
-busy neighbour slows less than it delays the wall clock). The medians over all rounds are
+``ab_commands.py`` times whole commands by the wall clock, once per checkout and round.
+On a virtual machine whose speed drifts by 10-20 % from minute to minute that hides a
+change of a few per cent, and a command's imports and files blur what the solver's own
+change did. Here each round starts one process per checkout, in turn; the process loads
+its kernels with one search of its own, then times two more: ``runs.run_piston``
+(``piston``) or ``runs.simulate`` (``finite``, ``short``: the piston, the shaft and the
+dataset), its piston orbit forgotten before each, by ``time.process_time`` (the CPU
+seconds of the process; a search runs on one thread and waits for nothing, so they stay
+close to the wall time, which is stored beside them). The medians over all rounds are
 stored with every sample and the revolutions each checkout integrated (they must match
 unless the change moved the orbit search's path).
 """
