@@ -170,7 +170,7 @@ def test_film_gaps_are_the_numpy_twins_bit_for_bit(piston, profiled):
 
 @pytest.mark.parametrize("rough", [False, True])
 @pytest.mark.parametrize("profiled", [False, True])
-def test_film_stiffness_in_one_pass_equals_the_numpy_twin(piston, rough, profiled):
+def test_compiled_film_stiffness_equals_the_numpy_twin(piston, rough, profiled):
     """The compiled position derivative of the loads (conductances, source, the bordered
     factor's back-substitutions, load integrals, shear through the gap) equals its numpy
     twin, also where the active set moved on from the factorised set (a warm start from
