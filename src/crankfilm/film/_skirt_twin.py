@@ -182,24 +182,16 @@ def skirt_loads_reference(par: PistonParams, sol: FilmSolution, geo: _Geometry,
 def position_loads_reference(par: PistonParams, film: PistonFilm,
                              v_p: float) -> tuple[np.ndarray, np.ndarray]:
     """Numpy twin of :func:`crankfilm.film.skirt_stiffness.position_loads`: the
-    conductances' and source's position derivatives in numpy, the pressure's by scipy's
+    conductances' and source's position derivatives in numpy
+    (:func:`crankfilm.film.skirt_stiffness.position_fields`), the pressure's by scipy's
     sparse LU (:func:`crankfilm.film._deriv_twin.position_derivative_reference`), the load
     integrals and the shear through the gap by their numpy twins."""
     from crankfilm.film._deriv_twin import position_derivative_reference
     from crankfilm.film.skirt_geometry import shear_through_gap_reference
-    from crankfilm.film.skirt_rough import reynolds_source_derivative
+    from crankfilm.film.skirt_stiffness import position_fields
 
-    g, geo, mu = par.grid, film.geometry, par.viscosity
-    width, L = par.radius * g.dtheta, par.skirt_length
-    if geo.rough is not None:
-        dgt, dga = conductances(geo, width)[2:]
-        df = reynolds_source_derivative(geo, mu, film.velocity, v_p)
-    else:
-        dgt = 3.0 * geo.h_tf**2 * geo.shape_tf / width**2
-        dga = 3.0 * geo.h_af**2 * geo.shape_af / geo.dx**2
-        cos_n = np.cos(g.theta)[:, None]
-        df = np.broadcast_to(np.stack([6.0 * mu * v_p / L * cos_n, -6.0 * mu * v_p / L * cos_n]),
-                             (2, g.n_theta, g.n_axial + 1))
+    geo = film.geometry
+    dgt, dga, df = position_fields(par, film, v_p)
     dq = position_derivative_reference(film.problem, film.solution, dgt, dga, df, "reynolds")
     force, moment, fr_p = field_integrals_reference(par, geo, dq)
     fr_geo, mf_geo = shear_through_gap_reference(par, geo, film.solution.p, 1.0, v_p)

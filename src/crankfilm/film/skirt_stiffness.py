@@ -22,7 +22,7 @@ from crankfilm.film.skirt_geometry import _field_integrals, cosines, shear_throu
 if TYPE_CHECKING:
     from crankfilm.film.skirt import PistonFilm, PistonParams
 
-__all__ = ["position_loads", "with_stiffness"]
+__all__ = ["position_fields", "position_loads", "with_stiffness"]
 
 
 def with_stiffness(par: PistonParams, film: PistonFilm, v_p: float,
@@ -76,7 +76,7 @@ def position_loads(par: PistonParams, film: PistonFilm,
         dx, float(par.skirt_length), mu, float(film.velocity[0]), float(film.velocity[1]), v_p)
     dp = border_derivative(fac.a, fac.band, fac.pos, *fac.border, dgt, dga, df, fac.p_lin)
     return _sk.derivative_loads(
-        dp, fac.p_lin, rough, geo.h, rg.dshear if rough else geo.h,
+        dp, film.solution.p, rough, geo.h, rg.dshear if rough else geo.h,
         rg.dlever if rough else geo.h, np.ascontiguousarray(geo.lever), geo.shape_n, geo.x,
         cos_n, dx, float(par.com), float(par.radius), float(g.dtheta), mu, v_p)
 
@@ -85,27 +85,37 @@ def position_loads(par: PistonParams, film: PistonFilm,
 _NONE = np.zeros((0, 0))
 
 
+def position_fields(par: PistonParams, film: PistonFilm,
+                    v_p: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """∂gt, ∂ga and (Reynolds and Gümbel) ∂f_0 per unit (e_t, e_b) of ``film``, in numpy
+    (the compiled form is :func:`crankfilm.film._skirt_stiffness_kernels.position_terms`);
+    ∂f_0 is None under jfo, whose sources differentiate with their own terms."""
+    g, geo, mu = par.grid, film.geometry, par.viscosity
+    width, L = par.radius * g.dtheta, par.skirt_length
+    rough = geo.rough is not None
+    if rough:
+        dgt, dga = skirt_rough.conductances(geo, width)[2:]
+    else:
+        dgt = 3.0 * geo.h_tf**2 * geo.shape_tf / width**2
+        dga = 3.0 * geo.h_af**2 * geo.shape_af / geo.dx**2
+    if film.terms is not None:
+        return dgt, dga, None
+    if rough:
+        return dgt, dga, skirt_rough.reynolds_source_derivative(geo, mu, film.velocity, v_p)
+    # Couette source 6 μ V_p ∂h/∂x′ = -6 μ V_p (e_b - e_t)/L cos θ.
+    cos_n = cosines(g)[:, None]
+    df = np.broadcast_to(np.stack([6.0 * mu * v_p / L * cos_n, -6.0 * mu * v_p / L * cos_n]),
+                         (2, g.n_theta, g.n_axial + 1))
+    return dgt, dga, df
+
+
 def _assembled(par, film, v_p):
     """(stiffness, friction_q, extra) of a Gümbel or jfo film (or one without its factor),
     part by part; asperities excluded."""
-    g, geo, prob, sol = par.grid, film.geometry, film.problem, film.solution
-    R, L, mu = par.radius, par.skirt_length, par.viscosity
-    rough = geo.rough is not None
-    if rough:
-        dgt, dga = skirt_rough.conductances(geo, R * g.dtheta)[2:]
-    else:
-        dgt = 3.0 * geo.h_tf**2 * geo.shape_tf / (R * g.dtheta) ** 2
-        dga = 3.0 * geo.h_af**2 * geo.shape_af / geo.dx**2
+    geo, prob, sol, mu = film.geometry, film.problem, film.solution, par.viscosity
+    dgt, dga, df = position_fields(par, film, v_p)
     theta, extra = 1.0, {}
     if film.terms is None:
-        if rough:
-            df = skirt_rough.reynolds_source_derivative(geo, mu, film.velocity, v_p)
-        else:
-            # Couette source 6 μ V_p ∂h/∂x′ = -6 μ V_p (e_b - e_t)/L cos θ.
-            cos_n = cosines(g)[:, None]
-            df = np.broadcast_to(np.stack([6.0 * mu * v_p / L * cos_n,
-                                           -6.0 * mu * v_p / L * cos_n]),
-                                 (2, g.n_theta, g.n_axial + 1))
         if film.factor is not None:  # back-substitutions on the solve's own factor
             dq = reynolds.factor_derivative(film.factor, dgt, dga, df)
         else:
@@ -124,5 +134,3 @@ def _assembled(par, film, v_p):
     # The shear also changes through h itself (Couette μ V_p θ/h, Poiseuille lever h/2).
     fr_geo, mf_geo = shear_through_gap(par, geo, sol.p, theta, v_p)
     return np.array([force, moment + mf_geo]), fr_p + fr_geo, extra
-
-
