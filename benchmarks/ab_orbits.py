@@ -8,12 +8,13 @@ On a virtual machine whose speed drifts by 10-20 % from minute to minute that hi
 change of a few per cent, and a command's imports and files blur what the solver's own
 change did. Here each round starts one process per checkout, in turn; the process loads
 its kernels with one search of its own, then times two more: ``runs.run_piston``
-(``piston``) or ``runs.simulate`` (``finite``, ``short``: the piston, the shaft and the
-dataset), its piston orbit forgotten before each, by ``time.process_time`` (the CPU
-seconds of the process; a search runs on one thread and waits for nothing, so they stay
-close to the wall time, which is stored beside them). The medians over all rounds are
-stored with every sample and the revolutions each checkout integrated (they must match
-unless the change moved the orbit search's path).
+(``piston``) or ``runs.simulate`` (``finite``, ``short``, and ``jfo``: the finite run
+with its bearings under JFO, the skirt under Reynolds as in ``bench_jfo_run.py``; the
+piston, the shaft and the dataset), its piston orbit forgotten before each, by
+``time.process_time`` (the CPU seconds of the process; a search runs on one thread and
+waits for nothing, so they stay close to the wall time, which is stored beside them).
+The medians over all rounds are stored with every sample and the revolutions each
+checkout integrated (they must match unless the change moved the orbit search's path).
 """
 
 from __future__ import annotations
@@ -30,13 +31,15 @@ from _record import Record
 ROOT = Path(__file__).resolve().parents[1]
 
 #: What a child process times: ``piston`` or the bearing model of a coupled run.
-SEARCHES = ("piston", "finite", "short")
+SEARCHES = ("piston", "finite", "short", "jfo")
 
 _CHILD = """
 import json, sys, time
 from crankfilm import runs
 from crankfilm.config import load_case
-case, what = load_case(None), sys.argv[1]
+what = sys.argv[1]
+jfo = ["numerics.cavitation=jfo", "numerics.piston_cavitation=reynolds"]
+case = load_case(None, jfo if what == "jfo" else None)
 def once():
     runs._PISTONS.clear()  # the piston's orbit is searched again every time
     cpu, wall = time.process_time(), time.perf_counter()
@@ -44,7 +47,7 @@ def once():
         run = runs.run_piston(case)
         revs = {"piston": run.cycles}
     else:
-        sim = runs.simulate(case, what)
+        sim = runs.simulate(case, "finite" if what == "jfo" else what)
         revs = {"piston": sim.piston.cycles, "shaft": sim.shaft.revolutions}
     return time.process_time() - cpu, time.perf_counter() - wall, revs
 once()

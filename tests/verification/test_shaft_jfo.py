@@ -164,6 +164,44 @@ def test_jfo_monodromy_with_the_content_equals_differences_of_whole_revolutions(
     assert np.abs(m - fd).max() < 1e-6 * np.abs(fd).max()
 
 
+def test_film_content_moved_with_the_start_is_the_content_of_the_moved_revolution(rotating):
+    """The content a Newton step carries to its next start (moved_content: θ + ∂θ/∂y dy
+    from the revolution's tangent) against the content a revolution from the moved start
+    ends with: a first-order prediction, so its error falls as the square of the move,
+    and it is far closer than the unmoved content."""
+    from crankfilm.dynamics.film_content import moved_content
+
+    sp = _shaft("jfo", 0.3)
+    sp = dataclasses.replace(sp, films=dataclasses.replace(sp.films, newton_tol=1e-10))
+    body = sp.body
+    dt = 2.0 * np.pi / (sp.omega * STEPS)
+    x0 = rotating["jfo"].result.orbit.state
+    sc = so.state_scale(body)
+    (_, warm0), *_ = cs.shaft_cycle(sp, PIN, (so.from_vector(body, x0, dt), None))
+
+    def end_content(x, tangent=False):
+        return cs.shaft_cycle(sp, PIN, (so.from_vector(body, x, dt), warm0), tangent)[0][1]
+
+    tangent_end = end_content(x0, True)
+    assert all(c.dtheta is not None for c in tangent_end)
+    direction = np.linspace(1.0, -1.0, x0.size)  # every component moves
+    errors, plain = [], []
+    for h in (4e-3, 2e-3, 1e-3):
+        dx = h * direction
+        actual = end_content(x0 + dx)
+        predicted = moved_content(tangent_end, dx * sc)
+        errors.append(max(float(np.abs(p.theta - a.theta).max())
+                          for p, a in zip(predicted, actual, strict=True)))
+        plain.append(max(float(np.abs(t.theta - a.theta).max())
+                         for t, a in zip(tangent_end, actual, strict=True)))
+    # Measured: errors 6.0e-4, 2.0e-4, 5.7e-5 against 5.9e-3, 3.0e-3, 1.5e-3 unmoved.
+    assert plain[-1] > 1e-3  # the move does change the content
+    assert errors[-1] < 0.1 * plain[-1], (errors, plain)
+    # Second order: each halving of the move cuts the error to about a quarter (0.34,
+    # 0.28: a node near the cavity's front changes side within the largest move).
+    assert all(b < 0.4 * a for a, b in zip(errors[:-1], errors[1:], strict=True)), errors
+
+
 def _ruptured_steps(n: int = 20):
     """(shaft, step, state, warm) after ``n`` JFO steps from the quasi-static start under
     the full unbalance: the films have ruptured."""

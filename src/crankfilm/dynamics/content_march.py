@@ -26,7 +26,7 @@ from crankfilm.dynamics.shooting import attracting_orbit
 from crankfilm.dynamics.shooting_result import ShootingResult
 
 __all__ = ["CarriedContent", "ContentDrift", "DriftWatch", "MarchResult", "anderson_march",
-           "shoot_after_march"]
+           "content_round", "shoot_after_march"]
 
 #: Revolutions the acceleration remembers.
 MEMORY = 5
@@ -216,3 +216,33 @@ def shoot_after_march(cycle: Callable, content: CarriedContent, x0: np.ndarray,
     return dataclasses.replace(result, cycles=used + result.cycles, message=(
         f"{result.message}, after Newton stalled on the drifting film content and "
         f"{march.revolutions} accelerated revolutions settled it"))
+
+
+def content_round(cycle: Callable, result: ShootingResult, tol: float, budget: int,
+                  progress: Callable[[int, float], None] | None = None) -> ShootingResult:
+    """One more revolution from a converged orbit's start, the film content carried on,
+    for θ to settle (its change over the orbit's revolution was above ``tol``).
+
+    The revolution starts where the orbit's did, with a content that differs from that
+    revolution's by its θ change: it runs without the tangent, and Newton's correction is
+    taken with the orbit's monodromy. Within ``tol``, the orbit is this revolution with
+    that monodromy and its multipliers (the same start; the content moved them by far
+    less than they are reported to). Otherwise Newton shooting goes on, with the
+    tangent, from the corrected start.
+
+    Returns the round's result, its revolutions counted from its start.
+    """
+    orbit = result.orbit
+    m = orbit.cycle.monodromy
+    ev = cycle(orbit.state, False)
+    if progress is not None:
+        progress(1, ev.residual)
+    dx = np.linalg.solve(m - np.eye(m.shape[0]), ev.start - ev.end)
+    if float(np.max(np.abs(dx))) < tol:
+        ev = dataclasses.replace(ev, monodromy=m)
+        return dataclasses.replace(result, cycles=1, residual=ev.residual, last_monodromy=m,
+                                   orbit=dataclasses.replace(orbit, cycle=ev, correction=dx))
+    again = attracting_orbit(cycle, ev.start + dx, tol=tol, max_total=budget - 1,
+                             on_cycle=lambda k, r: progress(1 + k, r) if progress else None,
+                             max_step=1.0)
+    return dataclasses.replace(again, cycles=again.cycles + 1)

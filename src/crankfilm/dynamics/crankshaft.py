@@ -352,6 +352,9 @@ def shaft_cycle(params: CrankshaftParams, pins: np.ndarray, carry: tuple, tangen
                                             p.carries, ct)
             else:
                 mono = step_tangent(body, p.before, p.after, p.result, p.dt) @ mono
+    if ct is not None:  # how the end content moves with the start: moved_content
+        warm = tuple(dataclasses.replace(w, dtheta=d, dtheta_prev=dp)
+                     for w, d, dp in zip(warm, ct.theta, ct.theta_prev, strict=True))
     cyc = rec.arrays
     orbit = cyc["eccentricity"][:, :, 0, :].reshape(n, 2 * n_b)
     shaft = ShaftCycle(crank_angle=phi % (2 * np.pi), pin_force=pins,

@@ -32,7 +32,7 @@ from crankfilm.film.journal_jfo import ContentHistory
 from crankfilm.film.problem import FilmSolution
 from crankfilm.film.rough.surface import is_rough
 
-__all__ = ["FilmCarry", "content_history", "film_solution", "theta_of"]
+__all__ = ["FilmCarry", "content_history", "film_solution", "moved_content", "theta_of"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -47,11 +47,51 @@ class FilmCarry:
         Film fraction θ at the end of the last step [-].
     theta_prev : ndarray or None
         θ one step earlier (None: the same as ``theta``).
+    dtheta, dtheta_prev : ndarray, shape (m, n_theta, n_axial + 1), or None
+        After a revolution with the tangent: ∂θ and ∂θ_prev per unit of each component of
+        the revolution's start (its SI state columns), for :func:`moved_content`.
     """
 
     solution: FilmSolution
     theta: np.ndarray
     theta_prev: np.ndarray | None = None
+    dtheta: np.ndarray | None = None
+    dtheta_prev: np.ndarray | None = None
+
+
+def moved_content(carries, dy: np.ndarray):
+    """The content a revolution started ``dy`` away from the last one's start would end
+    with, to first order: θ + ∂θ/∂y dy (and θ_prev likewise), clipped to [0, 1].
+
+    Newton shooting moves the mechanical state between revolutions while θ is carried
+    (not a shooting variable). Carried unchanged, θ is the content of the last start, not
+    of the new one, and the next revolution repeats the mismatch (Newton's residual then
+    falls only linearly, and a converged orbit needs one more revolution for θ to
+    settle). The last revolution's tangent says how its end content moves with its start.
+
+    Parameters
+    ----------
+    carries : tuple of FilmCarry, or anything else
+        What the last revolution ended with. Carries without ``dtheta`` (a revolution
+        without the tangent, content set from outside) are returned as they are.
+    dy : ndarray, shape (m,)
+        New start minus the last revolution's start (SI state units).
+
+    Returns
+    -------
+    tuple of FilmCarry, or ``carries`` unchanged
+        Without their tangents (they belong to the last start).
+    """
+    if not carries or not all(isinstance(c, FilmCarry) and c.dtheta is not None
+                              for c in carries):
+        return carries
+
+    def moved(theta, d):
+        return np.clip(theta + np.tensordot(dy, d, axes=1), 0.0, 1.0)
+
+    return tuple(FilmCarry(c.solution, moved(c.theta, c.dtheta),
+                           moved(theta_of(c, c.theta.shape)[1], c.dtheta_prev))
+                 for c in carries)
 
 
 def film_solution(carry) -> FilmSolution | None:

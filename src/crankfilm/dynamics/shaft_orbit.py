@@ -29,9 +29,10 @@ from crankfilm.dynamics.content_march import (
     CarriedContent,
     ContentDrift,
     DriftWatch,
+    content_round,
     shoot_after_march,
 )
-from crankfilm.dynamics.film_content import FilmCarry
+from crankfilm.dynamics.film_content import FilmCarry, moved_content
 from crankfilm.dynamics.journal import BodyState
 from crankfilm.dynamics.shaft_tangent import film_stiffness, local_state
 from crankfilm.dynamics.shooting import (
@@ -145,9 +146,14 @@ def shaft_cycle_map(params, pins: np.ndarray, cycle_fn, warm0: tuple | None = No
     warm[0] = warm0
     sc = state_scale(body)
 
+    last: list = [None]  # the last revolution's start
+
     def cycle(x: np.ndarray, tangent: bool) -> CycleEval:
-        (state, warm[0]), orbit, cyc, mono = cycle_fn((from_vector(body, x, dt), warm[0]),
+        # The carried content follows the start's move (the last revolution's tangent).
+        moved = warm[0] if last[0] is None else moved_content(warm[0], (x - last[0]) * sc)
+        (state, warm[0]), orbit, cyc, mono = cycle_fn((from_vector(body, x, dt), moved),
                                                       tangent)
+        last[0] = np.array(x, dtype=float)
         if mono is not None:
             mono = (mono * sc[None, :]) / sc[:, None]
         end = to_vector(body, dataclasses.replace(state, t=0.0))
@@ -198,9 +204,12 @@ def _settled(cycle, x0, tol, budget, progress, content, rounds: int = 3) -> Shoo
     previous one ended with. Its part of the cycle map contracts (the content runs into
     the full film, where θ = 1), so from the root a revolution or two more bring it to
     its periodic value; the root is accepted when θ changes by less than ``tol`` over
-    the revolution. (Within a revolution the tangent does carry θ:
-    :mod:`crankfilm.dynamics.film_content`.) Where θ settles so slowly that Newton stalls
-    on its drift, the rest of the budget marches, accelerated
+    the revolution (each revolution after the root without the tangent while it stays on
+    the orbit: :func:`~crankfilm.dynamics.content_march.content_round`). Within a
+    revolution the tangent carries θ (:mod:`crankfilm.dynamics.film_content`), and Newton
+    moves the carried θ with the start
+    (:func:`~crankfilm.dynamics.film_content.moved_content`). Where θ settles so slowly
+    that Newton stalls on its drift, the rest of the budget marches, accelerated
     (:func:`~crankfilm.dynamics.content_march.shoot_after_march`).
     """
     jfo = content is not None
@@ -228,8 +237,7 @@ def _settled(cycle, x0, tol, budget, progress, content, rounds: int = 3) -> Shoo
             return dataclasses.replace(result, converged=False, message=(
                 f"{result.message}; but the film fraction still changes by {change:.3g} "
                 "over the revolution"))
-        result = attracting_orbit(cycle, result.orbit.state, tol=tol, max_total=budget,
-                                  on_cycle=progress, max_step=1.0)
+        result = content_round(cycle, result, tol, budget, progress)
     return result
 
 
