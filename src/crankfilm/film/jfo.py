@@ -239,10 +239,11 @@ def solve_jfo(problem: FilmProblem, terms: JFOTerms, warm: FilmSolution | None =
         cav &= ~held
     g_max = max(problem.gt.max(), problem.ga.max(), 1e-300)
     p_ref = max(float(np.abs(problem.f[0]).max() / g_max), 1e-300)  # a pressure scale
-    # From a split that is not a JFO one (a Reynolds solution, the source signs) the
-    # split moves first with the cheap guess of SplitSolver.solve(exact=False); once the
-    # guess settles, exact solves on the same factorisation decide (the answer is exact).
-    exact = method != "split" or isinstance(warm, JFOSolution)
+    # The split moves first with the cheap guess of SplitSolver.solve(exact=False), from
+    # a JFO warm start too (a step's split moves by a few nodes: the guess finds them
+    # without the low-rank correction that each exact split costs); once the guess
+    # settles, exact solves on the same factorisation decide (the answer is exact).
+    exact = method != "split"
     known = _known_flow(problem, terms.p_supply) if method == "split" else None
     lu = None
     for it in range(1, max_iter + 1):  # noqa: B007 (it is reported)
