@@ -193,8 +193,26 @@ def periodic_shaft(params, pins: np.ndarray, cycle_fn, tol: float = 1e-4,
     else:
         x0 = np.asarray(start, dtype=float)
     content = CarriedContent(carried) if params.films.cavitation == "jfo" else None
+    if content is not None and warm is not None and max_total > 1:
+        # Content prolonged from a coarser orbit is far from this grid's at the cavities'
+        # fronts (0.42 on the baseline), and Newton converges only as fast as the
+        # carried content settles: one revolution without the tangent settles it first
+        # (to 1.4e-3), and Newton then converges as without jfo (2 revolutions, not 3
+        # and one more for θ).
+        x0 = logged(x0, False).end
+        if progress is not None:
+            progress(1, revs[-1].residual)
+        progress = _shifted(progress, 1)
+        max_total -= 1
     result = _settled(logged, x0, tol, max_total, progress, content)
     return result, revs
+
+
+def _shifted(progress, done: int):
+    """``progress`` with its revolutions counted after ``done`` earlier ones."""
+    if progress is None:
+        return None
+    return lambda k, r: progress(done + k, r)
 
 
 def _settled(cycle, x0, tol, budget, progress, content, rounds: int = 3) -> ShootingResult:
