@@ -1,7 +1,9 @@
 """The orbit searches of two checkouts in turn, timed in CPU seconds inside the process.
 
-Run: ``python benchmarks/ab_orbits.py BEFORE_SRC [--rounds 5] [--only NAME ...]``
-(``BEFORE_SRC`` as for ``ab_commands.py``: the ``src`` folder of another checkout).
+Run: ``python benchmarks/ab_orbits.py BEFORE_SRC [--rounds 5] [--only NAME ...]
+[--name RECORD]`` (``BEFORE_SRC`` as for ``ab_commands.py``: the ``src`` folder of another
+checkout; the jfo run, about ten times as long as the others, only when named, stored
+as ``--name ab_orbits_jfo`` on the performance page).
 
 ``ab_commands.py`` times whole commands by the wall clock, once per checkout and round.
 On a virtual machine whose speed drifts by 10-20 % from minute to minute that hides a
@@ -66,10 +68,14 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("before", help="src folder of the checkout to compare against")
     ap.add_argument("--rounds", type=int, default=5)
-    ap.add_argument("--only", nargs="*", choices=SEARCHES, default=list(SEARCHES))
+    ap.add_argument("--only", nargs="*", choices=SEARCHES,
+                    default=[s for s in SEARCHES if s != "jfo"],
+                    help="searches to time (default: all but jfo, a run of its own)")
+    ap.add_argument("--name", default="ab_orbits",
+                    help="stored as benchmarks/results/NAME.json")
     a = ap.parse_args()
     trees = {"before": str(Path(a.before).resolve()), "after": str(ROOT / "src")}
-    rec = Record("ab_orbits", f"The orbit searches in CPU seconds, {trees['before']} against "
+    rec = Record(a.name, f"The orbit searches in CPU seconds, {trees['before']} against "
                  "this checkout")
     for what in a.only:
         got: dict[str, list] = {tag: [] for tag in trees}

@@ -15,9 +15,10 @@ from pathlib import Path
 RESULTS = Path(__file__).resolve().parents[2] / "benchmarks" / "results"
 #: The benchmarks the page shows, in page order.
 BENCHMARKS = ("bench_imports", "bench_film_goals", "bench_bearing", "bench_short_film",
-              "bench_piston", "bench_run", "bench_jfo_run", "bench_speed", "bench_speed_parts",
-              "ab_commands", "ab_orbits", "bench_run_outputs", "bench_first_run", "bench_band",
-              "bench_asperity")
+              "bench_piston", "bench_run", "bench_jfo_run", "bench_jfo_search", "bench_speed",
+              "bench_speed_parts",
+              "ab_commands", "ab_orbits", "ab_orbits_jfo", "bench_run_outputs",
+              "bench_first_run", "bench_band", "bench_asperity")
 _EXTRA = ("goal", "revolutions", "films_per_step", "converged", "loads", "minimum", "band",
           "largest_relative_difference", "share_below_12", "said_compiling", "signatures")
 

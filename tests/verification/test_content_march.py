@@ -78,3 +78,63 @@ def test_shaft_fed_through_journal_holes_reaches_its_attracting_orbit_under_jfo(
     assert cyc.theta_change <= 1e-4
     assert np.all(cyc.mean_cavitated > 0.3)  # a film fed through a hole runs part-empty
     np.testing.assert_allclose(cyc.mean_supply, cyc.mean_leakage, rtol=5e-3)
+
+
+def _coupled_map(coupling: float, n: int = 3, m: int = 4, seed: int = 5):
+    """A linear revolution map of a shooting state x and a carried content c (not shot):
+    its monodromy is that of x at fixed content, and c moves x by ``coupling``."""
+    from crankfilm.dynamics.shooting_result import CycleEval
+
+    rng = np.random.default_rng(seed)
+    q, _ = np.linalg.qr(rng.standard_normal((n, n)))
+    a = np.zeros((n + m, n + m))
+    a[:n, :n] = q @ np.diag([0.6, 0.4, 0.2]) @ q.T
+    a[:n, n:] = coupling * rng.standard_normal((n, m))
+    a[n:, :n] = 0.1 * rng.standard_normal((m, n))
+    a[n:, n:] = 0.05 * np.eye(m)
+    fixed = rng.uniform(0.3, 0.7, n + m)
+    b = fixed - a @ fixed
+    content = [np.full(m, 0.5)]
+
+    def cycle(x, tangent):
+        z = a @ np.r_[x, content[0]] + b
+        content[0] = z[n:]
+        return CycleEval(np.asarray(x, dtype=float), z[:n], np.zeros((1, n)),
+                         a[:n, :n].copy() if tangent else None)
+
+    return cycle, content, fixed[:n], fixed[n:], a[:n, :n]
+
+
+def test_settling_revolution_on_the_orbit_keeps_its_multipliers_without_the_tangent():
+    """A converged orbit whose carried content has still to settle: the next revolution
+    from the same start runs without the tangent and, its state within the tolerance,
+    keeps the orbit's monodromy and multipliers (the map's own)."""
+    from crankfilm.dynamics.content_march import content_round
+    from crankfilm.dynamics.shooting import attracting_orbit
+
+    tol = 1e-6
+    cycle, content, x_fix, c_fix, m_xx = _coupled_map(1e-5)
+    result = attracting_orbit(cycle, np.full(3, 0.5), tol=tol)
+    assert result.converged
+    settled = content_round(cycle, result, tol, budget=10)
+    assert settled.converged and settled.cycles == 1
+    assert settled.orbit.cycle.monodromy is result.orbit.cycle.monodromy
+    np.testing.assert_allclose(np.sort(np.abs(settled.orbit.multipliers)), [0.2, 0.4, 0.6])
+    assert np.max(np.abs(settled.orbit.state - x_fix)) < 10 * tol
+
+
+def test_settling_revolution_that_moves_the_state_goes_on_with_newton():
+    """Where the content's change moves the state by more than the tolerance, the round
+    goes on with Newton shooting (revolutions with the tangent) to the orbit."""
+    from crankfilm.dynamics.content_march import content_round
+    from crankfilm.dynamics.shooting import attracting_orbit
+
+    tol = 1e-6
+    cycle, content, x_fix, c_fix, m_xx = _coupled_map(1e-2)
+    result = attracting_orbit(cycle, np.full(3, 0.5), tol=tol)
+    assert result.converged
+    content[0] = content[0] + 0.05  # the carried content far from settled
+    settled = content_round(cycle, result, tol, budget=20)
+    assert settled.converged and settled.cycles > 1
+    assert settled.orbit.cycle.monodromy is not result.orbit.cycle.monodromy
+    np.testing.assert_allclose(settled.orbit.state, x_fix, atol=1e-4)
