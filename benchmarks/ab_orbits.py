@@ -41,7 +41,7 @@ from crankfilm import runs
 from crankfilm.config import load_case
 what = sys.argv[1]
 jfo = ["numerics.cavitation=jfo", "numerics.piston_cavitation=reynolds"]
-case = load_case(None, jfo if what == "jfo" else None)
+case = load_case(None, jfo if what == "jfo" else [])
 def once():
     runs._PISTONS.clear()  # the piston's orbit is searched again every time
     cpu, wall = time.process_time(), time.perf_counter()

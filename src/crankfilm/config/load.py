@@ -205,7 +205,7 @@ def _from_raw(raw: dict, overrides: Iterable[str], name: str, base_dir: Path | N
     return case
 
 
-def load_case(path: str | Path | None = None, overrides: Iterable[str] = ()) -> Case:
+def load_case(path: str | Path | None = None, overrides: Iterable[str] | None = ()) -> Case:
     """Read, override and validate a case file.
 
     Parameters
@@ -215,7 +215,8 @@ def load_case(path: str | Path | None = None, overrides: Iterable[str] = ()) -> 
         taken relative to the case file.
     overrides
         ``section.field=value`` texts applied before validation, e.g.
-        ``"piston.clearance=5 um"`` or ``"eccentric_masses.balancer.angle=170 deg"``.
+        ``"piston.clearance=5 um"`` or ``"eccentric_masses.balancer.angle=170 deg"``;
+        None for none.
 
     Returns
     -------
@@ -230,7 +231,7 @@ def load_case(path: str | Path | None = None, overrides: Iterable[str] = ()) -> 
         If the file is missing or is not TOML.
     """
     raw, name, base = _read_raw(path)
-    return _from_raw(raw, overrides, name, base)
+    return _from_raw(raw, overrides or (), name, base)
 
 
 def _to_raw(case: Case) -> dict:
