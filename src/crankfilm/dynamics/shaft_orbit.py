@@ -51,8 +51,8 @@ from crankfilm.film.journal import Grid
 #: the start of Newton on the case's numerics, solved to 3 % of the clearances
 #: (:data:`~crankfilm.dynamics.shooting.COARSE_TOLERANCE`); the step's Newton contracts
 #: by 0.01-0.04 per iteration, so its accepted position is within about 4e-5 of the
-#: clearance of the step's solution. Under jfo a coarse orbit is solved to ten times the
-#: case's tolerance and its steps keep the case's own.
+#: clearance of the step's solution. Under jfo a coarse orbit is solved to the same 3 %
+#: and its steps keep the case's own tolerance.
 COARSE_STEP_TOLERANCE = 1e-3
 
 
@@ -334,7 +334,11 @@ def run_crankshaft(params: cs.CrankshaftParams,
         step_tol = coarse_step_tolerance(params.films.newton_tol, COARSE_STEP_TOLERANCE, jfo)
         coarse_par = dataclasses.replace(params, films=dataclasses.replace(
             params.films, grid=grid, newton_tol=step_tol))
-        coarse = run_crankshaft(coarse_par, pins[1::2], n // 2, coarse_tolerance(tol, jfo),
+        # Under jfo too the coarse orbit is solved to COARSE_TOLERANCE only: with its film
+        # content settled first and moved with Newton's steps, the shaft's Newton there
+        # converges as without jfo (1.0e-2 -> 2.3e-4 on the baseline's 36x12 level), and
+        # the finer level starts a discretisation error (6e-3) away from it either way.
+        coarse = run_crankshaft(coarse_par, pins[1::2], n // 2, coarse_tolerance(tol, False),
                                 max_cycles)
         if coarse.converged:
             start = refine_start(coarse.result.orbit.refined, params.body.n)

@@ -38,8 +38,10 @@ COARSE_TOLERANCE = 0.03
 def coarse_tolerance(tol: float, jfo: bool) -> float:
     """The Newton tolerance of a coarse level below one solved to ``tol``.
 
-    Under jfo the film content lags the shooting state and Newton converges linearly,
-    so a coarse orbit there keeps ten times the tolerance of the level above.
+    Under jfo (the piston's search) the film content lags the shooting state and Newton
+    converges linearly, so a coarse orbit there keeps ten times the tolerance of the
+    level above. (The shaft's jfo search settles its content first and moves it with
+    Newton's steps: it takes ``jfo=False`` here.)
     """
     return 10.0 * tol if jfo else max(tol, COARSE_TOLERANCE)
 
