@@ -30,6 +30,7 @@ def main() -> None:
     from crankfilm import adapters, runs
     from crankfilm.config import load_case
     from crankfilm.dynamics import shaft_orbit as so
+    from crankfilm.units import to_cm3_per_h
 
     case = load_case()
     n = case.numerics
@@ -55,7 +56,7 @@ def main() -> None:
             print(f"  {tol:10.0e} {100 * first:10.1f}% {mean:6.3f}  "
                   f"{dp[0]:+.2e} {dp[1]:+.2e}     {dq[0]:+.2e} {dq[1]:+.2e}")
         print(f"  leakage at {tols[-1]:g} [cm3/h]: "
-              + ", ".join(f"{3.6e9 * v:.4f}" for v in q_ref))
+              + ", ".join(f"{to_cm3_per_h(v):.4f}" for v in q_ref))
 
 
 if __name__ == "__main__":

@@ -136,7 +136,7 @@ def periodic_piston(par: PistonParams, inputs: CycleInputs, tol: float = 1e-4,
     # counted in its revolutions): the coarse search may take COARSE_BUDGET times as many.
     jfo = par.cavitation == "jfo"
     step_tol = coarse_step_tolerance(newton_tol, COARSE_STEP_TOLERANCE, jfo)
-    coarse = (periodic_piston(*level, coarse_tolerance(tol, jfo), COARSE_BUDGET * max_total,
+    coarse = (periodic_piston(*level, coarse_tolerance(tol, lagging=jfo), COARSE_BUDGET * max_total,
                               newton_tol=step_tol)[0] if level else None)
     # Under jfo the film content is carried, not shot: Newton on the mechanical state
     # converges linearly at first (the content lags a revolution), so it gets more

@@ -334,11 +334,10 @@ def run_crankshaft(params: cs.CrankshaftParams,
         step_tol = coarse_step_tolerance(params.films.newton_tol, COARSE_STEP_TOLERANCE, jfo)
         coarse_par = dataclasses.replace(params, films=dataclasses.replace(
             params.films, grid=grid, newton_tol=step_tol))
-        # Under jfo too the coarse orbit is solved to COARSE_TOLERANCE only: with its film
-        # content settled first and moved with Newton's steps, the shaft's Newton there
-        # converges as without jfo (1.0e-2 -> 2.3e-4 on the baseline's 36x12 level), and
-        # the finer level starts a discretisation error (6e-3) away from it either way.
-        coarse = run_crankshaft(coarse_par, pins[1::2], n // 2, coarse_tolerance(tol, False),
+        # Under jfo too (the content settled first and moved with Newton's steps, Newton
+        # converges as without jfo: 1.0e-2 -> 2.3e-4 on the baseline's 36x12 level; the
+        # finer level starts a discretisation error, 6e-3, from the coarse orbit anyway).
+        coarse = run_crankshaft(coarse_par, pins[1::2], n // 2, coarse_tolerance(tol),
                                 max_cycles)
         if coarse.converged:
             start = refine_start(coarse.result.orbit.refined, params.body.n)

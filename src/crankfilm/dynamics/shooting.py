@@ -35,21 +35,21 @@ from crankfilm.errors import SolverError
 COARSE_TOLERANCE = 0.03
 
 
-def coarse_tolerance(tol: float, jfo: bool) -> float:
+def coarse_tolerance(tol: float, lagging: bool = False) -> float:
     """The Newton tolerance of a coarse level below one solved to ``tol``.
 
-    Under jfo (the piston's search) the film content lags the shooting state and Newton
-    converges linearly, so a coarse orbit there keeps ten times the tolerance of the
-    level above. (The shaft's jfo search settles its content first and moves it with
-    Newton's steps: it takes ``jfo=False`` here.)
+    ``lagging``: a carried film content lags the shooting state and Newton converges
+    linearly (the piston under jfo); a coarse orbit there keeps ten times the tolerance
+    of the level above. (The shaft under jfo settles its content first and moves it with
+    Newton's steps: its Newton converges as without jfo.)
     """
-    return 10.0 * tol if jfo else max(tol, COARSE_TOLERANCE)
+    return 10.0 * tol if lagging else max(tol, COARSE_TOLERANCE)
 
 
 def coarse_step_tolerance(tol: float, coarse: float, jfo: bool) -> float:
     """A coarse level's step tolerance from the case's ``tol`` and the body's ``coarse``
-    one: the looser of the two, except under jfo, whose steps keep the case's own (its
-    coarse orbit is solved to ten times the case's tolerance)."""
+    one: the looser of the two, except under jfo, whose steps keep the case's own (the
+    coarse jfo levels have only been checked with the case's step tolerance)."""
     return tol if jfo else max(tol, coarse)
 
 
