@@ -16,7 +16,7 @@ from __future__ import annotations
 import dataclasses
 import threading
 from collections.abc import Callable
-from concurrent.futures import ThreadPoolExecutor
+from concurrent.futures import Executor, ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -28,13 +28,14 @@ from crankfilm.constants import BEARING_MODELS
 from crankfilm.errors import InputError
 from crankfilm.results.files import write_atomic
 from crankfilm.results.netcdf import open_dataset
+from crankfilm.results.plots import save_figure
 from crankfilm.studies.cavitation import (
     compare,
     comparison_studies,
     table2_columns,
     write_findings,
 )
-from crankfilm.studies.decomposition import study_decompositions
+from crankfilm.studies.decomposition import decompose, decomposition_jobs
 from crankfilm.studies.decomposition import table as decomposition_table
 from crankfilm.studies.findings import findings
 from crankfilm.studies.mixed import mixed_studies
@@ -150,11 +151,13 @@ class StudyResult:
 
 def run_studies(out_dir: Path, quick: bool = False, workers: int = 2,
                 progress: Callable[[int, int], None] | None = None,
-                coarse: bool | None = None) -> dict[str, StudyResult]:
+                coarse: bool | None = None, pool: Executor | None = None,
+                ) -> dict[str, StudyResult]:
     """Run (or resume) every study and the cavitation comparison's
     (:func:`crankfilm.studies.cavitation.comparison_studies`); all share one pool of
-    ``workers`` processes. ``quick``: fewer points; ``coarse`` (default: ``quick``): the
-    coarse :data:`QUICK_NUMERICS`."""
+    ``workers`` processes (``pool``, left open, or one of its own, closed at the end).
+    ``quick``: fewer points; ``coarse`` (default: ``quick``): the coarse
+    :data:`QUICK_NUMERICS`."""
     from crankfilm.runs import run_case
     from crankfilm.studies.executors import local_pool
 
@@ -173,7 +176,8 @@ def run_studies(out_dir: Path, quick: bool = False, workers: int = 2,
                 counts["done"] += 1
                 progress(counts["done"], total)
 
-    pool = local_pool(workers)
+    own = pool is None
+    pool = local_pool(workers) if own else pool
     try:
         # One thread per study keeps the shared pool full across study boundaries.
         with ThreadPoolExecutor(max_workers=len(specs)) as threads:
@@ -182,7 +186,8 @@ def run_studies(out_dir: Path, quick: bool = False, workers: int = 2,
                     for key, (_, sp) in specs.items()}
             results = {key: f.result() for key, f in futs.items()}
     finally:
-        pool.shutdown(wait=True, cancel_futures=True)
+        if own:
+            pool.shutdown(wait=True, cancel_futures=True)
     out = {}
     for key, (study, sp) in specs.items():
         res = results[key]
@@ -245,19 +250,28 @@ def reproduce(out_dir: str | Path, quick: bool = False, workers: int = 2,
     out.mkdir(parents=True, exist_ok=True)
     if quick and full_check:
         raise InputError("full_check", True, "is a full set of points: not with quick")
-    results = run_studies(out, quick, workers, progress, coarse=quick or full_check)
-    main = {k: r for k, r in results.items()
-            if r.study.cavitation is None and not r.study.mixed}
-    base = baseline().numerics.cavitation
-    figs = figures(main)
-    # Each file written beside its name and renamed: an interrupted run leaves the old one.
-    for k, fig in figs.items():
-        write_atomic(out / f"{k}.png", lambda p, fig=fig: fig.savefig(p, dpi=FIGURE_DPI))
-    tab = table2_columns(table2(main), results, table2, base)
-    write_atomic(out / "table2.csv", lambda p: tab.to_csv(p, index=False))
-    # The film and orbit factors of every finite/short pair (two film evaluations of a
-    # revolution each, seconds a pair): the reason the finite/short findings give.
-    decs = study_decompositions(main)
+    from crankfilm.studies.executors import local_pool
+
+    pool = local_pool(workers)
+    try:
+        results = run_studies(out, quick, workers, progress, coarse=quick or full_check,
+                              pool=pool)
+        main = {k: r for k, r in results.items()
+                if r.study.cavitation is None and not r.study.mixed}
+        # The film and orbit factors of every finite/short pair (two film evaluations of
+        # a revolution each, a second a pair), the reason the finite/short findings give:
+        # on the workers, while this process draws the figures.
+        pending = {key: pool.submit(decompose, f, s) for key, f, s in decomposition_jobs(main)}
+        figs = figures(main)
+        # Each file written beside its name and renamed: an interrupted run leaves the old one.
+        for k, fig in figs.items():
+            write_atomic(out / f"{k}.png", lambda p, fig=fig: save_figure(fig, p, dpi=FIGURE_DPI))
+        base = baseline().numerics.cavitation
+        tab = table2_columns(table2(main), results, table2, base)
+        write_atomic(out / "table2.csv", lambda p: tab.to_csv(p, index=False))
+        decs = {key: fut.result() for key, fut in pending.items()}
+    finally:
+        pool.shutdown(wait=True, cancel_futures=True)
     dtab = decomposition_table(decs)
     write_atomic(out / "decomposition.csv", lambda p: dtab.to_csv(p, index=False))
     found = findings(main, decs)
