@@ -2,8 +2,8 @@
 
 The cycle map acts on the scaled state ``x = ((e_t, e_b)/C_p, (ė_t, ė_b)/(ω C_p))`` at
 φ = 0; each revolution with tangent also gives the monodromy matrix (see
-:func:`crankfilm.dynamics.piston.step_tangent`). The search runs on a coarse level first
-(:func:`coarse_level`), then Newton on the case's numerics starts from that orbit.
+:func:`crankfilm.dynamics.piston.step_tangent`). The search runs on coarser levels first
+(:func:`coarse_levels`), then Newton on the case's numerics starts from their orbit.
 
 Under jfo cavitation the film content θ is carried from revolution to revolution but is
 not part of the shooting vector (thousands of unknowns); :func:`content_periodic` makes
@@ -96,9 +96,35 @@ def coarse_level(par: PistonParams, inputs: CycleInputs
     if n % 2 or n // 2 < 90 or g.n_theta < 24 or g.n_axial < 12:
         return None
     grid = Grid(2 * ((g.n_theta + 2) // 4), g.n_axial // 2)
+    return dataclasses.replace(par, grid=grid), _half_steps(inputs)
+
+
+def _half_steps(inputs: CycleInputs) -> CycleInputs:
     # Steps end at φ = 2π k/n: every other one is the half-step grid.
-    sub = CycleInputs(*(getattr(inputs, f.name)[1::2] for f in dataclasses.fields(inputs)))
-    return dataclasses.replace(par, grid=grid), sub
+    return CycleInputs(*(getattr(inputs, f.name)[1::2] for f in dataclasses.fields(inputs)))
+
+
+def coarse_levels(par: PistonParams, inputs: CycleInputs
+                  ) -> list[tuple[PistonParams, CycleInputs]]:
+    """The levels solved before the case's numerics, coarsest first.
+
+    The search runs on :func:`coarse_level` (of that level again while the grid and the
+    steps allow), then Newton on each finer level. The search's orbit differs from the
+    case's mostly by the grid (on the baseline 1.1e-2 of the clearance, against 1.2e-3
+    for the steps), far enough that Newton on the case's numerics needs three
+    revolutions. Under reynolds and gumbel a level on the case's grid with half its steps
+    comes last: one revolution there, at half the cost of one on the case's numerics,
+    brings the start within the step error, and the case's numerics need two. (Under jfo
+    that level is left out: with it the baseline's search found no orbit.)
+    """
+    chain = []
+    level = coarse_level(par, inputs)
+    while level is not None:  # halved as long as the grid and the steps allow
+        chain.insert(0, level)
+        level = coarse_level(*level)
+    if chain and par.cavitation != "jfo":
+        chain.append((par, chain[-1][1]))
+    return chain
 
 
 def periodic_piston(par: PistonParams, inputs: CycleInputs, tol: float = 1e-4,
@@ -108,9 +134,9 @@ def periodic_piston(par: PistonParams, inputs: CycleInputs, tol: float = 1e-4,
 
     One plain revolution from concentric at rest takes out the fast transient; its end
     is the start of Newton shooting, and the side a repelling orbit is left on. With
-    ``coarsen``, that search runs on :func:`coarse_level` first (recursively, its steps
-    to :data:`COARSE_STEP_TOLERANCE`), and Newton on the case's numerics starts from the
-    coarse orbit. ``newton_tol`` is each step's Newton tolerance.
+    ``coarsen``, that search runs on the :func:`coarse_levels` first, each level's steps to
+    :data:`COARSE_STEP_TOLERANCE` and Newton on each finer one starting from the orbit
+    of the level below. ``newton_tol`` is each step's Newton tolerance.
 
     Returns
     -------
@@ -119,6 +145,16 @@ def periodic_piston(par: PistonParams, inputs: CycleInputs, tol: float = 1e-4,
     revolutions : list of CycleEval
         Every revolution integrated on the case's numerics, in order.
     """
+    levels = coarse_levels(par, inputs) if coarsen else []
+    # A coarse revolution costs at most half of one on the case's numerics (and is not
+    # counted in its revolutions): each coarse level may take COARSE_BUDGET times as many.
+    return _on_levels(par, inputs, levels, tol, max_total, COARSE_BUDGET * max_total,
+                      progress, newton_tol)
+
+
+def _on_levels(par, inputs, levels, tol, max_total, coarse_total, progress, newton_tol):
+    """:func:`periodic_piston` on ``(par, inputs)``, first on ``levels`` (coarsest first),
+    each within ``coarse_total`` revolutions."""
     cycle = piston_cycle_map(par, inputs, newton_tol)
     revs: list[CycleEval] = []
 
@@ -131,24 +167,23 @@ def periodic_piston(par: PistonParams, inputs: CycleInputs, tol: float = 1e-4,
         if progress is not None:
             progress(len(revs), res)
 
-    level = coarse_level(par, inputs) if coarsen else None
-    # A coarse revolution costs a quarter of one on the case's numerics (and is not
-    # counted in its revolutions): the coarse search may take COARSE_BUDGET times as many.
     jfo = par.cavitation == "jfo"
-    step_tol = coarse_step_tolerance(newton_tol, COARSE_STEP_TOLERANCE, jfo)
-    coarse = (periodic_piston(*level, coarse_tolerance(tol, lagging=jfo), COARSE_BUDGET * max_total,
-                              newton_tol=step_tol)[0] if level else None)
+    coarse = None
+    if levels:
+        step_tol = coarse_step_tolerance(newton_tol, COARSE_STEP_TOLERANCE, jfo)
+        coarse = _on_levels(*levels[-1], levels[:-1], coarse_tolerance(tol, lagging=jfo),
+                            coarse_total, coarse_total, None, step_tol)[0]
     # Under jfo the film content is carried, not shot: Newton on the mechanical state
     # converges linearly at first (the content lags a revolution), so it gets more
     # iterations per orbit.
-    newton = {"max_iter": JFO_NEWTON_ITERATIONS if par.cavitation == "jfo" else 12}
+    newton = {"max_iter": JFO_NEWTON_ITERATIONS if jfo else 12}
     if coarse is not None and coarse.converged:
         result = attracting_orbit(logged, coarse.orbit.refined, tol=tol, max_total=max_total,
                                   on_cycle=on_cycle, **newton)
-        g = level[0].grid
+        g, revs_there = levels[-1][0].grid, coarse.cycles
         note = (f"; started from the attracting orbit on {g.n_theta}x{g.n_axial}, "
-                f"{level[1].phi.size} steps ({coarse.cycles} revolutions there: "
-                f"{coarse.message})")
+                f"{levels[-1][1].phi.size} steps ({revs_there} revolution"
+                f"{'s' * (revs_there != 1)} there: {coarse.message})")
         result = dataclasses.replace(result, message=result.message + note)
     else:
         first = logged(piston_vector(par, PistonState.at_rest()), False)

@@ -343,7 +343,8 @@ def run_crankshaft(params: cs.CrankshaftParams,
             start = refine_start(coarse.result.orbit.refined, params.body.n)
             warm = prolonged_content(coarse.cycle, g)
             note = (f"; started from the attracting orbit on {grid.n_theta}x{grid.n_axial}, "
-                    f"{n // 2} steps ({coarse.cycles} revolutions there)")
+                    f"{n // 2} steps ({coarse.cycles} revolution"
+                    f"{'s' * (coarse.cycles != 1)} there)")
     result, revs = periodic_shaft(params, pins, cycle_fn, tol=tol, max_total=max_cycles,
                                   progress=on_cycle, start=start, warm=warm)
     result = dataclasses.replace(result, message=result.message + note)
