@@ -170,7 +170,7 @@ def _on_levels(par, inputs, levels, tol, max_total, coarse_total, progress, newt
     jfo = par.cavitation == "jfo"
     coarse = None
     if levels:
-        step_tol = coarse_step_tolerance(newton_tol, COARSE_STEP_TOLERANCE, jfo)
+        step_tol = coarse_step_tolerance(newton_tol, COARSE_STEP_TOLERANCE, lagging=jfo)
         coarse = _on_levels(*levels[-1], levels[:-1], coarse_tolerance(tol, lagging=jfo),
                             coarse_total, coarse_total, None, step_tol)[0]
     # Under jfo the film content is carried, not shot: Newton on the mechanical state

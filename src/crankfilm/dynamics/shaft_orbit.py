@@ -46,13 +46,15 @@ from crankfilm.dynamics.shooting import (
 from crankfilm.errors import InputError
 from crankfilm.film.journal import Grid
 
-#: Step tolerance of a coarse level under reynolds and gumbel (the films' ``newton_tol``,
+#: Step tolerance of a coarse level under every cavitation model (the films' ``newton_tol``,
 #: the last Newton correction's bearing-edge move over the clearance). Its orbit is only
 #: the start of Newton on the case's numerics, solved to 3 % of the clearances
 #: (:data:`~crankfilm.dynamics.shooting.COARSE_TOLERANCE`); the step's Newton contracts
 #: by 0.01-0.04 per iteration, so its accepted position is within about 4e-5 of the
-#: clearance of the step's solution. Under jfo a coarse orbit is solved to the same 3 %
-#: and its steps keep the case's own tolerance.
+#: clearance of the step's solution. Under jfo too: there the case's step tolerance took
+#: 3.2 Newton iterations per step on the baseline's 18x6 level, this one takes a third
+#: less time over the same revolutions, and the orbit reached on the case's numerics
+#: moved by 2e-5 of its results at most (the sub bearing's leakage).
 COARSE_STEP_TOLERANCE = 1e-3
 
 
@@ -330,8 +332,7 @@ def run_crankshaft(params: cs.CrankshaftParams,
     g = params.films.grid
     if coarsen and n % 2 == 0 and n // 2 >= 90 and g.n_theta >= 24 and g.n_axial >= 8:
         grid = Grid(2 * ((g.n_theta + 2) // 4), g.n_axial // 2)
-        jfo = params.films.cavitation == "jfo"
-        step_tol = coarse_step_tolerance(params.films.newton_tol, COARSE_STEP_TOLERANCE, jfo)
+        step_tol = coarse_step_tolerance(params.films.newton_tol, COARSE_STEP_TOLERANCE)
         coarse_par = dataclasses.replace(params, films=dataclasses.replace(
             params.films, grid=grid, newton_tol=step_tol))
         # Under jfo too (the content settled first and moved with Newton's steps, Newton

@@ -46,11 +46,12 @@ def coarse_tolerance(tol: float, lagging: bool = False) -> float:
     return 10.0 * tol if lagging else max(tol, COARSE_TOLERANCE)
 
 
-def coarse_step_tolerance(tol: float, coarse: float, jfo: bool) -> float:
+def coarse_step_tolerance(tol: float, coarse: float, lagging: bool = False) -> float:
     """A coarse level's step tolerance from the case's ``tol`` and the body's ``coarse``
-    one: the looser of the two, except under jfo, whose steps keep the case's own (the
-    coarse jfo levels have only been checked with the case's step tolerance)."""
-    return tol if jfo else max(tol, coarse)
+    one: the looser of the two, except where a carried film content lags the shooting
+    state (``lagging``: the piston under jfo), whose coarse steps keep the case's own,
+    the only one its coarse levels have been checked with."""
+    return tol if lagging else max(tol, coarse)
 
 
 def _deflation(x: np.ndarray, roots: list[np.ndarray]) -> np.ndarray:
