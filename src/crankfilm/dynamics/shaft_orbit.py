@@ -53,8 +53,9 @@ from crankfilm.film.journal import Grid
 #: by 0.01-0.04 per iteration, so its accepted position is within about 4e-5 of the
 #: clearance of the step's solution. Under jfo too: there the case's step tolerance took
 #: 3.2 Newton iterations per step on the baseline's 18x6 level, this one takes a third
-#: less time over the same revolutions, and the orbit reached on the case's numerics
-#: moved by 2e-5 of its results at most (the sub bearing's leakage).
+#: less time over the same revolutions, and the results reached on the case's numerics
+#: moved by 1.2e-4 relative at most (the sub bearing's eccentricity ratio of 0.153:
+#: 1.9e-5 of its clearance, within the orbit tolerance).
 COARSE_STEP_TOLERANCE = 1e-3
 
 

@@ -37,7 +37,7 @@ from crankfilm.results.datasets import BEARING_NAMES
 
 __all__ = ["QUANTITIES", "Decomposition", "Factors", "OrbitRun", "decompose",
            "decomposition_jobs", "explain", "finite_short_pairs", "from_dataset",
-           "from_simulation", "orbit_run", "study_decompositions", "table"]
+           "from_simulation", "orbit_run", "table"]
 
 #: The quantities decomposed: the cycle-mean side leakage [m³/s] and friction power [W].
 QUANTITIES = ("leakage", "power")
@@ -280,11 +280,11 @@ def finite_short_pairs(results: dict[str, Any]) -> list[tuple[str, pd.Series, pd
     return pairs
 
 
-def decomposition_jobs(results: dict[str, Any], first_only: bool = False,
+def decomposition_jobs(results: dict[str, Any],
                        ) -> list[tuple[tuple[str, str], OrbitRun, OrbitRun]]:
-    """The finite/short pairs of ``results`` to decompose (only the first, the baseline's,
-    with ``first_only``): ``((study key, finite case id), finite run, short run)``, each
-    the arguments of :func:`decompose` after the key.
+    """The finite/short pairs of ``results`` to decompose:
+    ``((study key, finite case id), finite run, short run)``, each the arguments of
+    :func:`decompose` after the key (``reproduce`` runs them on its worker pool).
 
     Each study gives its cases (``cases``: case id -> Case) and result datasets
     (``dataset(case_id)``). A pair whose case is not known is left out."""
@@ -296,16 +296,7 @@ def decomposition_jobs(results: dict[str, Any], first_only: bool = False,
         if fid in cases and sid in cases:
             jobs.append(((key, fid), from_dataset(cases[fid], res.dataset(fid)),
                          from_dataset(cases[sid], res.dataset(sid))))
-        if first_only and jobs:
-            break
     return jobs
-
-
-def study_decompositions(results: dict[str, Any], first_only: bool = False,
-                         ) -> dict[tuple[str, str], Decomposition]:
-    """The decomposition of every pair of :func:`decomposition_jobs`, keyed by study and
-    the finite run's case id, computed here one after the other."""
-    return {key: decompose(f, s) for key, f, s in decomposition_jobs(results, first_only)}
 
 
 def table(decompositions: dict[tuple[str, str], Decomposition]) -> pd.DataFrame:
